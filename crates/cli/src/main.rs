@@ -1,5 +1,9 @@
 //! The `cherenkov` command line: render scenes, inspect them, and print Cherenkov spectra.
 
+mod info;
+mod render;
+mod spectrum;
+
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -13,16 +17,18 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Print version information.
-    Version,
+    /// Render a scene (the built-in example when none is given).
+    Render(render::Args),
+    /// Parse a scene and print what it holds.
+    Info(info::Args),
+    /// Print the Cherenkov spectrum of a particle in a medium.
+    Spectrum(spectrum::Args),
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match cli.command {
-        Command::Version => {
-            println!("cherenkov {}", env!("CARGO_PKG_VERSION"));
-            ExitCode::SUCCESS
-        }
+    match Cli::parse().command {
+        Command::Render(a) => render::run(a),
+        Command::Info(a) => info::run(a),
+        Command::Spectrum(a) => spectrum::run(a),
     }
 }

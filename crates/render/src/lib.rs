@@ -1,11 +1,2 @@
-//! cherenkov's spectral renderer.
-//!
-//! Data flows one way (see DESIGN.md): scene description -> built scene (BVH, materials, lights,
-//! camera) -> integrator -> film -> image files. The shared vocabulary of every stage lives in
-//! [`math`], [`ray`], [`rng`], [`sampling`] and [`spectrum`].
-
-pub mod math;
-pub mod ray;
-pub mod rng;
-pub mod sampling;
-pub mod spectrum;
+//! cherenkov's renderer: builds a scene description into geometry, materials, lights and a camera,
+//! and runs the integrators over it.

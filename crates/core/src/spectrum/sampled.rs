@@ -64,7 +64,11 @@ impl SampledSpectrum {
     pub fn safe_div(self, d: SampledSpectrum) -> Self {
         let mut r = self;
         for i in 0..N_WAVELENGTHS {
-            r.0[i] = if d.0[i] != 0.0 { self.0[i] / d.0[i] } else { 0.0 };
+            r.0[i] = if d.0[i] != 0.0 {
+                self.0[i] / d.0[i]
+            } else {
+                0.0
+            };
         }
         r
     }
@@ -171,7 +175,10 @@ impl SampledWavelengths {
             }
             lambda[i] = l;
         }
-        SampledWavelengths { lambda, pdf: [1.0 / span; N_WAVELENGTHS] }
+        SampledWavelengths {
+            lambda,
+            pdf: [1.0 / span; N_WAVELENGTHS],
+        }
     }
 
     /// Wavelengths importance-sampled by the visual response (pbrt-v4's `SampleVisibleWavelengths`:
@@ -237,7 +244,9 @@ mod tests {
         let n = 47_000;
         let h = (LAMBDA_MAX - LAMBDA_MIN) as f64 / n as f64;
         let integral: f64 = (0..n)
-            .map(|i| visible_wavelength_pdf(LAMBDA_MIN + (i as f64 + 0.5) as f32 * h as f32) as f64 * h)
+            .map(|i| {
+                visible_wavelength_pdf(LAMBDA_MIN + (i as f64 + 0.5) as f32 * h as f32) as f64 * h
+            })
             .sum();
         assert!((integral - 1.0).abs() < 2e-3, "{integral}");
     }
@@ -247,7 +256,10 @@ mod tests {
         assert!((sample_visible_wavelength(0.0) - LAMBDA_MIN).abs() < 1.0);
         assert!((sample_visible_wavelength(0.999_999) - LAMBDA_MAX).abs() < 1.0);
         let w = SampledWavelengths::sample_visible(0.3);
-        assert!(w.lambda.iter().all(|l| (LAMBDA_MIN..=LAMBDA_MAX).contains(l)));
+        assert!(w
+            .lambda
+            .iter()
+            .all(|l| (LAMBDA_MIN..=LAMBDA_MAX).contains(l)));
     }
 
     #[test]

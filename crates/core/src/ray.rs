@@ -16,7 +16,11 @@ pub struct Ray {
 impl Ray {
     /// A ray with unbounded extent.
     pub fn new(o: Vec3, d: Vec3) -> Ray {
-        Ray { o, d, t_max: f32::INFINITY }
+        Ray {
+            o,
+            d,
+            t_max: f32::INFINITY,
+        }
     }
 
     /// Point at parameter `t`.
@@ -69,7 +73,11 @@ pub fn spawn_ray(p: Vec3, ng: Vec3, d: Vec3) -> Ray {
 #[inline]
 pub fn spawn_ray_to(p: Vec3, ng: Vec3, target: Vec3) -> Ray {
     let o = offset_origin(p, ng, target - p);
-    Ray { o, d: target - o, t_max: 1.0 - 1e-4 }
+    Ray {
+        o,
+        d: target - o,
+        t_max: 1.0 - 1e-4,
+    }
 }
 
 #[cfg(test)]

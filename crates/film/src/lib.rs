@@ -1,0 +1,1 @@
+//! Cameras, pixel filters, the film and image output.

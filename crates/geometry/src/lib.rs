@@ -1,0 +1,1 @@
+//! Shapes, ray intersection and the BVH.

@@ -1,0 +1,1 @@
+//! Spectra and colour, textures, materials and BSDFs.
