@@ -1,0 +1,54 @@
+//! Image files: EXR and PNG, written atomically, and the choice between them by extension.
+
+pub mod atomic;
+pub mod exr_file;
+pub mod png_file;
+
+use crate::image::Image;
+use std::path::Path;
+
+/// Writes `image` in the format its extension names: `.exr` (32-bit float with `metadata` as string
+/// attributes) or `.png` (8-bit sRGB with `exposure_stops`).
+pub fn write_image(
+    path: &Path,
+    image: &Image,
+    exposure_stops: f32,
+    metadata: &[(&str, String)],
+) -> Result<(), String> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match ext.as_deref() {
+        Some("exr") => exr_file::write_exr(path, image, metadata),
+        Some("png") => png_file::write_png(path, image, exposure_stops),
+        Some(other) => Err(format!(
+            "{}: unknown image format '.{other}' (use .exr or .png)",
+            path.display()
+        )),
+        None => Err(format!(
+            "{}: no file extension (use .exr or .png)",
+            path.display()
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chooses_by_extension() {
+        let dir = std::env::temp_dir().join(format!("cherenkov-film-out-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let img = Image::new(2, 2);
+        write_image(&dir.join("a.EXR"), &img, 0.0, &[]).unwrap();
+        assert_eq!(exr_file::read_exr(&dir.join("a.EXR")).unwrap(), img);
+        write_image(&dir.join("a.png"), &img, 0.0, &[]).unwrap();
+        assert!(std::fs::read(dir.join("a.png"))
+            .unwrap()
+            .starts_with(b"\x89PNG"));
+        let e = write_image(&dir.join("a.tga"), &img, 0.0, &[]).unwrap_err();
+        assert!(e.contains(".tga"), "{e}");
+        assert!(write_image(&dir.join("noext"), &img, 0.0, &[]).is_err());
+    }
+}
