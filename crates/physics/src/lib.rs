@@ -1,10 +1,52 @@
 //! Cherenkov physics: particles, media, the Frank-Tamm formula, energy loss and transport.
 //!
-//! This crate knows nothing of rendering; the renderer depends on it, never the reverse.
+//! This crate knows nothing of rendering; the renderer depends on it, never the reverse. Units are in the
+//! names: energies in MeV (`_mev`), wavelengths in vacuum nm (`_nm`), lengths in cm (`_cm`), mass
+//! thicknesses in g/cm^2, times in ns. Everything is `f64`.
+//!
+//! ```
+//! use cherenkov_physics::{frank_tamm, Band, Particle, RefractiveIndex};
+//! let water = RefractiveIndex::named("water").unwrap();
+//! let beta = Particle::ELECTRON.at_kinetic_energy(2.0).unwrap().beta;
+//! let per_cm = frank_tamm::photons_per_cm(-1.0, beta, &water, Band::new(300.0, 700.0).unwrap());
+//! assert!(per_cm > 350.0 && per_cm < 375.0);
+//! ```
+//!
+//! Modules, one concept each: [`constants`], [`particle`], [`refractive_index`], [`material`],
+//! [`density_effect`], [`medium`], [`band`], [`frank_tamm`], [`wavelength_sampler`], [`cone`],
+//! [`stopping_power`], [`estar`], [`csda`], [`scattering`], [`transport`], [`rng`], [`vector`],
+//! [`quadrature`].
 
+pub mod band;
+pub mod cone;
 pub mod constants;
+pub mod csda;
+pub mod density_effect;
+pub mod estar;
+pub mod frank_tamm;
+pub mod material;
+pub mod medium;
+pub mod particle;
+pub mod quadrature;
 pub mod refractive_index;
+pub mod rng;
+pub mod scattering;
+pub mod stopping_power;
+pub mod transport;
+pub mod vector;
+pub mod wavelength_sampler;
 
+pub use band::Band;
+pub use density_effect::DensityEffect;
+pub use material::Material;
+pub use medium::Medium;
+pub use particle::{Kinematics, Particle, ParticleError, Species, PARTICLE_NAMES};
 pub use refractive_index::{
     RefractiveIndex, RefractiveIndexError, SellmeierForm, SellmeierTerm, NAMED_MEDIA,
 };
+pub use rng::{SplitMix64, UniformSource};
+pub use transport::{
+    transport, MediumLookup, TrackEnd, TrackSegment, TransportError, TransportMode,
+    TransportSettings,
+};
+pub use wavelength_sampler::WavelengthSampler;

@@ -1,0 +1,75 @@
+//! Uniform random numbers for the random walk and the samplers.
+//!
+//! The physics crate does not pick a generator for its callers: everything random takes a
+//! [`UniformSource`], which any `FnMut() -> f64` closure returning numbers in [0, 1) already is, so the
+//! renderer passes its own generator (`&mut || pcg.uniform()`). [`SplitMix64`] is a small deterministic
+//! generator for tests and the command line.
+
+/// A source of independent uniform numbers in [0, 1).
+pub trait UniformSource {
+    /// The next uniform number in [0, 1).
+    fn uniform(&mut self) -> f64;
+}
+
+impl<F: FnMut() -> f64> UniformSource for F {
+    fn uniform(&mut self) -> f64 {
+        self()
+    }
+}
+
+/// Steele, Lea & Flood's SplitMix64 (OOPSLA 2014): a 64-bit state, one multiply-xorshift output.
+#[derive(Clone, Debug)]
+pub struct SplitMix64 {
+    state: u64,
+}
+
+impl SplitMix64 {
+    /// A generator started from `seed`.
+    pub fn new(seed: u64) -> SplitMix64 {
+        SplitMix64 { state: seed }
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+}
+
+impl UniformSource for SplitMix64 {
+    fn uniform(&mut self) -> f64 {
+        // The top 53 bits give every double in [0, 1) on a grid of 2^-53.
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uniform_in_unit_interval_with_mean_half() {
+        let mut g = SplitMix64::new(7);
+        let n = 100_000;
+        let mut sum = 0.0;
+        for _ in 0..n {
+            let u = g.uniform();
+            assert!((0.0..1.0).contains(&u));
+            sum += u;
+        }
+        assert!((sum / n as f64 - 0.5).abs() < 0.005);
+    }
+
+    #[test]
+    fn closures_are_sources() {
+        let mut k = 0.0;
+        let mut f = || {
+            k += 0.25;
+            k
+        };
+        assert_eq!(UniformSource::uniform(&mut f), 0.25);
+    }
+}
