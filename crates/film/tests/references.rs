@@ -69,8 +69,8 @@ fn spectral_against_rgb_build() {
     near(e.max, 0.6491, 0.00005, "max");
     near(e.image_mean_ratio, 0.8026, 0.00005, "image-mean ratio");
     let want = [0.720, 0.886, 0.950];
-    for c in 0..3 {
-        near(e.channel_mean_ratios[c], want[c], 0.0005, "channel ratio");
+    for (got, want) in e.channel_mean_ratios.into_iter().zip(want) {
+        near(got, want, 0.0005, "channel ratio");
     }
 }
 
@@ -104,10 +104,7 @@ fn crop_render_keeps_its_data_window() {
             let mut cut = Image::new(96, 96);
             for y in 0..96 {
                 for x in 0..96 {
-                    let (fx, fy) = (
-                        (x as i32 + 16 + dx) as u32,
-                        (y as i32 + 160 + dy).min(255) as u32,
-                    );
+                    let (fx, fy) = ((x + 16 + dx) as u32, (y + 160 + dy).min(255) as u32);
                     cut.pixels[(y * 96 + x) as usize] = full.get(fx, fy).unwrap();
                 }
             }
