@@ -1,5 +1,73 @@
 //! pbrt-v3 / pbrt-v4 scene input: tokenizer, parser and the plain-data scene description.
+//!
+//! ```text
+//! Camera "perspective" "float fov" [ 40 ]
+//! WorldBegin
+//! Material "dielectric" "spectrum eta" "water"
+//! Shape "sphere" "float radius" [ 1 ]
+//! ```
+//! [`parse_file`] and [`parse_str`] read such text into a [`Scene`]: shapes with their transforms and
+//! material indices, materials in one vocabulary for both pbrt versions, lights, camera and settings.
+//! Malformed input is a [`SceneError`] (`file:line:col: expected ..., found ...`); anything unknown or
+//! unsupported is a [`Warning`] in [`Scene::warnings`] saying what is used instead.
 
+mod camera;
 pub mod description;
+mod error;
+mod lexer;
+mod lights;
+mod materials;
+mod obj;
+mod params;
+mod parser;
+mod ply;
+mod shapes;
+pub mod spectra;
+mod subdiv;
+mod textures;
+mod transform;
+mod values;
 
 pub use description::*;
+pub use error::SceneError;
+
+use std::path::Path;
+
+/// Reads the scene file at `path` (and everything it includes).
+pub fn parse_file(path: &Path) -> Result<Scene, SceneError> {
+    let name = path.display().to_string();
+    let (canon, text) = parser::read_scene_file(path).map_err(|m| {
+        SceneError::new(
+            Loc {
+                file: name.as_str().into(),
+                line: 1,
+                col: 1,
+            },
+            m,
+        )
+    })?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    let mut p = parser::Parser::new();
+    p.run(&text, name.into(), base, Some(canon))?;
+    p.finish()
+}
+
+/// Reads scene text; `name` is used in locations, `base_dir` resolves relative file names.
+pub fn parse_str(text: &str, name: &str, base_dir: &Path) -> Result<Scene, SceneError> {
+    let mut p = parser::Parser::new();
+    p.run(text.as_bytes(), name.into(), base_dir, None)?;
+    p.finish()
+}
+
+impl Scene {
+    /// Total triangle count of the world's meshes (not counting instances).
+    pub fn triangle_count(&self) -> usize {
+        self.shapes
+            .iter()
+            .map(|s| match &s.kind {
+                ShapeKind::Mesh(m) => m.indices.len() / 3,
+                _ => 0,
+            })
+            .sum()
+    }
+}
