@@ -46,6 +46,28 @@ impl UniformSource for SplitMix64 {
     }
 }
 
+/// A Poisson-distributed count of mean `mean` (>= 0), by inversion of the CDF; means above 256 are split
+/// into sums of smaller ones so exp(-mean) never underflows.
+pub fn poisson(mean: f64, rng: &mut impl UniformSource) -> u64 {
+    if !(mean > 0.0 && mean.is_finite()) {
+        return 0;
+    }
+    if mean > 256.0 {
+        let half = 0.5 * mean;
+        return poisson(half, rng) + poisson(half, rng);
+    }
+    let u = rng.uniform();
+    let mut k = 0u64;
+    let mut p = (-mean).exp();
+    let mut cdf = p;
+    while u >= cdf && p > 0.0 {
+        k += 1;
+        p *= mean / k as f64;
+        cdf += p;
+    }
+    k
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -61,6 +83,23 @@ mod tests {
             sum += u;
         }
         assert!((sum / n as f64 - 0.5).abs() < 0.005);
+    }
+
+    #[test]
+    fn poisson_mean_and_variance() {
+        let mut g = SplitMix64::new(11);
+        for mean in [0.3, 7.0, 600.0] {
+            let n = 20_000;
+            let draws: Vec<f64> = (0..n).map(|_| poisson(mean, &mut g) as f64).collect();
+            let m = draws.iter().sum::<f64>() / n as f64;
+            let v = draws.iter().map(|d| (d - m) * (d - m)).sum::<f64>() / (n - 1) as f64;
+            assert!(
+                (m - mean).abs() < 5.0 * (mean / n as f64).sqrt(),
+                "{mean}: {m}"
+            );
+            assert!((v / mean - 1.0).abs() < 0.06, "{mean}: {v}");
+        }
+        assert_eq!(poisson(0.0, &mut g), 0);
     }
 
     #[test]
