@@ -36,6 +36,10 @@ pub struct Camera {
     raster_step: Vec2,
     /// Rotation and scale part of camera-to-world.
     to_world: Mat3,
+    /// Its inverse.
+    to_camera: Mat3,
+    /// Full image resolution in pixels.
+    resolution: Vec2,
     /// World position of the camera-space origin.
     origin: Vec3,
     lens_radius: f32,
@@ -102,6 +106,8 @@ impl Camera {
             raster_origin,
             raster_step,
             to_world,
+            to_camera: to_world.inverse(),
+            resolution: Vec2::new(xres as f32, yres as f32),
             origin,
             lens_radius,
             focal_distance,
@@ -132,6 +138,27 @@ impl Camera {
     /// World position of the camera (the centre of its lens).
     pub fn position(&self) -> Vec3 {
         self.origin
+    }
+
+    /// The raster position a world point is seen at through the lens centre, if it lies in front of
+    /// the camera and inside the image (for splatting light-path contributions).
+    pub fn project(&self, p_world: Vec3) -> Option<Vec2> {
+        let p = self.to_camera * (p_world - self.origin);
+        let on_plane = match self.projection {
+            Projection::Perspective => {
+                if p.z <= 0.0 || !p.z.is_finite() {
+                    return None;
+                }
+                Vec2::new(p.x / p.z, p.y / p.z)
+            }
+            Projection::Orthographic => Vec2::new(p.x, p.y),
+        };
+        let raster = (on_plane - self.raster_origin) / self.raster_step;
+        let inside = raster.x >= 0.0
+            && raster.y >= 0.0
+            && raster.x < self.resolution.x
+            && raster.y < self.resolution.y;
+        inside.then_some(raster)
     }
 
     /// World direction of the optical axis (camera +z), unit length.
@@ -221,6 +248,13 @@ mod tests {
         assert!(close(tr.d, corner(1.0, 1.0)), "{:?}", tr.d);
         assert!((tr.d.length() - 1.0).abs() < 1e-6);
         assert!(close(cam.forward(), Vec3::new(0.0, 0.0, -1.0)));
+        // Projection inverts ray generation.
+        let p = Vec2::new(37.25, 201.5);
+        let r = cam.generate_ray(p, Vec2::ZERO);
+        let back = cam.project(r.at(3.0)).unwrap();
+        assert!((back - p).abs().max_element() < 1e-3, "{back:?}");
+        assert_eq!(cam.project(Vec3::new(0.0, 1.0, 7.0)), None); // behind
+        assert_eq!(cam.project(Vec3::new(5.0, 1.0, 0.0)), None); // outside the image
     }
 
     #[test]
@@ -282,6 +316,11 @@ mod tests {
         // Screen window x in [-2, 2], y in [-1, 1].
         assert!(close(a.o, Vec3::new(-2.0, 2.0, 6.8)));
         assert!(close(b.o, Vec3::new(2.0, 0.0, 6.8)));
+        let p = cam.project(Vec3::new(-1.0, 1.5, -3.0)).unwrap();
+        assert!(
+            (p - Vec2::new(25.0, 12.5)).abs().max_element() < 1e-4,
+            "{p:?}"
+        );
     }
 
     #[test]

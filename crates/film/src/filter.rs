@@ -105,6 +105,9 @@ struct Tabulated1D {
     radius: f32,
     /// Cumulative |f| integral at the cell edges, normalised to end at 1 (len = cells + 1).
     cdf: Vec<f32>,
+    /// For each of `cells` equal slices of [0, 1), the cell holding the slice's lower end: the search
+    /// for a cell starts there and scans forward, O(1) on average.
+    guide: Vec<u32>,
     /// Integral of |f| over [-r, r].
     abs_integral: f32,
 }
@@ -129,16 +132,34 @@ impl Tabulated1D {
             cdf.push(total);
         }
         let abs_integral = total as f32;
-        let cdf = cdf
+        let cdf: Vec<f32> = cdf
             .iter()
             .map(|&c| if total > 0.0 { (c / total) as f32 } else { 0.0 })
+            .collect();
+        let guide = (0..cells)
+            .map(|k| {
+                let u = k as f32 / cells as f32;
+                Tabulated1D::find(&cdf, 0, u) as u32
+            })
             .collect();
         Tabulated1D {
             profile,
             radius,
             cdf,
+            guide,
             abs_integral,
         }
+    }
+
+    /// The cell i (from `start` on) with cdf[i] <= u < cdf[i + 1], or the last cell.
+    #[inline]
+    fn find(cdf: &[f32], start: usize, u: f32) -> usize {
+        let last = cdf.len() - 2;
+        let mut i = start.min(last);
+        while i < last && cdf[i + 1] <= u {
+            i += 1;
+        }
+        i
     }
 
     /// Offset and weight f(x) / (pdf(x) * integral |f|).
@@ -149,8 +170,8 @@ impl Tabulated1D {
             return (0.0, 0.0);
         }
         let u = u.clamp(0.0, 1.0 - f32::EPSILON * 0.5);
-        // Last edge with cdf <= u.
-        let i = (self.cdf.partition_point(|&c| c <= u).max(1) - 1).min(cells - 1);
+        let slice = ((u * cells as f32) as usize).min(cells - 1);
+        let i = Tabulated1D::find(&self.cdf, self.guide[slice] as usize, u);
         let (c0, c1) = (self.cdf[i], self.cdf[i + 1]);
         let p_cell = c1 - c0;
         let t = if p_cell > 0.0 {

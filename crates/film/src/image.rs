@@ -36,6 +36,33 @@ impl Image {
             .copied()
     }
 
+    /// The image shrunk by an integer `factor`, each output pixel the mean of a factor x factor block
+    /// (f64 sums); trailing rows and columns that do not fill a block are dropped. 0 is taken as 1.
+    pub fn downsample(&self, factor: u32) -> Image {
+        let f = factor.max(1);
+        if !self.is_consistent() {
+            return Image::new(0, 0);
+        }
+        let (w, h) = (self.width / f, self.height / f);
+        let mut out = Image::new(w, h);
+        let inv = 1.0 / (f64::from(f) * f64::from(f));
+        for y in 0..h {
+            for x in 0..w {
+                let mut s = [0.0f64; 3];
+                for yy in y * f..(y + 1) * f {
+                    let row = yy as usize * self.width as usize;
+                    for p in &self.pixels[row + (x * f) as usize..row + ((x + 1) * f) as usize] {
+                        for (sc, &v) in s.iter_mut().zip(p) {
+                            *sc += f64::from(v);
+                        }
+                    }
+                }
+                out.pixels[(y * w + x) as usize] = s.map(|v| (v * inv) as f32);
+            }
+        }
+        out
+    }
+
     /// Mean of each channel over the whole image (f64 sums; zeros for an empty image).
     pub fn channel_means(&self) -> [f64; 3] {
         let mut s = [0.0f64; 3];
@@ -61,5 +88,19 @@ mod tests {
         assert_eq!(img.get(1, 1), Some([6.0, 0.0, 3.0]));
         assert_eq!(img.get(3, 0), None);
         assert_eq!(img.channel_means(), [1.0, 0.0, 0.5]);
+    }
+
+    #[test]
+    fn downsample_averages_blocks() {
+        let mut img = Image::new(5, 4);
+        for (i, p) in img.pixels.iter_mut().enumerate() {
+            *p = [i as f32, 1.0, 0.0];
+        }
+        let small = img.downsample(2);
+        assert_eq!((small.width, small.height), (2, 2));
+        // Block (0,0): pixels 0, 1, 5, 6.
+        assert_eq!(small.get(0, 0), Some([3.0, 1.0, 0.0]));
+        assert_eq!(small.get(1, 1), Some([15.0, 1.0, 0.0]));
+        assert_eq!(img.downsample(0), img);
     }
 }

@@ -18,4 +18,4 @@ pub use filter::{Filter, FilterSample};
 pub use image::Image;
 pub use output::exr_file::{read_exr, read_exr_window, write_exr, write_exr_window, ExrImage};
 pub use output::png_file::write_png;
-pub use output::write_image;
+pub use output::{write_image, write_image_window};

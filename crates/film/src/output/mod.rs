@@ -32,6 +32,26 @@ pub fn write_image(
     }
 }
 
+/// As [`write_image`] for a crop of a larger image: an EXR places the pixels as the data window at
+/// `origin` inside a display window of size `full` (as pbrt writes crop renders); a PNG holds the crop.
+pub fn write_image_window(
+    path: &Path,
+    image: &Image,
+    origin: (u32, u32),
+    full: (u32, u32),
+    exposure_stops: f32,
+    metadata: &[(&str, String)],
+) -> Result<(), String> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    if ext.as_deref() == Some("exr") {
+        exr_file::write_exr_window(path, image, origin, full, metadata)
+    } else {
+        write_image(path, image, exposure_stops, metadata)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -50,5 +70,9 @@ mod tests {
         let e = write_image(&dir.join("a.tga"), &img, 0.0, &[]).unwrap_err();
         assert!(e.contains(".tga"), "{e}");
         assert!(write_image(&dir.join("noext"), &img, 0.0, &[]).is_err());
+        write_image_window(&dir.join("w.exr"), &img, (3, 1), (8, 8), 0.0, &[]).unwrap();
+        let back = exr_file::read_exr_window(&dir.join("w.exr")).unwrap();
+        assert_eq!((back.x0, back.y0, back.display), (3, 1, (8, 8)));
+        assert!(write_image_window(&dir.join("w.jpg"), &img, (3, 1), (8, 8), 0.0, &[]).is_err());
     }
 }
