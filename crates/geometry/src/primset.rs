@@ -1,0 +1,366 @@
+//! A set of primitives with its BVH: the world, or one object prototype.
+//!
+//! Triangle data is stored once per set, in the set's space (world space for the world, prototype
+//! space for a prototype): positions in one flat array, renumbered in the order the leaf-ordered
+//! triangles first use them so that a leaf's vertices sit close together, three indices per
+//! triangle, and optional per-vertex normals and uvs parallel to the positions.
+
+use cherenkov_core::interaction::NONE;
+use cherenkov_core::math::{face_forward, Vec2, Vec3};
+
+use crate::aabb::Aabb;
+use crate::affine::Affine;
+use crate::bvh::{self, Bvh};
+use crate::shapes::quadric::Quadric;
+use crate::shapes::triangle::{self, DEFAULT_UV};
+use crate::traversal_ray::TraversalRay;
+
+/// What a scene shape contributes to every hit on it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ShapeRec {
+    /// `ShapeDesc::material`.
+    pub material: u32,
+    /// Reverse orientation XOR the transform swaps handedness.
+    pub flip: bool,
+    /// The mesh has vertex normals.
+    pub normals: bool,
+    /// The mesh has vertex uvs.
+    pub uvs: bool,
+}
+
+/// One triangle: vertex indices into its set's arrays, global primitive id, shape record.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Tri {
+    /// Vertex indices.
+    pub v: [u32; 3],
+    /// Global primitive id.
+    pub prim: u32,
+    /// Index into the shape records.
+    pub shape: u32,
+}
+
+/// An analytic shape placed by its transform.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct QuadricPrim {
+    /// The shape in object space.
+    pub q: Quadric,
+    /// Object to set space.
+    pub xf: Affine,
+    /// Reverse orientation XOR the transform swaps handedness.
+    pub flip: bool,
+    /// Global primitive id.
+    pub prim: u32,
+    /// Index into the shape records.
+    pub shape: u32,
+}
+
+/// A placed copy of a prototype.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Instance {
+    /// Index of the prototype set.
+    pub proto: u32,
+    /// Prototype to world.
+    pub xf: Affine,
+}
+
+/// What a BVH item of a set is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Item {
+    /// Index into the set's triangles.
+    Tri(u32),
+    /// Index into the set's quadrics.
+    Quadric(u32),
+    /// Index into the geometry's instances (world set only).
+    Instance(u32),
+}
+
+/// The closest hit found so far, in the space of the set that holds it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct HitRec {
+    /// Ray parameter.
+    pub t: f32,
+    /// The item hit, in its set.
+    pub item: Item,
+    /// The instance through which it was hit, or `NONE` for the world set.
+    pub inst: u32,
+    /// Barycentrics (triangles) or the object-space point (quadrics).
+    pub data: Vec3,
+}
+
+impl Default for HitRec {
+    fn default() -> Self {
+        HitRec {
+            t: f32::INFINITY,
+            item: Item::Tri(0),
+            inst: NONE,
+            data: Vec3::ZERO,
+        }
+    }
+}
+
+/// Surface quantities of a hit or a sampled point in set space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct LocalSurface {
+    /// Position.
+    pub p: Vec3,
+    /// Oriented unit geometric normal.
+    pub ng: Vec3,
+    /// Unit shading normal in ng's hemisphere.
+    pub ns: Vec3,
+    /// Surface (u, v).
+    pub uv: Vec2,
+    /// dp/du.
+    pub dpdu: Vec3,
+    /// Global primitive id.
+    pub prim: u32,
+    /// Material index.
+    pub material: u32,
+}
+
+/// Primitives, their storage and their BVH.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct PrimSet {
+    /// The hierarchy over `items`.
+    pub bvh: Bvh,
+    /// Items in leaf order.
+    pub items: Vec<Item>,
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Vertex normals, parallel to `positions` (empty if no mesh has any).
+    pub normals: Vec<Vec3>,
+    /// Vertex uvs, parallel to `positions` (empty if no mesh has any).
+    pub uvs: Vec<Vec2>,
+    /// Triangles in leaf order.
+    pub tris: Vec<Tri>,
+    /// Analytic shapes in leaf order.
+    pub quadrics: Vec<QuadricPrim>,
+    /// Bounds of everything in the set.
+    pub bounds: Aabb,
+}
+
+impl PrimSet {
+    /// True if the set holds nothing.
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+
+    /// Vertex positions of a triangle.
+    #[inline(always)]
+    pub fn tri_positions(&self, t: &Tri) -> [Vec3; 3] {
+        let p = &self.positions;
+        [p[t.v[0] as usize], p[t.v[1] as usize], p[t.v[2] as usize]]
+    }
+
+    /// Tests item `i` (leaf order) unless it is an instance; records a hit closer than `*t_max`.
+    #[inline(always)]
+    pub fn hit_item(&self, i: u32, r: &TraversalRay, t_max: &mut f32, rec: &mut HitRec) -> bool {
+        match self.items[i as usize] {
+            Item::Tri(k) => {
+                let [p0, p1, p2] = self.tri_positions(&self.tris[k as usize]);
+                match triangle::intersect(r, p0, p1, p2, *t_max) {
+                    Some(h) => {
+                        *t_max = h.t;
+                        *rec = HitRec {
+                            t: h.t,
+                            item: Item::Tri(k),
+                            inst: NONE,
+                            data: Vec3::from_array(h.b),
+                        };
+                        true
+                    }
+                    None => false,
+                }
+            }
+            Item::Quadric(k) => {
+                let q = &self.quadrics[k as usize];
+                let o = q.xf.inv_point(r.o);
+                let d = q.xf.inv_vector(r.d);
+                match q.q.intersect(o, d, *t_max) {
+                    Some(h) => {
+                        *t_max = h.t;
+                        *rec = HitRec {
+                            t: h.t,
+                            item: Item::Quadric(k),
+                            inst: NONE,
+                            data: h.p,
+                        };
+                        true
+                    }
+                    None => false,
+                }
+            }
+            Item::Instance(_) => false,
+        }
+    }
+
+    /// Surface at barycentrics `b` of triangle `k`, oriented per pbrt-v4: the winding normal,
+    /// flipped by `flip`, then moved to the side of the interpolated vertex normal when there is one.
+    pub fn tri_surface(&self, k: u32, b: Vec3, shapes: &[ShapeRec]) -> LocalSurface {
+        let t = &self.tris[k as usize];
+        let s = &shapes[t.shape as usize];
+        let p = self.tri_positions(t);
+        let pos = p[0] * b.x + p[1] * b.y + p[2] * b.z;
+        let mut ng = triangle::winding_normal(p[0], p[1], p[2], s.flip);
+        let uv = if s.uvs {
+            t.v.map(|v| self.uvs[v as usize])
+        } else {
+            DEFAULT_UV
+        };
+        let dpdu = triangle::dpdu(p, uv, ng);
+        let mut ns = ng;
+        if s.normals {
+            let n = t.v.map(|v| self.normals[v as usize]);
+            let ni = n[0] * b.x + n[1] * b.y + n[2] * b.z;
+            if ni.length_squared() > 0.0 {
+                ns = ni.normalize();
+                ng = face_forward(ng, ns);
+            }
+        }
+        LocalSurface {
+            p: pos,
+            ng,
+            ns,
+            uv: uv[0] * b.x + uv[1] * b.y + uv[2] * b.z,
+            dpdu,
+            prim: t.prim,
+            material: s.material,
+        }
+    }
+
+    /// Surface at object-space point `p_obj` of quadric `k`.
+    pub fn quadric_surface(&self, k: u32, p_obj: Vec3, shapes: &[ShapeRec]) -> LocalSurface {
+        let q = &self.quadrics[k as usize];
+        let s = q.q.surface(p_obj);
+        let n_obj = if q.flip { -s.n } else { s.n };
+        let ng = q.xf.normal(n_obj).normalize_or_zero();
+        LocalSurface {
+            p: q.xf.point(p_obj),
+            ng,
+            ns: ng,
+            uv: s.uv,
+            dpdu: q.xf.vector(s.dpdu),
+            prim: q.prim,
+            material: shapes[q.shape as usize].material,
+        }
+    }
+
+    /// Surface of the recorded hit, in set space.
+    pub fn local_surface(&self, rec: &HitRec, shapes: &[ShapeRec]) -> LocalSurface {
+        match rec.item {
+            Item::Tri(k) => self.tri_surface(k, rec.data, shapes),
+            Item::Quadric(k) => self.quadric_surface(k, rec.data, shapes),
+            Item::Instance(_) => unreachable_surface(),
+        }
+    }
+}
+
+/// Instance items never reach surface evaluation (their hits are recorded in the prototype's set);
+/// should one arrive, a zero record is returned rather than a panic.
+fn unreachable_surface() -> LocalSurface {
+    LocalSurface {
+        p: Vec3::ZERO,
+        ng: Vec3::Z,
+        ns: Vec3::Z,
+        uv: Vec2::ZERO,
+        dpdu: Vec3::X,
+        prim: NONE,
+        material: NONE,
+    }
+}
+
+/// Collects a set's primitives before its BVH is built.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SetBuilder {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Vertex normals (shorter than positions until padded).
+    pub normals: Vec<Vec3>,
+    /// Vertex uvs (shorter than positions until padded).
+    pub uvs: Vec<Vec2>,
+    /// Triangles in input order.
+    pub tris: Vec<Tri>,
+    /// Quadrics in input order.
+    pub quadrics: Vec<QuadricPrim>,
+    /// Instances (index into the geometry's list, world box).
+    pub instances: Vec<(u32, Aabb)>,
+}
+
+impl SetBuilder {
+    /// Builds the BVH, reorders items into leaf order and renumbers vertices by first use.
+    pub fn finish(mut self) -> PrimSet {
+        let any_normals = !self.normals.is_empty();
+        let any_uvs = !self.uvs.is_empty();
+        if any_normals {
+            self.normals.resize(self.positions.len(), Vec3::ZERO);
+        }
+        if any_uvs {
+            self.uvs.resize(self.positions.len(), Vec2::ZERO);
+        }
+        let mut items =
+            Vec::with_capacity(self.tris.len() + self.quadrics.len() + self.instances.len());
+        let mut boxes = Vec::with_capacity(items.capacity());
+        for (i, t) in self.tris.iter().enumerate() {
+            let p = t.v.map(|v| self.positions[v as usize]);
+            items.push(Item::Tri(i as u32));
+            boxes.push(Aabb::from_points(&p));
+        }
+        for (i, q) in self.quadrics.iter().enumerate() {
+            let (lo, hi) = q.q.object_bounds();
+            let corners = Aabb { min: lo, max: hi }.corners().map(|c| q.xf.point(c));
+            items.push(Item::Quadric(i as u32));
+            boxes.push(Aabb::from_points(&corners).padded());
+        }
+        for &(k, b) in &self.instances {
+            items.push(Item::Instance(k));
+            boxes.push(b);
+        }
+        let bounds = boxes.iter().fold(Aabb::EMPTY, |a, b| a.union(b));
+        let (bvh, order) = bvh::build(&boxes);
+
+        let mut tris = Vec::with_capacity(self.tris.len());
+        let mut quadrics = Vec::with_capacity(self.quadrics.len());
+        let mut leaf_items = Vec::with_capacity(items.len());
+        let mut remap = vec![u32::MAX; self.positions.len()];
+        let mut positions = Vec::with_capacity(self.positions.len());
+        let mut normals = Vec::new();
+        let mut uvs = Vec::new();
+        for &o in &order {
+            match items[o as usize] {
+                Item::Tri(i) => {
+                    let mut t = self.tris[i as usize];
+                    for v in t.v.iter_mut() {
+                        let old = *v as usize;
+                        if remap[old] == u32::MAX {
+                            remap[old] = positions.len() as u32;
+                            positions.push(self.positions[old]);
+                            if any_normals {
+                                normals.push(self.normals[old]);
+                            }
+                            if any_uvs {
+                                uvs.push(self.uvs[old]);
+                            }
+                        }
+                        *v = remap[old];
+                    }
+                    leaf_items.push(Item::Tri(tris.len() as u32));
+                    tris.push(t);
+                }
+                Item::Quadric(i) => {
+                    leaf_items.push(Item::Quadric(quadrics.len() as u32));
+                    quadrics.push(self.quadrics[i as usize]);
+                }
+                inst @ Item::Instance(_) => leaf_items.push(inst),
+            }
+        }
+        PrimSet {
+            bvh,
+            items: leaf_items,
+            positions,
+            normals,
+            uvs,
+            tris,
+            quadrics,
+            bounds,
+        }
+    }
+}

@@ -1,0 +1,64 @@
+//! A ray with everything traversal and the watertight triangle test precompute once per ray.
+
+use cherenkov_core::math::Vec3;
+
+/// A ray prepared for BVH traversal (reciprocal direction, octant) and for the watertight triangle
+/// test (axis permutation and shear, Woop, Benthin & Wald 2013).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TraversalRay {
+    /// Origin.
+    pub o: Vec3,
+    /// Direction.
+    pub d: Vec3,
+    /// Component-wise reciprocal of the direction (infinite for zero components).
+    pub inv_d: Vec3,
+    /// Sign of each direction component (true: negative).
+    pub neg: [bool; 3],
+    /// Axes permuted so that `kz` is the dominant direction axis and the winding is kept.
+    pub k: [usize; 3],
+    /// Shear constants: `(-d[kx]/d[kz], -d[ky]/d[kz], 1/d[kz])`, stored as multipliers.
+    pub shear: Vec3,
+}
+
+impl TraversalRay {
+    /// Prepares a ray `o + t d`.
+    #[inline]
+    pub fn new(o: Vec3, d: Vec3) -> TraversalRay {
+        let inv_d = Vec3::ONE / d;
+        let a = d.abs();
+        let kz = if a.x > a.y {
+            if a.x > a.z {
+                0
+            } else {
+                2
+            }
+        } else if a.y > a.z {
+            1
+        } else {
+            2
+        };
+        let mut kx = if kz == 2 { 0 } else { kz + 1 };
+        let mut ky = if kx == 2 { 0 } else { kx + 1 };
+        if d[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        let dz = d[kz];
+        TraversalRay {
+            o,
+            d,
+            inv_d,
+            neg: [
+                inv_d.x.is_sign_negative(),
+                inv_d.y.is_sign_negative(),
+                inv_d.z.is_sign_negative(),
+            ],
+            k: [kx, ky, kz],
+            shear: Vec3::new(d[kx] / dz, d[ky] / dz, 1.0 / dz),
+        }
+    }
+
+    /// True if the direction is usable (finite and not zero).
+    pub fn is_valid(&self) -> bool {
+        self.o.is_finite() && self.d.is_finite() && self.d != Vec3::ZERO
+    }
+}
