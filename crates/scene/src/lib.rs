@@ -59,6 +59,11 @@ pub fn parse_str(text: &str, name: &str, base_dir: &Path) -> Result<Scene, Scene
     p.finish()
 }
 
+/// Reads PLY data (ASCII or binary, gzipped or not) into a mesh; `name` is used in error locations.
+pub fn parse_ply_bytes(bytes: &[u8], name: &str) -> Result<Mesh, SceneError> {
+    ply::parse_bytes(bytes).map_err(|e| e.at(Path::new(name), &Loc::default()))
+}
+
 impl Scene {
     /// Total triangle count of the world's meshes (not counting instances).
     pub fn triangle_count(&self) -> usize {

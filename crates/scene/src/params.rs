@@ -66,7 +66,13 @@ fn read_value(lx: &mut Lexer) -> Result<Raw, SceneError> {
         if t.kind == TokKind::Close {
             return Ok(raw.unwrap_or(Raw::Nums(Vec::new())));
         }
-        let v = one(&t, lx).map_err(|_| err(lx, Some(&t), "a number, a string or ']'"))?;
+        let v = one(&t, lx).map_err(|e| {
+            if t.kind == TokKind::Num {
+                e
+            } else {
+                err(lx, Some(&t), "a number, a string or ']'")
+            }
+        })?;
         match (&mut raw, v) {
             (None, v) => raw = Some(v),
             (Some(Raw::Nums(a)), Raw::Nums(b)) => a.extend(b),
@@ -264,7 +270,8 @@ impl Params {
         for d in defaults {
             if !self.list.iter().any(|p| p.name == d.name) {
                 self.list.push(d.clone());
-                self.used.push(false);
+                // Defaults apply to many directives; only a directive's own parameters are reported unused.
+                self.used.push(true);
                 self.bb_scale.push(1.0);
             }
         }

@@ -302,9 +302,7 @@ impl Parser {
                     Some(c) => self.state.ctm = *c,
                     None => self.warn(
                         nloc,
-                        format!(
-                            "unknown coordinate system \"{name}\"; the transform is left unchanged"
-                        ),
+                        format!("unknown coordinate system \"{name}\"; the directive is ignored"),
                     ),
                 }
             }
@@ -357,7 +355,7 @@ impl Parser {
                     self.warn(
                         nloc,
                         format!(
-                            "colour space \"{name}\" is not supported; RGB values are read as sRGB"
+                            "colour space \"{name}\" is not supported; RGB values are read as sRGB instead"
                         ),
                     );
                 }
@@ -789,7 +787,7 @@ impl Parser {
             let loc = loc.clone();
             self.warn(
                 loc,
-                "this block is never closed (missing AttributeEnd/TransformEnd/ObjectEnd)",
+                "this block is never closed (missing AttributeEnd/TransformEnd/ObjectEnd); the end of the input closes it instead",
             );
         }
         if let Some((name, loc)) = self.camera_medium.take() {

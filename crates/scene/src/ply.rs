@@ -26,7 +26,16 @@ impl PlyError {
     }
 
     /// The error as a [`SceneError`] in the PLY file, naming the shape that referenced it.
+    /// Problems with the file as a whole (missing, unreadable) are reported where it was named.
     pub fn at(self, path: &Path, from: &Loc) -> SceneError {
+        if self.line == 0 && !from.file.is_empty() {
+            let msg = if self.message.contains(&*path.to_string_lossy()) {
+                self.message
+            } else {
+                format!("in {}: {}", path.display(), self.message)
+            };
+            return SceneError::new(from.clone(), msg);
+        }
         SceneError::new(
             Loc {
                 file: path.display().to_string().into(),
@@ -114,9 +123,14 @@ pub(crate) fn read_ply(path: &Path) -> Result<Mesh, PlyError> {
     }
     let raw = std::fs::read(path)
         .map_err(|e| PlyError::new(0, format!("cannot read {}: {e}", path.display())))?;
+    parse_bytes(&raw)
+}
+
+/// Parses PLY bytes, decompressing them first if they are gzipped.
+pub(crate) fn parse_bytes(raw: &[u8]) -> Result<Mesh, PlyError> {
     let bytes = if raw.starts_with(&[0x1f, 0x8b]) {
         let mut out = Vec::new();
-        flate2::read::MultiGzDecoder::new(&raw[..])
+        flate2::read::MultiGzDecoder::new(raw)
             .take(MAX_GZ_BYTES + 1)
             .read_to_end(&mut out)
             .map_err(|e| {
@@ -131,9 +145,9 @@ pub(crate) fn read_ply(path: &Path) -> Result<Mesh, PlyError> {
                 format!("expected at most {MAX_GZ_BYTES} bytes after decompression, found more"),
             ));
         }
-        out
+        std::borrow::Cow::Owned(out)
     } else {
-        raw
+        std::borrow::Cow::Borrowed(raw)
     };
     parse_ply(&bytes)
 }

@@ -11,7 +11,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// Largest number of triangles loop subdivision may produce.
-const MAX_SUBDIV_TRIANGLES: usize = 1 << 24;
+const MAX_SUBDIV_TRIANGLES: usize = 1 << 22;
 
 fn f32s3(v: Vec<[f64; 3]>) -> Vec<[f32; 3]> {
     v.into_iter().map(|p| p.map(|x| x as f32)).collect()

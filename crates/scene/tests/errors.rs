@@ -1,0 +1,401 @@
+//! Every class of error is `file:line:col: expected ..., found ...`; every unknown thing is a located
+//! warning that says what is used instead.
+
+use cherenkov_scene::*;
+use std::path::{Path, PathBuf};
+
+fn error(src: &str) -> SceneError {
+    match parse_str(src, "bad.pbrt", Path::new(".")) {
+        Ok(_) => panic!("expected an error for {src:?}"),
+        Err(e) => e,
+    }
+}
+
+/// Checks the error's line and column and that its message has `what` and says what was found.
+fn check(src: &str, line: u32, col: u32, what: &str) {
+    let e = error(src);
+    let shown = e.to_string();
+    assert!(
+        shown.starts_with(&format!("bad.pbrt:{line}:{col}: ")),
+        "{src:?}: {shown}"
+    );
+    assert!(shown.contains(what), "{src:?}: {shown}");
+    assert!(
+        shown.contains("expected") && shown.contains("found"),
+        "{src:?}: {shown}"
+    );
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cherenkov-scene-err-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn syntax_errors() {
+    check(
+        "WorldBegin\n  Shape \"sphere\" \"float radius [ 1 ]\n",
+        2,
+        18,
+        "closing",
+    );
+    check("Translate 1 x 2", 1, 13, "Translate");
+    check("Transform [ 1 2 3 ]", 1, 19, "Transform");
+    check("Scale 1 1", 1, 10, "end of the file");
+    check("WorldBegin\n 42", 2, 2, "a directive");
+    check("WorldBegin\n [ ", 2, 2, "a directive");
+    check("Shape sphere", 1, 7, "a shape type");
+    check("ActiveTransform Sometimes", 1, 17, "StartTime");
+    check(
+        "Shape \"sphere\" \"float radius\"",
+        1,
+        30,
+        "parameter value",
+    );
+    check("Shape \"sphere\" \"float radius\" [ 1 ", 1, 35, "']'");
+    check(
+        "Shape \"sphere\" \"float radius\" [ 1 \"two\" ]",
+        1,
+        35,
+        "a number",
+    );
+    check(
+        "Attribute \"camera\" \"float fov\" 3",
+        1,
+        11,
+        "attribute target",
+    );
+    check(
+        "Texture \"t\" \"vector\" \"constant\"",
+        1,
+        13,
+        "texture type",
+    );
+}
+
+#[test]
+fn parameter_errors() {
+    check(
+        "Shape \"sphere\" \"real radius\" 1",
+        1,
+        16,
+        "parameter type",
+    );
+    check("Shape \"sphere\" \"radius\" 1", 1, 16, "declaration");
+    check(
+        "Shape \"trianglemesh\" \"integer indices\" [ 0 1.5 2 ]",
+        1,
+        22,
+        "integers",
+    );
+    check(
+        "Shape \"trianglemesh\" \"point3 P\" [ 0 1 ]",
+        1,
+        22,
+        "triples",
+    );
+    check(
+        "Shape \"trianglemesh\" \"point2 uv\" [ 0 1 2 ]",
+        1,
+        22,
+        "pairs",
+    );
+    check(
+        "LightSource \"point\" \"rgb I\" [ 1 1 ]",
+        1,
+        21,
+        "three numbers",
+    );
+    check(
+        "LightSource \"point\" \"bool on\" \"yes\"",
+        1,
+        21,
+        "true or false",
+    );
+    check(
+        "Material \"dielectric\" \"spectrum eta\" \"unobtainium\"",
+        1,
+        23,
+        "named spectrum",
+    );
+    check(
+        "Material \"dielectric\" \"spectrum eta\" [ 400 1.5 500 ]",
+        1,
+        23,
+        "pairs",
+    );
+    check(
+        "LightSource \"point\" \"blackbody I\" [ ]",
+        1,
+        21,
+        "temperature",
+    );
+    check(
+        "Material \"diffuse\" \"texture reflectance\" [ 1 ]",
+        1,
+        20,
+        "texture name",
+    );
+    check(
+        "LightSource \"point\" \"float scale\" [ 1e999 ]",
+        1,
+        37,
+        "finite",
+    );
+}
+
+#[test]
+fn mesh_errors() {
+    let tri = "Shape \"trianglemesh\" \"point3 P\" [ 0 0 0 1 0 0 0 1 0 0 0 1 ]";
+    check(
+        &format!("{tri} \"integer indices\" [ 0 1 ]"),
+        1,
+        61,
+        "multiple of 3",
+    );
+    check(
+        &format!("{tri} \"integer indices\" [ 0 1 4 ]"),
+        1,
+        61,
+        "0..4",
+    );
+    check(
+        &format!("{tri} \"integer indices\" [ 0 1 -1 ]"),
+        1,
+        61,
+        "found -1",
+    );
+    check(tri, 1, 1, "integer indices");
+    check(
+        "Shape \"trianglemesh\" \"integer indices\" [ 0 1 2 ]",
+        1,
+        1,
+        "positions",
+    );
+    check("Shape \"bilinearmesh\" \"point3 P\" [ 0 0 0 1 0 0 0 1 0 1 1 0 ] \"integer indices\" [ 0 1 2 ]", 1, 61, "multiple of 4");
+    check(
+        "Shape \"plymesh\" \"string filename\" \"nowhere.ply\"",
+        1,
+        17,
+        "readable PLY",
+    );
+    check("Shape \"plymesh\"", 1, 1, "filename");
+}
+
+#[test]
+fn reference_errors() {
+    check(
+        "WorldBegin\nNamedMaterial \"ghost\"",
+        2,
+        15,
+        "MakeNamedMaterial",
+    );
+    check("WorldBegin\nObjectInstance \"ghost\"", 2, 16, "ObjectBegin");
+    check(
+        "WorldBegin\nMediumInterface \"ghost\" \"\"\nShape \"sphere\"",
+        3,
+        1,
+        "MakeNamedMedium",
+    );
+    check(
+        "MediumInterface \"\" \"ghost\"\nCamera \"perspective\"",
+        2,
+        1,
+        "MakeNamedMedium",
+    );
+    check(
+        "WorldBegin\nMaterial \"mix\" \"string materials\" [ \"a\" ]",
+        2,
+        16,
+        "two material names",
+    );
+    check("ObjectBegin \"a\"\nObjectBegin \"b\"", 2, 13, "ObjectEnd");
+}
+
+#[test]
+fn include_errors() {
+    let dir = tmpdir("inc");
+    std::fs::write(dir.join("a.pbrt"), "Include \"b.pbrt\"\n").unwrap();
+    std::fs::write(dir.join("b.pbrt"), "\n  Include \"a.pbrt\"\n").unwrap();
+    std::fs::write(dir.join("c.pbrt"), "Include \"missing.pbrt\"\n").unwrap();
+    std::fs::write(dir.join("d.pbrt"), "Include \".\"\n").unwrap();
+    let e = parse_file(&dir.join("a.pbrt")).unwrap_err();
+    assert!(
+        e.loc.file.ends_with("b.pbrt") && (e.loc.line, e.loc.col) == (2, 11),
+        "{e}"
+    );
+    assert!(e.message.contains("include loop"), "{e}");
+    let e = parse_file(&dir.join("c.pbrt")).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("c.pbrt:1:9: expected a readable file, found"),
+        "{e}"
+    );
+    assert!(e.message.contains("missing.pbrt"), "{e}");
+    let e = parse_file(&dir.join("d.pbrt")).unwrap_err();
+    assert!(e.message.contains("regular file"), "{e}");
+    assert!(parse_file(&dir.join("none.pbrt")).is_err());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn lying_ply_header_is_a_clean_error() {
+    let dir = tmpdir("ply");
+    std::fs::write(
+        dir.join("big.ply"),
+        "ply\nformat binary_little_endian 1.0\nelement vertex 999999999999\nproperty float x\nproperty float y\n\
+         property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\0\0\0\0",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("s.pbrt"),
+        "WorldBegin\nShape \"plymesh\" \"string filename\" \"big.ply\"\n",
+    )
+    .unwrap();
+    let e = parse_file(&dir.join("s.pbrt")).unwrap_err();
+    let shown = e.to_string();
+    assert!(
+        shown.contains("big.ply:10:1: expected room for 999999999999 'vertex' records"),
+        "{shown}"
+    );
+    assert!(shown.contains("s.pbrt:2:17"), "{shown}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn warnings(src: &str) -> Vec<Warning> {
+    parse_str(src, "w.pbrt", Path::new("."))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .warnings
+}
+
+/// Checks there is exactly one warning, at `line:col`, mentioning `what` and what happens instead.
+fn warns(src: &str, line: u32, col: u32, what: &str) {
+    let w = warnings(src);
+    assert_eq!(w.len(), 1, "{src:?}: {w:?}");
+    assert_eq!((w[0].loc.line, w[0].loc.col), (line, col), "{src:?}: {w:?}");
+    assert!(w[0].message.contains(what), "{src:?}: {}", w[0].message);
+    assert!(
+        [
+            "instead",
+            "ignored",
+            "skipped",
+            "left out",
+            "do not emit",
+            "is used",
+            "dropped",
+            "fail"
+        ]
+        .iter()
+        .any(|s| w[0].message.contains(s)),
+        "{src:?}: {}",
+        w[0].message
+    );
+}
+
+#[test]
+fn unknown_things_are_located_warnings() {
+    warns(
+        "WorldBegin\nFrobnicate \"x\" [ 1 2 ] \"float y\" 3\nShape \"sphere\"",
+        2,
+        1,
+        "Frobnicate",
+    );
+    warns(
+        "WorldBegin\nShape \"hyperboloid\" \"float p1\" 1",
+        2,
+        1,
+        "hyperboloid",
+    );
+    warns(
+        "WorldBegin\nMaterial \"velvet\" \"float fuzz\" 1\nShape \"sphere\"",
+        2,
+        1,
+        "velvet",
+    );
+    warns(
+        "WorldBegin\nShape \"sphere\" \"float radiu\" 1",
+        2,
+        16,
+        "radiu",
+    );
+    warns(
+        "WorldBegin\nShape \"sphere\" \"rgb radius\" [1 1 1]",
+        2,
+        16,
+        "wrong type",
+    );
+    warns(
+        "WorldBegin\nMaterial \"matte\" \"float sigma\" 20\nShape \"sphere\"",
+        2,
+        18,
+        "sigma",
+    );
+    warns(
+        "WorldBegin\nLightSource \"goniometric\"",
+        2,
+        1,
+        "goniometric",
+    );
+    warns(
+        "WorldBegin\nAreaLightSource \"glow\"\nShape \"sphere\"",
+        2,
+        1,
+        "glow",
+    );
+    warns("Camera \"realistic\"", 1, 1, "realistic");
+    warns("Film \"polaroid\"", 1, 1, "polaroid");
+    warns("PixelFilter \"blur\"", 1, 1, "blur");
+    warns("ColorSpace \"aces2065-1\"", 1, 12, "aces2065-1");
+    warns(
+        "WorldBegin\nTexture \"t\" \"float\" \"marble\"",
+        2,
+        1,
+        "marble",
+    );
+    warns(
+        "WorldBegin\nMaterial \"diffuse\" \"texture reflectance\" \"ghost\"\nShape \"sphere\"",
+        2,
+        20,
+        "ghost",
+    );
+    warns("WorldBegin\nAttributeEnd", 2, 1, "AttributeEnd");
+    warns(
+        "WorldBegin\nAttributeBegin\nShape \"sphere\"",
+        2,
+        1,
+        "never closed",
+    );
+    warns("WorldBegin\nScale 0 1 1", 2, 1, "singular");
+    warns(
+        "WorldBegin\nCoordSysTransform \"nowhere\"",
+        2,
+        19,
+        "nowhere",
+    );
+    warns(
+        "WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"normal N\" [0 0 1]",
+        2,
+        1,
+        "normals",
+    );
+}
+
+#[test]
+fn bad_input_never_panics_on_odd_bytes() {
+    for src in [
+        "\u{feff}WorldBegin",
+        "\0\0\0",
+        "\"",
+        "[",
+        "]",
+        "#",
+        "Shape \"\"",
+        "Include \"\"",
+        "\u{1F600}",
+        "\r\n\r\n",
+    ] {
+        let _ = parse_str(src, "odd.pbrt", Path::new("."));
+    }
+}
