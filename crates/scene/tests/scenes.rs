@@ -15,7 +15,9 @@ fn parse(p: &str) -> Scene {
 }
 
 /// (shapes, triangles, materials, textures, lights, shapes with an area light)
-fn counts(s: &Scene) -> (usize, usize, usize, usize, usize, usize) {
+type Counts = (usize, usize, usize, usize, usize, usize);
+
+fn counts(s: &Scene) -> Counts {
     let area = s.shapes.iter().filter(|x| x.area_light.is_some()).count();
     (
         s.shapes.len(),
@@ -29,7 +31,7 @@ fn counts(s: &Scene) -> (usize, usize, usize, usize, usize, usize) {
 
 #[test]
 fn shipped_scenes_parse_with_expected_counts() {
-    let expected: &[(&str, (usize, usize, usize, usize, usize, usize))] = &[
+    let expected: &[(&str, Counts)] = &[
         ("cornell-box/cornell-path-256.pbrt", (8, 36, 8, 0, 0, 1)),
         (
             "cornell-box/cornell-glass-path-256.pbrt",
