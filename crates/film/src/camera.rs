@@ -126,7 +126,9 @@ impl Camera {
         if self.lens_radius > 0.0 {
             let lens = sample_disk_concentric(u_lens) * self.lens_radius;
             let focus = o + d * (self.focal_distance / d.z);
-            o = Vec3::new(o.x + lens.x, o.y + lens.y, 0.0);
+            // The ray leaves the lens point itself, for the orthographic camera too (pbrt-v3 and v4
+            // both drop the film point's offset there; we keep their images).
+            o = Vec3::new(lens.x, lens.y, 0.0);
             d = (focus - o).normalize();
         }
         Ray::new(
@@ -321,6 +323,21 @@ mod tests {
             (p - Vec2::new(25.0, 12.5)).abs().max_element() < 1e-4,
             "{p:?}"
         );
+    }
+
+    #[test]
+    fn orthographic_lens_rays_leave_the_lens_and_meet_at_focus() {
+        let mut desc = camera(CameraKind::Orthographic);
+        desc.lens_radius = 0.1;
+        desc.focal_distance = 5.0;
+        let cam = Camera::from_scene(&desc, &film(100, 50)).unwrap();
+        // Raster (0, 0) is camera (-2, 1); its focus point is 5 ahead: world (-2, 2, 1.8).
+        for &(a, b) in &[(0.1, 0.2), (0.9, 0.5), (0.5, 0.5)] {
+            let r = cam.generate_ray(Vec2::ZERO, Vec2::new(a, b));
+            assert!((r.o - cam.position()).length() <= 0.1 + 1e-6, "{:?}", r.o);
+            let hit = r.at((r.o.z - 1.8) / r.d.z.abs());
+            assert!(close(hit, Vec3::new(-2.0, 2.0, 1.8)), "{hit:?}");
+        }
     }
 
     #[test]
