@@ -5,6 +5,8 @@
 //! [`write_image`] (EXR and PNG, atomic). [`compare`] holds the block-mean error metric used to check
 //! renders against pbrt's references.
 
+#![warn(missing_docs)]
+
 pub mod camera;
 pub mod compare;
 pub mod film;
