@@ -1,2 +1,14 @@
 //! cherenkov's renderer: builds a scene description into geometry, materials, lights and a camera,
 //! and runs the integrators over it.
+//!
+//! Data flows one way: [`scene::RenderScene::build`] turns a `cherenkov_scene::Scene` into what the
+//! integrators query; [`render::render_path`] fills a `cherenkov_film::Film`; the caller writes images.
+
+pub mod color;
+pub mod distribution;
+pub mod envmap;
+pub mod integrator;
+pub mod light;
+pub mod render;
+pub mod sampler;
+pub mod scene;

@@ -1,0 +1,672 @@
+//! Spectral stochastic progressive photon mapping (Hachisuka & Jensen 2009) whose iterations merge
+//! exactly.
+//!
+//! Iteration i is a pure function of (scene, settings, seed, i):
+//! - its wavelengths: four hero wavelengths drawn from (seed, i), shared by the camera pass and the
+//!   photon pass, so a photon and the visible point it lands on agree on lambda. A wavelength-dependent
+//!   event (dispersion) keeps only the first wavelength and scales its throughput by 4 instead of
+//!   changing the iteration's pdfs, so earlier contributions keep all four;
+//! - its radius: Knaus & Zwicker's global schedule ([`super::radius`]);
+//! - its random numbers: streams keyed by (seed, i, pixel) and (seed, i, photon).
+//! The film receives one sample of weight 1 per pixel and iteration (the iteration's estimate), so a
+//! render of iterations [a, b) is a sum that adds exactly to any other range (up to float summation
+//! order of the film's f64 sums). pbrt-v3's per-pixel radius update is kept as an option
+//! ([`RadiusUpdate::Pixel`]) for comparison with pbrt; it ties iterations together and cannot be split.
+//!
+//! Visible points are made at the first vertex of the camera path whose BSDF has a non-specular part
+//! (diffuse or glossy): glossy surfaces make visible points too, so an all-glossy scene (pbrt-v3's SPPM
+//! aborts on the coffee scene) renders; the density estimate uses the full BSDF there.
+//!
+//! `max_depth` counts bounces of the whole light path, as the path tracer does: a photon's j-th hit
+//! may deposit at a visible point made at camera vertex d only if j + d - 1 <= max_depth, and direct
+//! light at visible points (next-event estimation with MIS over light and BSDF sampling) counts as
+//! d bounces. So SPPM and the path tracer converge to the same image, through glass too. (pbrt-v3's SPPM
+//! caps the camera and photon sub-paths separately, which lets paths through the glass sphere grow
+//! longer than its path tracer's; see docs.)
+//!
+//! Photons of lights that next-event estimation reaches deposit from their second hit on; photons of
+//! other lights ([`crate::light::Light::reachable_by_nee`] false) from their first hit.
+
+use super::grid::VisiblePointGrid;
+use super::radius::radius_squared;
+use crate::light::{Light, LightContext};
+use crate::sampler::Sampler;
+use crate::scene::RenderScene;
+use cherenkov_core::interaction::NONE;
+use cherenkov_core::math::{Vec2, Vec3, PI};
+use cherenkov_core::ray::{spawn_ray, spawn_ray_to, Ray};
+use cherenkov_core::rng::hash_key;
+use cherenkov_core::sampling::power_heuristic;
+use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
+use cherenkov_core::SurfaceHit;
+use cherenkov_film::Film;
+use cherenkov_shading::{Bsdf, TransportMode};
+use rayon::prelude::*;
+use std::ops::Range;
+use std::time::{Duration, Instant};
+
+/// How the search radius shrinks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RadiusUpdate {
+    /// One radius per iteration (Knaus & Zwicker 2011): mergeable.
+    Global,
+    /// pbrt-v3's per-pixel update from photon statistics: not mergeable.
+    Pixel,
+}
+
+/// SPPM settings (pbrt's `Integrator "sppm"` parameters plus ours).
+#[derive(Clone, Debug)]
+pub struct SppmSettings {
+    /// Total iterations of the render (the radius schedule and shard ranges refer to these).
+    pub iterations: u32,
+    /// Photons traced per iteration.
+    pub photons_per_iteration: u64,
+    /// Initial radius; `None` picks one from the pixel footprint ([`auto_radius`]).
+    pub radius: Option<f32>,
+    /// Radius shrink parameter (Knaus & Zwicker alpha; pbrt's gamma = 2/3 by default).
+    pub alpha: f64,
+    /// Bounces of the whole light path.
+    pub max_depth: u32,
+    /// Seed.
+    pub seed: u64,
+    /// Radius schedule.
+    pub radius_update: RadiusUpdate,
+    /// Stop after the last whole iteration that ends within this time.
+    pub time_limit: Option<Duration>,
+}
+
+/// Progress of an SPPM render.
+#[derive(Clone, Copy, Debug)]
+pub struct SppmProgress {
+    /// Iterations finished in this run.
+    pub iterations_done: u32,
+    /// Iterations this run was asked for.
+    pub iterations_total: u32,
+    /// Photons traced so far in this run.
+    pub photons: u64,
+    /// Time since the start.
+    pub elapsed: Duration,
+}
+
+/// The result of rendering a range of iterations.
+#[derive(Debug)]
+pub struct SppmOutput {
+    /// Sums of per-iteration estimates (one sample per pixel and iteration).
+    pub film: Film,
+    /// The iterations actually rendered.
+    pub iterations: Range<u32>,
+    /// Photons traced.
+    pub photons: u64,
+    /// The initial radius used.
+    pub initial_radius: f32,
+    /// Time in camera passes.
+    pub camera_time: Duration,
+    /// Time in photon passes (tracing and deposit).
+    pub photon_time: Duration,
+    /// Peak number of visible-point grid entries (memory: 4 bytes each).
+    pub grid_entries: usize,
+}
+
+/// A camera path's first non-specular vertex.
+#[derive(Clone, Debug)]
+struct VisiblePoint {
+    p: Vec3,
+    /// Geometric normal facing the camera side.
+    n_face: Vec3,
+    wo: Vec3,
+    bsdf: Bsdf,
+    beta: SampledSpectrum,
+    /// Camera-path vertex index of this point (1 = first hit).
+    depth: u32,
+}
+
+/// The iteration's wavelengths.
+pub fn iteration_wavelengths(seed: u64, iteration: u32) -> SampledWavelengths {
+    let h = hash_key(&[seed, iteration as u64, 0x5350_504d]);
+    SampledWavelengths::sample_visible((h >> 40) as f32 / (1u64 << 24) as f32)
+}
+
+/// Initial radius from the pixel footprint: three times the median footprint of a pixel at the first
+/// surface seen, over a sparse grid of pixels (a function of the scene and the film only).
+pub fn auto_radius(scene: &RenderScene) -> f32 {
+    let (w, h) = (
+        scene.film.x_resolution.max(1),
+        scene.film.y_resolution.max(1),
+    );
+    let step = (w.max(h) / 32).max(1);
+    let mut footprints = Vec::new();
+    for y in (0..h).step_by(step as usize) {
+        for x in (0..w).step_by(step as usize) {
+            let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+            let r0 = scene.camera.generate_ray(c, Vec2::splat(0.5));
+            let r1 = scene.camera.generate_ray(c + Vec2::X, Vec2::splat(0.5));
+            if let Some(hit) = scene.geometry.intersect(&r0) {
+                let angle =
+                    r0.d.normalize()
+                        .dot(r1.d.normalize())
+                        .clamp(-1.0, 1.0)
+                        .acos();
+                let dist = (hit.p - r0.o).length();
+                let f = dist * angle.max((r0.o - r1.o).length() / dist.max(1e-6));
+                if f.is_finite() && f > 0.0 {
+                    footprints.push(f);
+                }
+            }
+        }
+    }
+    if footprints.is_empty() {
+        return (scene.scene_radius * 1e-3).max(1e-4);
+    }
+    footprints.sort_by(|a, b| a.total_cmp(b));
+    3.0 * footprints[footprints.len() / 2]
+}
+
+/// Applies "keep only the first wavelength" to a throughput, once.
+#[inline]
+fn keep_hero_wavelength(beta: &mut SampledSpectrum) {
+    beta[0] *= N_WAVELENGTHS as f32;
+    for i in 1..N_WAVELENGTHS {
+        beta[i] = 0.0;
+    }
+}
+
+/// Evaluates the BSDF at a hit with a private copy of the wavelengths; if the material chose one
+/// wavelength (dispersion), the throughput keeps only it.
+#[inline]
+fn bsdf_at(
+    scene: &RenderScene,
+    hit: &SurfaceHit,
+    w: &SampledWavelengths,
+    single: &mut bool,
+    beta: &mut SampledSpectrum,
+    u: f32,
+) -> Bsdf {
+    let mut wl = *w;
+    let bsdf = scene.materials.bsdf(hit.material, hit, &mut wl, u);
+    if !*single && wl.secondary_terminated() {
+        *single = true;
+        keep_hero_wavelength(beta);
+    }
+    bsdf
+}
+
+/// Direct light at a visible point: one light sample and one BSDF sample, combined by MIS.
+fn direct_light(
+    scene: &RenderScene,
+    hit: &SurfaceHit,
+    wo: Vec3,
+    bsdf: &Bsdf,
+    w: &SampledWavelengths,
+    sampler: &mut Sampler,
+) -> SampledSpectrum {
+    let mut ld = SampledSpectrum::zero();
+    let ctx = LightContext {
+        p: hit.p,
+        ng: hit.ng,
+    };
+    let (u_l, u_l2) = (sampler.get_1d(), sampler.get_2d());
+    if let Some((idx, pmf)) = scene.light_sampler.sample(u_l) {
+        let light = &scene.lights[idx];
+        if light.reachable_by_nee() {
+            if let Some(ls) = light.sample_li(&scene.geometry, &ctx, u_l2, w) {
+                let f = bsdf.f(wo, ls.wi, TransportMode::Radiance) * ls.wi.dot(hit.ns).abs();
+                if !f.is_black()
+                    && !scene
+                        .geometry
+                        .occluded(&spawn_ray_to(hit.p, hit.ng, ls.p_light))
+                {
+                    let weight = if ls.delta {
+                        1.0
+                    } else {
+                        power_heuristic(pmf * ls.pdf, bsdf.pdf(wo, ls.wi, TransportMode::Radiance))
+                    };
+                    ld += f * ls.l * (weight / (pmf * ls.pdf));
+                }
+            }
+        }
+    }
+    // BSDF sampling: the hit light's share of the MIS.
+    let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
+    if let Some(bs) = bsdf.sample_f(wo, uc, u2, TransportMode::Radiance) {
+        if bs.pdf > 0.0 && !bs.f.is_black() {
+            let f = bs.f * (bs.wi.dot(hit.ns).abs() / bs.pdf);
+            let specular = bs.flags.is_specular();
+            let bsdf_pdf = if bs.pdf_is_proportional {
+                bsdf.pdf(wo, bs.wi, TransportMode::Radiance)
+            } else {
+                bs.pdf
+            };
+            let ray = spawn_ray(hit.p, hit.ng, bs.wi);
+            match scene.geometry.intersect(&ray) {
+                Some(lh) if lh.light != NONE => {
+                    if let Light::Area(area) = &scene.lights[lh.light as usize] {
+                        let le = area.l(lh.ng, -bs.wi, w);
+                        if !le.is_black() {
+                            let weight = if specular {
+                                1.0
+                            } else {
+                                let lp = scene.light_sampler.pmf(lh.light as usize)
+                                    * scene.geometry.pdf_toward(lh.prim, hit.p, lh.p, lh.ng);
+                                power_heuristic(bsdf_pdf, lp)
+                            };
+                            ld += f * le * weight;
+                        }
+                    }
+                }
+                Some(_) => {}
+                None => {
+                    for &i in &scene.infinite_lights {
+                        let light = &scene.lights[i];
+                        let le = light.le_escaped(bs.wi, w);
+                        if le.is_black() {
+                            continue;
+                        }
+                        let weight = if specular {
+                            1.0
+                        } else {
+                            let lp = scene.light_sampler.pmf(i)
+                                * light.pdf_li(&scene.geometry, &ctx, bs.wi, hit.p, bs.wi);
+                            power_heuristic(bsdf_pdf, lp)
+                        };
+                        ld += f * le * weight;
+                    }
+                }
+            }
+        }
+    }
+    ld
+}
+
+/// Camera pass for one pixel: the direct estimate and the visible point, if any.
+fn camera_path(
+    scene: &RenderScene,
+    settings: &SppmSettings,
+    w: &SampledWavelengths,
+    iteration: u32,
+    x: u32,
+    y: u32,
+) -> (SampledSpectrum, Option<VisiblePoint>) {
+    let mut sampler = Sampler::for_key(&[
+        settings.seed,
+        iteration as u64,
+        ((y as u64) << 32) | x as u64,
+        1,
+    ]);
+    let fs = scene.filter.sample(sampler.get_2d());
+    let p_raster = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + fs.offset;
+    let mut ray: Ray = scene.camera.generate_ray(p_raster, sampler.get_2d());
+    let mut beta = SampledSpectrum::splat(fs.weight);
+    let mut ld = SampledSpectrum::zero();
+    let mut single = false;
+    let mut depth = 0u32;
+    let mut specular = true;
+    let mut crossings = 0;
+    loop {
+        let Some(hit) = scene.geometry.intersect(&ray) else {
+            // Only reached through specular chains (a visible point ends the path), so no MIS.
+            for &i in &scene.infinite_lights {
+                ld += beta * scene.lights[i].le_escaped(ray.d, w);
+            }
+            break;
+        };
+        if hit.material == NONE || scene.materials.is_interface(hit.material) {
+            crossings += 1;
+            if crossings > 256 {
+                break;
+            }
+            ray = spawn_ray(hit.p, hit.ng, ray.d);
+            continue;
+        }
+        let wo = -ray.d.normalize();
+        if hit.light != NONE && specular {
+            if let Light::Area(area) = &scene.lights[hit.light as usize] {
+                ld += beta * area.l(hit.ng, wo, w);
+            }
+        }
+        if depth == settings.max_depth {
+            break;
+        }
+        depth += 1;
+        let u = sampler.get_1d();
+        let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut beta, u);
+        if bsdf.flags().has_non_specular() {
+            ld += beta * direct_light(scene, &hit, wo, &bsdf, w, &mut sampler);
+            let n_face = if hit.ng.dot(wo) >= 0.0 {
+                hit.ng
+            } else {
+                -hit.ng
+            };
+            return (
+                ld,
+                Some(VisiblePoint {
+                    p: hit.p,
+                    n_face,
+                    wo,
+                    bsdf,
+                    beta,
+                    depth,
+                }),
+            );
+        }
+        let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
+        let Some(bs) = bsdf.sample_f(wo, uc, u2, TransportMode::Radiance) else {
+            break;
+        };
+        if !(bs.pdf > 0.0) || bs.f.is_black() {
+            break;
+        }
+        beta *= bs.f * (bs.wi.dot(hit.ns).abs() / bs.pdf);
+        if beta.has_non_finite() || beta.is_black() {
+            break;
+        }
+        specular = bs.flags.is_specular();
+        ray = spawn_ray(hit.p, hit.ng, bs.wi);
+    }
+    (ld, None)
+}
+
+/// Photons per parallel work chunk: fixed, so results never depend on the thread count.
+const PHOTON_CHUNK: u64 = 4096;
+/// Chunks traced before their deposits are reduced (bounds the memory of deposit lists).
+const CHUNKS_PER_WAVE: u64 = 16;
+
+/// Traces photons [first, first + count) and returns their deposits (visible point, flux) in order.
+#[allow(clippy::too_many_arguments)]
+fn trace_photons(
+    scene: &RenderScene,
+    settings: &SppmSettings,
+    w: &SampledWavelengths,
+    iteration: u32,
+    first: u64,
+    count: u64,
+    vps: &[Option<VisiblePoint>],
+    grid: &VisiblePointGrid,
+    radius2: &[f32],
+    deposits: &mut Vec<(u32, SampledSpectrum)>,
+) {
+    for j in first..first + count {
+        let mut sampler = Sampler::for_key(&[settings.seed, iteration as u64, j, 2]);
+        let Some((li, pmf)) = scene.light_sampler.sample(sampler.get_1d()) else {
+            return;
+        };
+        let light = &scene.lights[li];
+        let (u1, u2) = (sampler.get_2d(), sampler.get_2d());
+        let Some(le) = light.sample_le(&scene.geometry, u1, u2, w) else {
+            continue;
+        };
+        let denom = pmf * le.pdf_pos * le.pdf_dir;
+        if !(denom > 0.0) || le.l.is_black() {
+            continue;
+        }
+        let cos = if le.n == Vec3::ZERO {
+            1.0
+        } else {
+            le.n.dot(le.ray.d.normalize()).abs()
+        };
+        let mut beta = le.l * (cos / denom);
+        let first_deposit = if light.reachable_by_nee() { 2 } else { 1 };
+        let mut ray = le.ray;
+        let mut hits = 0u32;
+        let mut single = false;
+        let mut crossings = 0;
+        while let Some(hit) = scene.geometry.intersect(&ray) {
+            if hit.material == NONE || scene.materials.is_interface(hit.material) {
+                crossings += 1;
+                if crossings > 256 {
+                    break;
+                }
+                ray = spawn_ray(hit.p, hit.ng, ray.d);
+                continue;
+            }
+            hits += 1;
+            let wi = -ray.d.normalize();
+            if hits >= first_deposit {
+                let n_face = if hit.ng.dot(wi) >= 0.0 {
+                    hit.ng
+                } else {
+                    -hit.ng
+                };
+                for &v in grid.candidates(hit.p) {
+                    let Some(vp) = &vps[v as usize] else { continue };
+                    if (vp.p - hit.p).length_squared() > radius2[v as usize]
+                        || vp.n_face.dot(n_face) <= 0.0
+                        || hits + vp.depth > settings.max_depth + 1
+                    {
+                        continue;
+                    }
+                    let f = vp.bsdf.f(vp.wo, wi, TransportMode::Radiance);
+                    if !f.is_black() {
+                        deposits.push((v, beta * f));
+                    }
+                }
+            }
+            if hits >= settings.max_depth {
+                break;
+            }
+            let u = sampler.get_1d();
+            let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut beta, u);
+            let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
+            let Some(bs) = bsdf.sample_f(wi, uc, u2, TransportMode::Importance) else {
+                break;
+            };
+            if !(bs.pdf > 0.0) || bs.f.is_black() {
+                break;
+            }
+            let new_beta = beta * bs.f * (bs.wi.dot(hit.ns).abs() / bs.pdf);
+            // Russian roulette on the change in throughput (pbrt-v3's rule).
+            let old = beta.max_value();
+            if !(old > 0.0) {
+                break;
+            }
+            let q = (1.0 - new_beta.max_value() / old).max(0.0);
+            if sampler.get_1d() < q {
+                break;
+            }
+            beta = new_beta / (1.0 - q);
+            if beta.has_non_finite() || beta.is_black() {
+                break;
+            }
+            ray = spawn_ray(hit.p, hit.ng, bs.wi);
+        }
+    }
+}
+
+/// Per-pixel state of pbrt-v3's radius update.
+#[derive(Clone, Copy, Debug)]
+struct PixelRadius {
+    r: f32,
+    n: f64,
+    tau: [f64; 3],
+    ld: [f64; 3],
+}
+
+/// Renders iterations `range` (clipped to `settings.iterations`) of SPPM.
+pub fn render_sppm(
+    scene: &RenderScene,
+    settings: &SppmSettings,
+    range: Range<u32>,
+    progress: &(dyn Fn(SppmProgress) + Sync),
+) -> SppmOutput {
+    let start = Instant::now();
+    let mut film = Film::new(&scene.film);
+    let b = film.bounds();
+    let (bw, bh) = (b.x1 - b.x0, b.y1 - b.y0);
+    let npix = (bw * bh) as usize;
+    let r0 = settings
+        .radius
+        .filter(|r| *r > 0.0 && r.is_finite())
+        .unwrap_or_else(|| auto_radius(scene));
+    let range = range.start.min(settings.iterations)..range.end.min(settings.iterations);
+    let mut pixel_state = vec![
+        PixelRadius {
+            r: r0,
+            n: 0.0,
+            tau: [0.0; 3],
+            ld: [0.0; 3]
+        };
+        npix
+    ];
+    let mut photons = 0u64;
+    let (mut camera_time, mut photon_time) = (Duration::ZERO, Duration::ZERO);
+    let mut grid_entries = 0usize;
+    let mut done = range.start;
+    let mut last_iteration = Duration::ZERO;
+    let photons_per = settings.photons_per_iteration.max(1);
+
+    for it in range.clone() {
+        if let Some(limit) = settings.time_limit {
+            if it > range.start && start.elapsed() + last_iteration > limit {
+                break;
+            }
+        }
+        let it_start = Instant::now();
+        let w = iteration_wavelengths(settings.seed, it);
+        let global_r2 = radius_squared(r0 as f64, settings.alpha, it) as f32;
+
+        // Camera pass, rows in parallel, collected in pixel order.
+        let t0 = Instant::now();
+        let camera: Vec<(SampledSpectrum, Option<VisiblePoint>)> = (0..npix)
+            .into_par_iter()
+            .with_min_len(64)
+            .map(|i| {
+                let (x, y) = (b.x0 + (i as u32 % bw), b.y0 + (i as u32 / bw));
+                camera_path(scene, settings, &w, it, x, y)
+            })
+            .collect();
+        let (lds, vps): (Vec<SampledSpectrum>, Vec<Option<VisiblePoint>>) =
+            camera.into_iter().unzip();
+        camera_time += t0.elapsed();
+
+        // Grid over the visible points.
+        let t1 = Instant::now();
+        let radius2: Vec<f32> = match settings.radius_update {
+            RadiusUpdate::Global => vec![global_r2; npix],
+            RadiusUpdate::Pixel => pixel_state.iter().map(|s| s.r * s.r).collect(),
+        };
+        let points: Vec<Vec3> = vps
+            .iter()
+            .map(|v| v.as_ref().map_or(Vec3::ZERO, |v| v.p))
+            .collect();
+        let radii: Vec<f32> = vps
+            .iter()
+            .zip(&radius2)
+            .map(|(v, r2)| if v.is_some() { r2.sqrt() } else { 0.0 })
+            .collect();
+        let grid = VisiblePointGrid::build(&points, &radii);
+        grid_entries = grid_entries.max(grid.entry_count());
+
+        // Photon pass: fixed chunks, traced in parallel, reduced in chunk order.
+        let mut phi = vec![[0.0f64; N_WAVELENGTHS]; npix];
+        let mut counts = vec![0u32; npix];
+        let chunks = photons_per.div_ceil(PHOTON_CHUNK);
+        let mut c0 = 0u64;
+        while c0 < chunks {
+            let c1 = (c0 + CHUNKS_PER_WAVE).min(chunks);
+            let lists: Vec<Vec<(u32, SampledSpectrum)>> = (c0..c1)
+                .into_par_iter()
+                .map(|c| {
+                    let first = c * PHOTON_CHUNK;
+                    let count = PHOTON_CHUNK.min(photons_per - first);
+                    let mut deposits = Vec::with_capacity(count as usize * 4);
+                    trace_photons(
+                        scene,
+                        settings,
+                        &w,
+                        it,
+                        first,
+                        count,
+                        &vps,
+                        &grid,
+                        &radius2,
+                        &mut deposits,
+                    );
+                    deposits
+                })
+                .collect();
+            for list in &lists {
+                for (v, f) in list {
+                    let acc = &mut phi[*v as usize];
+                    for k in 0..N_WAVELENGTHS {
+                        acc[k] += f[k] as f64;
+                    }
+                    counts[*v as usize] += 1;
+                }
+            }
+            c0 = c1;
+        }
+        photons += photons_per;
+        photon_time += t1.elapsed();
+
+        // This iteration's estimate per pixel.
+        let inv_area_photons = 1.0 / (photons_per as f64 * PI as f64);
+        for i in 0..npix {
+            let (x, y) = (b.x0 + (i as u32 % bw), b.y0 + (i as u32 / bw));
+            let mut indirect = SampledSpectrum::zero();
+            if let Some(vp) = &vps[i] {
+                for k in 0..N_WAVELENGTHS {
+                    indirect[k] = phi[i][k] as f32;
+                }
+                indirect = indirect * vp.beta;
+            }
+            match settings.radius_update {
+                RadiusUpdate::Global => {
+                    let l = lds[i] + indirect * (inv_area_photons / global_r2 as f64) as f32;
+                    film.add_sample(x, y, crate::color::to_linear_srgb(l, &w), 1.0);
+                }
+                RadiusUpdate::Pixel => {
+                    let s = &mut pixel_state[i];
+                    let ld = crate::color::to_linear_srgb(lds[i], &w);
+                    let tau_i = crate::color::to_linear_srgb(indirect, &w);
+                    for c in 0..3 {
+                        s.ld[c] += ld[c] as f64;
+                    }
+                    let m = counts[i] as f64;
+                    if m > 0.0 {
+                        let gamma = settings.alpha;
+                        let n_new = s.n + gamma * m;
+                        let r_new = s.r * ((n_new / (s.n + m)).sqrt() as f32);
+                        let shrink = (r_new as f64 * r_new as f64) / (s.r as f64 * s.r as f64);
+                        for c in 0..3 {
+                            s.tau[c] = (s.tau[c] + tau_i[c] as f64) * shrink;
+                        }
+                        s.n = n_new;
+                        s.r = r_new;
+                    }
+                }
+            }
+        }
+        done = it + 1;
+        last_iteration = it_start.elapsed();
+        progress(SppmProgress {
+            iterations_done: done - range.start,
+            iterations_total: range.end - range.start,
+            photons,
+            elapsed: start.elapsed(),
+        });
+    }
+
+    if settings.radius_update == RadiusUpdate::Pixel {
+        let iters = (done - range.start).max(1) as f64;
+        for i in 0..npix {
+            let (x, y) = (b.x0 + (i as u32 % bw), b.y0 + (i as u32 / bw));
+            let s = &pixel_state[i];
+            let area = PI as f64 * s.r as f64 * s.r as f64;
+            let mut rgb = [0.0f32; 3];
+            for c in 0..3 {
+                rgb[c] = (s.ld[c] / iters + s.tau[c] / (iters * photons_per as f64 * area)) as f32;
+            }
+            // Weight = iterations, so merged films weigh renders by their iteration counts.
+            film.add_sample(x, y, rgb, iters as f32);
+        }
+    }
+
+    SppmOutput {
+        film,
+        iterations: range.start..done,
+        photons,
+        initial_radius: r0,
+        camera_time,
+        photon_time,
+        grid_entries,
+    }
+}

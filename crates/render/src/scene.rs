@@ -1,0 +1,277 @@
+//! The built scene: geometry, materials, lights and camera made from a scene description.
+//!
+//! Light normalisation follows pbrt-v4 where pbrt-v3 and v4 agree or v3 is silent: an RGB emission
+//! `L` is the RGB-illuminant spectrum (the colour space's D65 times a sigmoid), so RGB (1,1,1) has
+//! luminance 1 as in pbrt-v3's RGB build; any other emission spectrum (blackbody, named, tabulated)
+//! is scaled to luminance 1 before `scale` applies (pbrt-v4 semantics). `power` / `illuminance`
+//! (pbrt-v4) replace the scale so the light emits exactly that power.
+
+use crate::color::photometric;
+use crate::light::{
+    AreaLight, DistantLight, InfiniteLight, Light, LightSampler, PointLight, SpotLight,
+};
+use cherenkov_core::math::{Frame, Mat3, Vec3, PI};
+use cherenkov_film::{Camera, Filter};
+use cherenkov_geometry::Geometry;
+use cherenkov_scene::{AreaLightDesc, LightKind, Scene, SpectrumDesc, Transform};
+use cherenkov_shading::{Materials, Spectrum, SpectrumUsage};
+
+/// Everything the integrators need, built once per render.
+pub struct RenderScene {
+    /// Ray queries.
+    pub geometry: Geometry,
+    /// BSDFs per material id.
+    pub materials: Materials,
+    /// All lights (area lights first, one per emitting primitive).
+    pub lights: Vec<Light>,
+    /// Indices of infinite lights in `lights`.
+    pub infinite_lights: Vec<usize>,
+    /// Power-proportional light choice.
+    pub light_sampler: LightSampler,
+    /// The camera.
+    pub camera: Camera,
+    /// The pixel filter.
+    pub filter: Filter,
+    /// The film settings (resolution, crop window).
+    pub film: cherenkov_scene::FilmDesc,
+    /// Centre of the scene's bounding sphere.
+    pub scene_center: Vec3,
+    /// Radius of the scene's bounding sphere.
+    pub scene_radius: f32,
+    /// Approximations and unsupported features met while building.
+    pub warnings: Vec<String>,
+}
+
+fn v3(p: [f64; 3]) -> Vec3 {
+    Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)
+}
+
+fn p3(p: [f32; 3]) -> [f64; 3] {
+    [p[0] as f64, p[1] as f64, p[2] as f64]
+}
+
+/// An emission spectrum and the factor that normalises it (1 for RGB, 1/luminance otherwise).
+fn illuminant(desc: &SpectrumDesc) -> Result<(Spectrum, f32), String> {
+    let s = Spectrum::from_desc(desc, SpectrumUsage::Illuminant)?;
+    let norm = match desc {
+        SpectrumDesc::Rgb(_) => 1.0,
+        _ => {
+            let y = photometric(&s);
+            if y > 0.0 {
+                1.0 / y
+            } else {
+                1.0
+            }
+        }
+    };
+    Ok((s, norm))
+}
+
+fn rotation(t: &Transform) -> Mat3 {
+    let m = &t.m;
+    Mat3::from_cols(
+        Vec3::new(m[0][0] as f32, m[1][0] as f32, m[2][0] as f32),
+        Vec3::new(m[0][1] as f32, m[1][1] as f32, m[2][1] as f32),
+        Vec3::new(m[0][2] as f32, m[1][2] as f32, m[2][2] as f32),
+    )
+}
+
+impl RenderScene {
+    /// Builds the scene; errors name the directive's location.
+    pub fn build(scene: &Scene) -> Result<RenderScene, String> {
+        let mut warnings = Vec::new();
+        let mut geometry = Geometry::from_scene(scene).map_err(|e| e.to_string())?;
+        let materials = Materials::from_scene(scene)?;
+        warnings.extend(materials.warnings().iter().cloned());
+        let (lo, hi) = geometry.bounds();
+        let (scene_center, scene_radius) = if lo.x <= hi.x {
+            ((lo + hi) * 0.5, ((hi - lo) * 0.5).length().max(1e-3))
+        } else {
+            (Vec3::ZERO, 1.0)
+        };
+
+        let mut lights = Vec::new();
+        for (shape_index, shape) in scene.shapes.iter().enumerate() {
+            let Some(area) = &shape.area_light else {
+                continue;
+            };
+            match area {
+                AreaLightDesc::Diffuse { l, two_sided, scale, power } => {
+                    let (spectrum, norm) = illuminant(l).map_err(|e| format!("{}: {e}", shape.loc))?;
+                    let mut k = scale * norm;
+                    let prims = geometry.shape_primitives(shape_index);
+                    if let Some(phi) = power {
+                        let area: f32 = prims.clone().map(|p| geometry.primitive_area(p)).sum();
+                        let sides = if *two_sided { 2.0 } else { 1.0 };
+                        let k_e = area * PI * sides;
+                        if k_e > 0.0 {
+                            k *= phi / k_e;
+                        }
+                    }
+                    for prim in prims {
+                        let id = lights.len() as u32;
+                        geometry.set_primitive_light(prim, id);
+                        lights.push(Light::Area(AreaLight {
+                            prim,
+                            l: spectrum.clone(),
+                            scale: k,
+                            two_sided: *two_sided,
+                        }));
+                    }
+                }
+                AreaLightDesc::Cherenkov(_) => warnings.push(format!(
+                    "{}: AreaLightSource \"cherenkov\" is not rendered yet; the shape is not a light",
+                    shape.loc
+                )),
+            }
+        }
+
+        for light in &scene.lights {
+            let t = &light.transform;
+            let err = |e: String| format!("{}: {e}", light.loc);
+            match &light.kind {
+                LightKind::Point {
+                    from,
+                    intensity,
+                    scale,
+                    power,
+                } => {
+                    let (i, norm) = illuminant(intensity).map_err(err)?;
+                    let mut k = scale * norm;
+                    if let Some(phi) = power {
+                        k *= phi / (4.0 * PI);
+                    }
+                    lights.push(Light::Point(PointLight {
+                        position: v3(t.point(p3(*from))),
+                        i,
+                        scale: k,
+                    }));
+                }
+                LightKind::Spot {
+                    from,
+                    to,
+                    cone_angle,
+                    cone_delta,
+                    intensity,
+                    scale,
+                    power,
+                } => {
+                    let (i, norm) = illuminant(intensity).map_err(err)?;
+                    let pos = v3(t.point(p3(*from)));
+                    let axis = (v3(t.point(p3(*to))) - pos).normalize_or_zero();
+                    if axis == Vec3::ZERO {
+                        return Err(format!("{}: spot light with from == to", light.loc));
+                    }
+                    let cos_total_width = cone_angle.to_radians().cos();
+                    let cos_falloff_start = (cone_angle - cone_delta).max(0.0).to_radians().cos();
+                    let mut k = scale * norm;
+                    if let Some(phi) = power {
+                        let solid = 2.0
+                            * PI
+                            * ((1.0 - cos_falloff_start)
+                                + (cos_falloff_start - cos_total_width) / 2.0);
+                        k *= phi / solid;
+                    }
+                    lights.push(Light::Spot(SpotLight {
+                        position: pos,
+                        frame: Frame::from_normal(axis),
+                        i,
+                        scale: k,
+                        cos_falloff_start,
+                        cos_total_width,
+                    }));
+                }
+                LightKind::Distant {
+                    from,
+                    to,
+                    radiance,
+                    scale,
+                    illuminance,
+                } => {
+                    let (l, norm) = illuminant(radiance).map_err(err)?;
+                    let w = v3(t.vector([
+                        (from[0] - to[0]) as f64,
+                        (from[1] - to[1]) as f64,
+                        (from[2] - to[2]) as f64,
+                    ]));
+                    if w.length_squared() == 0.0 {
+                        return Err(format!("{}: distant light with from == to", light.loc));
+                    }
+                    let k = match illuminance {
+                        Some(e) => scale * norm * e,
+                        None => scale * norm,
+                    };
+                    lights.push(Light::Distant(DistantLight::new(w, l, k)));
+                }
+                LightKind::Infinite {
+                    radiance,
+                    filename,
+                    equal_area,
+                    scale,
+                    illuminance,
+                } => {
+                    if illuminance.is_some() {
+                        warnings.push(format!(
+                            "{}: infinite light 'illuminance' is not supported; using 'scale'",
+                            light.loc
+                        ));
+                    }
+                    match filename {
+                        Some(path) => {
+                            if *equal_area {
+                                warnings.push(format!(
+                                    "{}: equal-area environment maps are read as equirectangular",
+                                    light.loc
+                                ));
+                            }
+                            let img = crate::envmap::load(path).map_err(err)?;
+                            let map = crate::light::EnvironmentMap::new(img.0, img.1, img.2);
+                            let mut k = *scale;
+                            if let Some(SpectrumDesc::Rgb(rgb)) = radiance {
+                                // pbrt-v3 multiplies the map by L.
+                                k *= (rgb[0] + rgb[1] + rgb[2]) / 3.0;
+                            }
+                            lights.push(Light::Infinite(InfiniteLight::image(map, k, rotation(t))));
+                        }
+                        None => {
+                            let desc = radiance
+                                .clone()
+                                .unwrap_or(SpectrumDesc::Rgb([1.0, 1.0, 1.0]));
+                            let (l, norm) = illuminant(&desc).map_err(err)?;
+                            lights.push(Light::Infinite(InfiniteLight::constant(l, scale * norm)));
+                        }
+                    }
+                }
+                LightKind::Cherenkov(_) => warnings.push(format!(
+                    "{}: LightSource \"cherenkov\" is not rendered yet; ignored",
+                    light.loc
+                )),
+            }
+        }
+        for l in &mut lights {
+            l.preprocess(scene_center, scene_radius);
+        }
+        let infinite_lights = lights
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.is_infinite())
+            .map(|(i, _)| i)
+            .collect();
+        let light_sampler = LightSampler::new(&lights, &geometry);
+        let camera = Camera::from_scene(&scene.camera, &scene.film)?;
+        let filter = Filter::from_desc(&scene.filter);
+        Ok(RenderScene {
+            geometry,
+            materials,
+            lights,
+            infinite_lights,
+            light_sampler,
+            camera,
+            filter,
+            film: scene.film.clone(),
+            scene_center,
+            scene_radius,
+            warnings,
+        })
+    }
+}
