@@ -120,7 +120,6 @@ pub fn parse_pfm(bytes: &[u8]) -> Result<RgbImage, String> {
     let w: usize = token()?.parse().map_err(|_| "bad PFM width")?;
     let h: usize = token()?.parse().map_err(|_| "bad PFM height")?;
     let scale: f32 = token()?.parse().map_err(|_| "bad PFM scale")?;
-    drop(token);
     pos += 1; // the single whitespace after the scale
     let n = w
         .checked_mul(h)

@@ -463,6 +463,6 @@ mod tests {
     fn checkerboard_alternates() {
         assert!(checker_first(Vec2::new(0.5, 0.5)));
         assert!(!checker_first(Vec2::new(1.5, 0.5)));
-        assert!(checker_first(Vec2::new(-0.5, 0.5)) == !checker_first(Vec2::new(0.5, 0.5)));
+        assert!(checker_first(Vec2::new(-0.5, 0.5)) != checker_first(Vec2::new(0.5, 0.5)));
     }
 }

@@ -163,7 +163,7 @@ impl CoatedDiffuseBxdf {
                 return None;
             }
             let pdf = self.pdf(wo, wi);
-            if !(pdf > 0.0) {
+            if pdf.is_nan() || pdf <= 0.0 {
                 return None;
             }
             return Some(BsdfSample::new(
@@ -178,7 +178,7 @@ impl CoatedDiffuseBxdf {
             wi.z = -wi.z;
         }
         let pdf = self.pdf(wo, wi);
-        if !(pdf > 0.0) {
+        if pdf.is_nan() || pdf <= 0.0 {
             return None;
         }
         Some(BsdfSample::new(

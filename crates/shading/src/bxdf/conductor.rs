@@ -85,7 +85,7 @@ impl ConductorBxdf {
         }
         let pdf = self.distrib.pdf(wo, wm) / (4.0 * wo.dot(wm).abs());
         let (co, ci) = (abs_cos_theta(wo), abs_cos_theta(wi));
-        if ci == 0.0 || co == 0.0 || !(pdf > 0.0) {
+        if ci == 0.0 || co == 0.0 || (pdf.is_nan() || pdf <= 0.0) {
             return None;
         }
         let f = self.fresnel.eval(wo.dot(wm).abs())

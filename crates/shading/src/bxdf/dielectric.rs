@@ -141,7 +141,7 @@ impl DielectricBxdf {
             }
             let pdf = d.pdf(wo, wm) / (4.0 * wo.dot(wm).abs()) * r / (r + t);
             let f = d.d(wm) * d.g(wo, wi) * r / (4.0 * cos_theta(wi) * cos_theta(wo)).abs();
-            if !(pdf > 0.0) || !f.is_finite() {
+            if (pdf.is_nan() || pdf <= 0.0) || !f.is_finite() {
                 return None;
             }
             Some(BsdfSample::new(
@@ -165,7 +165,7 @@ impl DielectricBxdf {
             if mode == TransportMode::Radiance {
                 ft /= sqr(etap);
             }
-            if !(pdf > 0.0) || !ft.is_finite() {
+            if (pdf.is_nan() || pdf <= 0.0) || !ft.is_finite() {
                 return None;
             }
             let mut s = BsdfSample::new(

@@ -225,7 +225,11 @@ impl Lobe {
                 }
                 let e = if cos_theta(wo) > 0.0 { eta } else { 1.0 / eta };
                 let wh = (wo + wi * e).normalize_or_zero();
-                if wh == Vec3::ZERO || wo.dot(wh) * wi.dot(wh) > 0.0 {
+                // Only microfacets visible from wo can be sampled.
+                if wh == Vec3::ZERO
+                    || wo.dot(wh) * wi.dot(wh) > 0.0
+                    || wo.dot(wo_side(wh, wo)) <= 0.0
+                {
                     return 0.0;
                 }
                 let sqrt_denom = wo.dot(wh) + e * wi.dot(wh);
@@ -267,8 +271,9 @@ impl Lobe {
                 (reflect(wo, wh), 1.0)
             }
             Lobe::MicrofacetTransmission { distrib, eta, .. } => {
-                let wh = wo_side(distrib.sample_wm(wo, u), wo);
-                if wo.dot(wh) < 0.0 {
+                // Refract about the +z-facing normal: `eta` is the index below over the index above.
+                let wh = distrib.sample_wm(wo, u);
+                if wo.dot(wo_side(wh, wo)) < 0.0 {
                     return None;
                 }
                 let (wi, etap) = refract(wo, wh, eta)?;
@@ -291,7 +296,7 @@ impl Lobe {
                 }
                 let mut ft = t * ((1.0 - fr_dielectric(cos_theta(wo), eta)) / c);
                 if mode == TransportMode::Radiance {
-                    ft = ft * (1.0 / sqr(etap));
+                    ft *= 1.0 / sqr(etap);
                 }
                 let mut s = BsdfSample::new(ft, wi, 1.0, self.flags());
                 s.eta = etap;
@@ -311,7 +316,7 @@ impl Lobe {
             }
         };
         let pdf = self.pdf(wo, wi);
-        if !(pdf > 0.0) || wi.z == 0.0 {
+        if (pdf.is_nan() || pdf <= 0.0) || wi.z == 0.0 {
             return None;
         }
         let mut s = BsdfSample::new(self.f(wo, wi, mode), wi, pdf, self.flags());

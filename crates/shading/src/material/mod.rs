@@ -43,7 +43,7 @@ impl Eta {
             }
         };
         let e = spectrum.eval(550.0);
-        let spectrum = if !(e > 0.0) || !e.is_finite() {
+        let spectrum = if !e.is_finite() || e <= 0.0 {
             warn(format!("eta {e} at 550 nm is not positive; using 1"));
             Spectrum::Constant(1.0)
         } else {

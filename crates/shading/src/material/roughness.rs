@@ -73,7 +73,7 @@ impl RoughnessParam {
         let v = TexInput::from_float(&r.v);
         for (name, t) in [("uroughness", &u), ("vroughness", &v)] {
             if let Some(x) = t.as_const_float() {
-                if !(x >= 0.0) {
+                if x.is_nan() || x < 0.0 {
                     warn(format!("{name} {x} is negative or not a number; using 0"));
                 }
             }

@@ -4,6 +4,8 @@
 //! Coefficients: SCHOTT optical glass data sheets (N-BK7, N-BAF10, N-FK51A, N-LASF9, N-SF5, N-SF10,
 //! N-SF11), the glasses behind pbrt-v4's tables of the same names.
 
+#![allow(clippy::excessive_precision)]
+
 /// Sellmeier coefficients (B1..B3, C1..C3 in um^2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sellmeier {

@@ -3,7 +3,11 @@
 //! Data: the measured tables pbrt-v4 ships (src/pbrt/util/spectrum.cpp, from refractiveindex.info, public
 //! domain), 56 samples from 298.76 to 885.60 nm shared by all four metals; values are facts, transcribed.
 
-#![allow(clippy::excessive_precision, clippy::unreadable_literal)]
+#![allow(
+    clippy::excessive_precision,
+    clippy::unreadable_literal,
+    clippy::approx_constant
+)]
 
 /// Wavelengths (nm) of every table in this module.
 pub const METAL_LAMBDA: [f32; 56] = [
