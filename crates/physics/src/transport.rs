@@ -125,6 +125,27 @@ impl TrackSegment {
     pub fn mean_photons(&self, photons_per_cm_start: f64, photons_per_cm_end: f64) -> f64 {
         0.5 * (photons_per_cm_start + photons_per_cm_end) * self.length_cm
     }
+
+    /// An emission point as a fraction of the length in [0, 1], drawn from the density that runs linearly
+    /// from `yield_start` to `yield_end` (both >= 0, not both 0), with its pdf per unit fraction; uniform
+    /// for equal yields.
+    pub fn sample_fraction(yield_start: f64, yield_end: f64, xi: f64) -> (f64, f64) {
+        let (a, b) = (yield_start.max(0.0), yield_end.max(0.0));
+        let mean = 0.5 * (a + b);
+        if mean <= 0.0 {
+            return (xi.clamp(0.0, 1.0), 1.0);
+        }
+        // Solve (a t + (b - a) t^2 / 2) / mean = xi in the form without cancellation.
+        let c = xi.clamp(0.0, 1.0) * mean;
+        let d = b - a;
+        let denom = a + (a * a + 2.0 * d * c).max(0.0).sqrt();
+        let t = if denom > 0.0 {
+            (2.0 * c / denom).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (t, (a + d * t) / mean)
+    }
 }
 
 /// Why a track ended.
@@ -387,6 +408,19 @@ mod tests {
             assert!(!(a < 10.0 - 1e-6 && b > 10.0 + 1e-6));
         }
         assert!(segs.iter().any(|s| s.medium == 1));
+    }
+
+    #[test]
+    fn linear_emission_density_inverts_its_cdf() {
+        for (a, b) in [(1.0, 1.0), (3.0, 1.0), (0.0, 2.0), (2.0, 0.0)] {
+            for xi in [0.0, 0.2, 0.5, 0.9, 1.0] {
+                let (t, pdf) = TrackSegment::sample_fraction(a, b, xi);
+                let mean = 0.5 * (a + b);
+                let cdf = (a * t + 0.5 * (b - a) * t * t) / mean;
+                assert!((cdf - xi).abs() < 1e-12, "{a} {b} {xi}");
+                assert!((pdf - (a + (b - a) * t) / mean).abs() < 1e-12);
+            }
+        }
     }
 
     #[test]

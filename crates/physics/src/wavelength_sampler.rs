@@ -29,8 +29,14 @@ pub struct WavelengthSampler {
     s: Vec<f64>,
     /// Cumulative integral of the interpolant up to each node (cdf[0] = 0).
     cdf: Vec<f64>,
+    /// Guide table: `guide[k]` is the interval holding the CDF value k / GUIDE_CELLS, so a sample starts
+    /// its search there and moves on only a step or two.
+    guide: Vec<u32>,
     band: Band,
 }
+
+/// Cells of the guide table.
+const GUIDE_CELLS: usize = 256;
 
 impl WavelengthSampler {
     /// The sampler for speed `beta` in `index` over `band`, or `None` if nothing is emitted in the band.
@@ -78,7 +84,24 @@ impl WavelengthSampler {
             cdf.push(cdf[i - 1] + area);
         }
         let total = *cdf.last()?;
-        (total > 0.0 && total.is_finite()).then_some(WavelengthSampler { u, s, cdf, band })
+        if !(total > 0.0 && total.is_finite()) {
+            return None;
+        }
+        let guide = (0..GUIDE_CELLS)
+            .map(|k| {
+                let target = total * k as f64 / GUIDE_CELLS as f64;
+                (cdf.partition_point(|&c| c <= target)
+                    .clamp(1, cdf.len() - 1)
+                    - 1) as u32
+            })
+            .collect();
+        Some(WavelengthSampler {
+            u,
+            s,
+            cdf,
+            guide,
+            band,
+        })
     }
 
     /// The band the sampler covers.
@@ -94,12 +117,14 @@ impl WavelengthSampler {
 
     /// A wavelength (nm) from the uniform number `xi` in [0, 1), with its pdf per nm.
     pub fn sample(&self, xi: f64) -> (f64, f64) {
-        let target = xi.clamp(0.0, 1.0) * self.normalisation();
-        let i = self
-            .cdf
-            .partition_point(|&c| c <= target)
-            .clamp(1, self.cdf.len() - 1)
-            - 1;
+        let xi = xi.clamp(0.0, 1.0);
+        let target = xi * self.normalisation();
+        let cell = ((xi * GUIDE_CELLS as f64) as usize).min(GUIDE_CELLS - 1);
+        let mut i = self.guide[cell] as usize;
+        let last = self.cdf.len() - 2;
+        while i < last && self.cdf[i + 1] <= target {
+            i += 1;
+        }
         let h = self.u[i + 1] - self.u[i];
         let (s0, s1) = (self.s[i], self.s[i + 1]);
         let c = (target - self.cdf[i]) / h;
