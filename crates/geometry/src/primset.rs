@@ -66,8 +66,9 @@ pub(crate) struct Instance {
 /// What a BVH item of a set is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Item {
-    /// Index into the set's triangles.
-    Tri(u32),
+    /// Index into the set's triangles, and the triangle's vertex indices (kept here so that the
+    /// hot loop reads them from the item it already holds).
+    Tri(u32, [u32; 3]),
     /// Index into the set's quadrics.
     Quadric(u32),
     /// Index into the geometry's instances (world set only).
@@ -91,7 +92,7 @@ impl Default for HitRec {
     fn default() -> Self {
         HitRec {
             t: f32::INFINITY,
-            item: Item::Tri(0),
+            item: Item::Quadric(0),
             inst: NONE,
             data: Vec3::ZERO,
         }
@@ -155,14 +156,15 @@ impl PrimSet {
     #[inline(always)]
     pub fn hit_item(&self, i: u32, r: &TraversalRay, t_max: &mut f32, rec: &mut HitRec) -> bool {
         match self.items[i as usize] {
-            Item::Tri(k) => {
-                let [p0, p1, p2] = self.tri_positions(&self.tris[k as usize]);
+            Item::Tri(k, v) => {
+                let p = &self.positions;
+                let (p0, p1, p2) = (p[v[0] as usize], p[v[1] as usize], p[v[2] as usize]);
                 match triangle::intersect(r, p0, p1, p2, *t_max) {
                     Some(h) => {
                         *t_max = h.t;
                         *rec = HitRec {
                             t: h.t,
-                            item: Item::Tri(k),
+                            item: Item::Tri(k, v),
                             inst: NONE,
                             data: Vec3::from_array(h.b),
                         };
@@ -247,7 +249,7 @@ impl PrimSet {
     /// Surface of the recorded hit, in set space.
     pub fn local_surface(&self, rec: &HitRec, shapes: &[ShapeRec]) -> LocalSurface {
         match rec.item {
-            Item::Tri(k) => self.tri_surface(k, rec.data, shapes),
+            Item::Tri(k, _) => self.tri_surface(k, rec.data, shapes),
             Item::Quadric(k) => self.quadric_surface(k, rec.data, shapes),
             Item::Instance(_) => unreachable_surface(),
         }
@@ -301,7 +303,7 @@ impl SetBuilder {
         let mut boxes = Vec::with_capacity(items.capacity());
         for (i, t) in self.tris.iter().enumerate() {
             let p = t.v.map(|v| self.positions[v as usize]);
-            items.push(Item::Tri(i as u32));
+            items.push(Item::Tri(i as u32, t.v));
             boxes.push(Aabb::from_points(&p));
         }
         for (i, q) in self.quadrics.iter().enumerate() {
@@ -326,7 +328,7 @@ impl SetBuilder {
         let mut uvs = Vec::new();
         for &o in &order {
             match items[o as usize] {
-                Item::Tri(i) => {
+                Item::Tri(i, _) => {
                     let mut t = self.tris[i as usize];
                     for v in t.v.iter_mut() {
                         let old = *v as usize;
@@ -342,7 +344,7 @@ impl SetBuilder {
                         }
                         *v = remap[old];
                     }
-                    leaf_items.push(Item::Tri(tris.len() as u32));
+                    leaf_items.push(Item::Tri(tris.len() as u32, t.v));
                     tris.push(t);
                 }
                 Item::Quadric(i) => {

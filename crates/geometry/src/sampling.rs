@@ -90,7 +90,7 @@ impl Geometry {
     /// transforms: uniform by object area, with the exact world density).
     pub fn sample_area(&self, prim: u32, u: Vec2) -> AreaSample {
         match self.prim_items.get(prim as usize) {
-            Some(&Item::Tri(k)) => {
+            Some(&Item::Tri(k, _)) => {
                 let area = self.areas[prim as usize];
                 if !(area > 0.0) {
                     return AreaSample::default();
@@ -157,7 +157,7 @@ impl Geometry {
     /// (normal `n`) on world primitive `prim`; 0 if it cannot.
     pub fn pdf_toward(&self, prim: u32, reference: Vec3, p: Vec3, n: Vec3) -> f32 {
         let pdf_area = match self.prim_items.get(prim as usize) {
-            Some(&Item::Tri(_)) => {
+            Some(&Item::Tri(..)) => {
                 let a = self.areas[prim as usize];
                 if a > 0.0 {
                     1.0 / a

@@ -67,10 +67,10 @@ impl Geometry {
         }
 
         let world = world.finish();
-        let mut prim_items = vec![Item::Tri(0); world_prims as usize];
+        let mut prim_items = vec![Item::Quadric(0); world_prims as usize];
         let mut areas = vec![0.0f32; world_prims as usize];
         for (k, t) in world.tris.iter().enumerate() {
-            prim_items[t.prim as usize] = Item::Tri(k as u32);
+            prim_items[t.prim as usize] = Item::Tri(k as u32, t.v);
             let [p0, p1, p2] = world.tri_positions(t);
             areas[t.prim as usize] = triangle::area(p0, p1, p2);
         }

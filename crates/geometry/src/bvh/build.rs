@@ -9,10 +9,13 @@ use crate::aabb::Aabb;
 
 /// Bins per axis.
 const BINS: usize = 16;
+/// Ranges this small always become leaves: fewer, fuller nodes cost fewer cache misses than the
+/// extra triangle tests they save.
+const MIN_LEAF: usize = 4;
 /// Largest leaf the SAH may choose.
 const MAX_LEAF: usize = 8;
 /// Cost of visiting an interior node relative to intersecting one item.
-const TRAVERSAL_COST: f32 = 0.5;
+const TRAVERSAL_COST: f32 = 1.0;
 /// Below this depth splits follow the SAH; deeper ones split at the median, which bounds the depth
 /// (and so the traversal stack) even for pathological inputs.
 const SAH_DEPTH: usize = 32;
@@ -76,7 +79,7 @@ fn build_node(items: &mut [BuildItem], first: usize, depth: usize, nodes: &mut V
         nodes[idx].offset = first as u32;
         nodes[idx].count = n as u16;
     };
-    if n == 1 || (depth + 1 >= MAX_DEPTH && n <= u16::MAX as usize) {
+    if n <= MIN_LEAF || (depth + 1 >= MAX_DEPTH && n <= u16::MAX as usize) {
         leaf(nodes);
         return;
     }
@@ -88,6 +91,7 @@ fn build_node(items: &mut [BuildItem], first: usize, depth: usize, nodes: &mut V
     } else {
         2
     };
+    let mut split_axis = axis;
     let mid = if !(extent[axis] > 0.0) {
         // All centroids coincide: no split separates them, only keep leaves small.
         if n <= MAX_LEAF {
@@ -110,6 +114,7 @@ fn build_node(items: &mut [BuildItem], first: usize, depth: usize, nodes: &mut V
                 if mid == 0 || mid == n {
                     median_split(items, axis)
                 } else {
+                    split_axis = s.axis;
                     mid
                 }
             }
@@ -125,7 +130,7 @@ fn build_node(items: &mut [BuildItem], first: usize, depth: usize, nodes: &mut V
     let (left, right) = items.split_at_mut(mid);
     build_node(left, first, depth + 1, nodes);
     nodes[idx].offset = nodes.len() as u32;
-    nodes[idx].axis = axis as u8;
+    nodes[idx].axis = split_axis as u8;
     build_node(right, first + mid, depth + 1, nodes);
 }
 

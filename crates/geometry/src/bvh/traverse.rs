@@ -107,3 +107,51 @@ impl Bvh {
         hit
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aabb::Aabb;
+    use crate::bvh::build;
+    use cherenkov_core::math::Vec3;
+    use cherenkov_core::rng::Pcg32;
+
+    #[test]
+    fn closest_hit_in_a_soup_tests_few_triangles() {
+        let mut r = Pcg32::new(1, 1);
+        let n = 50_000;
+        let mut tris = Vec::new();
+        let mut boxes = Vec::new();
+        for _ in 0..n {
+            let c = Vec3::new(r.next_f32(), r.next_f32(), r.next_f32());
+            let p: [Vec3; 3] = std::array::from_fn(|_| {
+                c + (Vec3::new(r.next_f32(), r.next_f32(), r.next_f32()) - 0.5) * 0.02
+            });
+            boxes.push(Aabb::from_points(&p));
+            tris.push(p);
+        }
+        let (bvh, order) = build(&boxes);
+        let mut tested = 0usize;
+        let rays = 2000;
+        for _ in 0..rays {
+            let o = Vec3::new(r.next_f32(), r.next_f32(), r.next_f32());
+            let d = (Vec3::new(r.next_f32(), r.next_f32(), r.next_f32()) - 0.5).normalize();
+            let ray = TraversalRay::new(o, d);
+            let mut t_max = f32::INFINITY;
+            bvh.traverse(&ray, &mut t_max, false, |i, t| {
+                tested += 1;
+                let [a, b, c] = tris[order[i as usize] as usize];
+                match crate::shapes::triangle::intersect(&ray, a, b, c, *t) {
+                    Some(h) => {
+                        *t = h.t;
+                        true
+                    }
+                    None => false,
+                }
+            });
+        }
+        let per_ray = tested as f64 / rays as f64;
+        // Brute force would test all 50 000; a good tree tests a handful.
+        assert!(per_ray < 20.0, "{per_ray} items tested per ray");
+    }
+}
