@@ -5,7 +5,7 @@
 
 use cherenkov_film::Image;
 use cherenkov_render::integrator::sppm::{
-    render_sppm, RadiusUpdate, SppmOutput, SppmProgress, SppmSettings,
+    render_sppm, RadiusUpdate, SppmProgress, SppmSettings, SppmStats,
 };
 use cherenkov_render::render::{render_path, PathSettings, Progress};
 use cherenkov_render::scene::RenderScene;
@@ -325,7 +325,8 @@ fn render_sppm_cmd(
             pr.photons as f64 / secs
         ));
     };
-    let mut films: Option<SppmOutput> = None;
+    let mut film = cherenkov_film::Film::new(&built.film);
+    let mut stats: Option<SppmStats> = None;
     let mut next = 0u32;
     let start = std::time::Instant::now();
     // With imagewritefrequency, render in blocks and write the running image after each block.
@@ -336,14 +337,13 @@ fn render_sppm_cmd(
         s.time_limit = settings
             .time_limit
             .map(|t| t.saturating_sub(start.elapsed()));
-        let out = render_sppm(built, &s, next..end, &report);
+        let out = render_sppm(built, &s, next..end, &mut film, &report, &|| false);
         let stopped_early = out.iterations.end < end;
         next = out.iterations.end;
         offset.store(next, Ordering::Relaxed);
-        films = Some(match films.take() {
+        stats = Some(match stats.take() {
             None => out,
             Some(mut acc) => {
-                acc.film.merge(&out.film);
                 acc.iterations = acc.iterations.start..out.iterations.end;
                 acc.photons += out.photons;
                 acc.camera_time += out.camera_time;
@@ -353,10 +353,8 @@ fn render_sppm_cmd(
             }
         });
         if write_every.is_some() && next < iterations && !stopped_early {
-            if let Some(acc) = &films {
-                for o in outputs {
-                    cherenkov_film::write_image(o, &acc.film.image(0.0), args.exposure, &[])?;
-                }
+            for o in outputs {
+                cherenkov_film::write_image(o, &film.image(0.0), args.exposure, &[])?;
             }
         }
         if stopped_early {
@@ -364,7 +362,7 @@ fn render_sppm_cmd(
         }
     }
     bar.finish_and_clear();
-    let out = films.ok_or("no iterations to render")?;
+    let out = stats.ok_or("no iterations to render")?;
     let secs = start.elapsed().as_secs_f64();
     let mut metadata = common_metadata(scene_name, "sppm", settings.seed, settings.max_depth, secs);
     let done = out.iterations.end - out.iterations.start;
@@ -378,8 +376,8 @@ fn render_sppm_cmd(
         out.camera_time.as_secs_f64(),
         out.photon_time.as_secs_f64()
     );
-    let rejected = out.film.rejected_samples();
-    Ok((out.film.image(0.0), metadata, summary, rejected))
+    let rejected = film.rejected_samples();
+    Ok((film.image(0.0), metadata, summary, rejected))
 }
 
 /// Where the images go: `-o` paths, else the scene's Film filename, else `cherenkov.png` + `cherenkov.exr`.

@@ -77,7 +77,8 @@ fn main() {
                 time_limit: None,
             };
             let t = Instant::now();
-            let out = render_sppm(&scene, &s, 0..iterations, &|_| {});
+            let mut film = cherenkov_film::Film::new(&desc.film);
+            let out = render_sppm(&scene, &s, 0..iterations, &mut film, &|_| {}, &|| false);
             let secs = t.elapsed().as_secs_f64();
             println!(
                 "sppm  {file}: {}x{} {iterations} it x {photons} photons, radius {}: {secs:.2} s (load {load:.2} s), {:.0} photons/s overall, photon pass {:.2} s ({:.0} photons/s), camera pass {:.2} s, grid entries {}, peak RSS {} MiB, threads {}",

@@ -8,6 +8,7 @@
 //!   changing the iteration's pdfs, so earlier contributions keep all four;
 //! - its radius: Knaus & Zwicker's global schedule ([`super::radius`]);
 //! - its random numbers: streams keyed by (seed, i, pixel) and (seed, i, photon).
+//!
 //! The film receives one sample of weight 1 per pixel and iteration (the iteration's estimate), so a
 //! render of iterations [a, b) is a sum that adds exactly to any other range (up to float summation
 //! order of the film's f64 sums). pbrt-v3's per-pixel radius update is kept as an option
@@ -88,11 +89,9 @@ pub struct SppmProgress {
     pub elapsed: Duration,
 }
 
-/// The result of rendering a range of iterations.
-#[derive(Debug)]
-pub struct SppmOutput {
-    /// Sums of per-iteration estimates (one sample per pixel and iteration).
-    pub film: Film,
+/// What rendering a range of iterations did (the image went into the caller's film).
+#[derive(Clone, Debug)]
+pub struct SppmStats {
     /// The iterations actually rendered.
     pub iterations: Range<u32>,
     /// Photons traced.
@@ -480,15 +479,18 @@ struct PixelRadius {
     ld: [f64; 3],
 }
 
-/// Renders iterations `range` (clipped to `settings.iterations`) of SPPM.
+/// Renders iterations `range` (clipped to `settings.iterations`) of SPPM into `film`, adding one
+/// sample of weight 1 per pixel and iteration, in iteration order. `should_stop` is asked between
+/// iterations (Ctrl-C, a time budget): the iterations before it are complete, the rest are not started.
 pub fn render_sppm(
     scene: &RenderScene,
     settings: &SppmSettings,
     range: Range<u32>,
+    film: &mut Film,
     progress: &(dyn Fn(SppmProgress) + Sync),
-) -> SppmOutput {
+    should_stop: &(dyn Fn() -> bool + Sync),
+) -> SppmStats {
     let start = Instant::now();
-    let mut film = Film::new(&scene.film);
     let b = film.bounds();
     let (bw, bh) = (b.x1 - b.x0, b.y1 - b.y0);
     let npix = (bw * bh) as usize;
@@ -514,6 +516,9 @@ pub fn render_sppm(
     let photons_per = settings.photons_per_iteration.max(1);
 
     for it in range.clone() {
+        if should_stop() {
+            break;
+        }
         if let Some(limit) = settings.time_limit {
             if it > range.start && start.elapsed() + last_iteration > limit {
                 break;
@@ -606,7 +611,7 @@ pub fn render_sppm(
                 for k in 0..N_WAVELENGTHS {
                     indirect[k] = phi[i][k] as f32;
                 }
-                indirect = indirect * vp.beta;
+                indirect *= vp.beta;
             }
             match settings.radius_update {
                 RadiusUpdate::Global => {
@@ -617,8 +622,8 @@ pub fn render_sppm(
                     let s = &mut pixel_state[i];
                     let ld = crate::color::to_linear_srgb(lds[i], &w);
                     let tau_i = crate::color::to_linear_srgb(indirect, &w);
-                    for c in 0..3 {
-                        s.ld[c] += ld[c] as f64;
+                    for (acc, v) in s.ld.iter_mut().zip(ld) {
+                        *acc += v as f64;
                     }
                     let m = counts[i] as f64;
                     if m > 0.0 {
@@ -626,8 +631,8 @@ pub fn render_sppm(
                         let n_new = s.n + gamma * m;
                         let r_new = s.r * ((n_new / (s.n + m)).sqrt() as f32);
                         let shrink = (r_new as f64 * r_new as f64) / (s.r as f64 * s.r as f64);
-                        for c in 0..3 {
-                            s.tau[c] = (s.tau[c] + tau_i[c] as f64) * shrink;
+                        for (acc, v) in s.tau.iter_mut().zip(tau_i) {
+                            *acc = (*acc + v as f64) * shrink;
                         }
                         s.n = n_new;
                         s.r = r_new;
@@ -647,21 +652,18 @@ pub fn render_sppm(
 
     if settings.radius_update == RadiusUpdate::Pixel {
         let iters = (done - range.start).max(1) as f64;
-        for i in 0..npix {
+        for (i, s) in pixel_state.iter().enumerate() {
             let (x, y) = (b.x0 + (i as u32 % bw), b.y0 + (i as u32 / bw));
-            let s = &pixel_state[i];
             let area = PI as f64 * s.r as f64 * s.r as f64;
-            let mut rgb = [0.0f32; 3];
-            for c in 0..3 {
-                rgb[c] = (s.ld[c] / iters + s.tau[c] / (iters * photons_per as f64 * area)) as f32;
-            }
+            let rgb: [f32; 3] = std::array::from_fn(|c| {
+                (s.ld[c] / iters + s.tau[c] / (iters * photons_per as f64 * area)) as f32
+            });
             // Weight = iterations, so merged films weigh renders by their iteration counts.
             film.add_sample(x, y, rgb, iters as f32);
         }
     }
 
-    SppmOutput {
-        film,
+    SppmStats {
         iterations: range.start..done,
         photons,
         initial_radius: r0,

@@ -56,9 +56,9 @@ pub fn sppm_settings(
 
 /// Renders all iterations of SPPM.
 pub fn sppm(scene: &RenderScene, s: &SppmSettings) -> Image {
-    render_sppm(scene, s, 0..s.iterations, &|_| {})
-        .film
-        .image(0.0)
+    let mut film = cherenkov_film::Film::new(&scene.film);
+    render_sppm(scene, s, 0..s.iterations, &mut film, &|_| {}, &|| false);
+    film.image(0.0)
 }
 
 /// Luminance (Rec. 709 weights of linear sRGB).
