@@ -30,7 +30,7 @@
 
 use super::grid::VisiblePointGrid;
 use super::radius::radius_squared;
-use crate::light::{Light, LightContext};
+use crate::light::{Light, LightContext, LightSampler};
 use crate::sampler::Sampler;
 use crate::scene::RenderScene;
 use cherenkov_core::interaction::NONE;
@@ -526,6 +526,7 @@ pub fn render_sppm(
         }
         let it_start = Instant::now();
         let w = iteration_wavelengths(settings.seed, it);
+        let photon_lights = LightSampler::for_wavelengths(&scene.lights, &scene.geometry, &w);
         let global_r2 = radius_squared(r0 as f64, settings.alpha, it) as f32;
 
         // Camera pass, rows in parallel, collected in pixel order.
@@ -584,6 +585,7 @@ pub fn render_sppm(
                         &grid,
                         &radius2,
                         &mut deposits,
+                        &photon_lights,
                     );
                     deposits
                 })

@@ -148,6 +148,12 @@ impl Light {
         }
     }
 
+    /// Power at the given wavelengths (photon emission chooses lights with it each SPPM iteration; a
+    /// light whose spectrum matters for the choice, such as a Cherenkov light, overrides the mean).
+    pub fn power_at(&self, geometry: &Geometry, _w: &SampledWavelengths) -> f32 {
+        self.power(geometry)
+    }
+
     /// True if next-event estimation can sample this light from a point (every light but a Cherenkov
     /// light, whose cone no point sampling can find).
     pub fn reachable_by_nee(&self) -> bool {

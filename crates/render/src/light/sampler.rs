@@ -2,6 +2,7 @@
 
 use super::Light;
 use crate::distribution::Distribution1D;
+use cherenkov_core::spectrum::SampledWavelengths;
 use cherenkov_geometry::Geometry;
 
 /// A power-proportional discrete distribution over the scene's lights.
@@ -15,6 +16,19 @@ impl LightSampler {
     /// Builds from the lights' powers (lights of zero power are never chosen, unless all are zero).
     pub fn new(lights: &[Light], geometry: &Geometry) -> LightSampler {
         let powers: Vec<f32> = lights.iter().map(|l| l.power(geometry)).collect();
+        LightSampler {
+            distribution: Distribution1D::new(&powers),
+            count: lights.len(),
+        }
+    }
+
+    /// Builds from the lights' powers at the wavelengths `w` (SPPM: once per iteration).
+    pub fn for_wavelengths(
+        lights: &[Light],
+        geometry: &Geometry,
+        w: &SampledWavelengths,
+    ) -> LightSampler {
+        let powers: Vec<f32> = lights.iter().map(|l| l.power_at(geometry, w)).collect();
         LightSampler {
             distribution: Distribution1D::new(&powers),
             count: lights.len(),
