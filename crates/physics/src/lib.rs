@@ -15,7 +15,7 @@
 //! Modules, one concept each: [`constants`], [`particle`], [`refractive_index`], [`material`],
 //! [`density_effect`], [`medium`], [`band`], [`frank_tamm`], [`wavelength_sampler`], [`cone`],
 //! [`stopping_power`], [`estar`], [`csda`], [`scattering`], [`transport`], [`rng`], [`vector`],
-//! [`quadrature`].
+//! [`quadrature`], [`yield_table`].
 
 pub mod band;
 pub mod cone;
@@ -35,6 +35,7 @@ pub mod stopping_power;
 pub mod transport;
 pub mod vector;
 pub mod wavelength_sampler;
+pub mod yield_table;
 
 pub use band::Band;
 pub use density_effect::DensityEffect;
@@ -50,3 +51,4 @@ pub use transport::{
     TransportSettings,
 };
 pub use wavelength_sampler::WavelengthSampler;
+pub use yield_table::YieldTable;
