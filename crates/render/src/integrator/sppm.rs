@@ -382,10 +382,11 @@ fn trace_photons(
     grid: &VisiblePointGrid,
     radius2: &[f32],
     deposits: &mut Vec<(u32, SampledSpectrum)>,
+    light_sampler: &LightSampler,
 ) {
     for j in first..first + count {
         let mut sampler = Sampler::for_key(&[settings.seed, iteration as u64, j, 2]);
-        let Some((li, pmf)) = scene.light_sampler.sample(sampler.get_1d()) else {
+        let Some((li, pmf)) = light_sampler.sample(sampler.get_1d()) else {
             return;
         };
         let light = &scene.lights[li];
