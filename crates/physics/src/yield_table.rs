@@ -52,7 +52,7 @@ impl YieldTable {
 
     /// dN/dx in photons per cm at speed `beta` (zero at or below threshold).
     pub fn photons_per_cm(&self, beta: f64) -> f64 {
-        if !(beta > self.beta_threshold) || self.step <= 0.0 {
+        if beta.is_nan() || beta <= self.beta_threshold || self.step <= 0.0 {
             return 0.0;
         }
         let bn = beta.min(1.0) * self.n_max;
