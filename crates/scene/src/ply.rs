@@ -374,13 +374,30 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, PlyError> {
             let mut normals = Vec::with_capacity(if has_n { count } else { 0 });
             let mut uvs = Vec::with_capacity(if has_uv { count } else { 0 });
             let mut vals = vec![0.0f64; e.props.len()];
+            // The common case, binary records of floats only, is read without per-value dispatch.
+            let all_f32 = format != Format::Ascii
+                && e.props.iter().all(|(_, p)| matches!(p, Prop::Scalar(Ty::F32)));
+            let le = format == Format::Le;
+            let stride = 4 * vals.len();
             for r in 0..count {
-                for (k, (_, p)) in e.props.iter().enumerate() {
-                    vals[k] = match p {
-                        Prop::Scalar(t) => d.scalar(*t),
-                        Prop::List(c, i) => skip_list(&mut d, *c, *i).map(|_| 0.0),
+                if all_f32 {
+                    let rec = d
+                        .bytes
+                        .get(d.pos..d.pos + stride)
+                        .ok_or_else(|| truncated(data_line, "vertex", r, count))?;
+                    for (v, c) in vals.iter_mut().zip(rec.chunks_exact(4)) {
+                        let a = [c[0], c[1], c[2], c[3]];
+                        *v = if le { f32::from_le_bytes(a) } else { f32::from_be_bytes(a) } as f64;
                     }
-                    .ok_or_else(|| truncated(data_line, "vertex", r, count))?;
+                    d.pos += stride;
+                } else {
+                    for (k, (_, p)) in e.props.iter().enumerate() {
+                        vals[k] = match p {
+                            Prop::Scalar(t) => d.scalar(*t),
+                            Prop::List(c, i) => skip_list(&mut d, *c, *i).map(|_| 0.0),
+                        }
+                        .ok_or_else(|| truncated(data_line, "vertex", r, count))?;
+                    }
                 }
                 let g = |i: Option<usize>| vals[i.unwrap_or(0)] as f32;
                 mesh.positions.push([g(xyz[0]), g(xyz[1]), g(xyz[2])]);
@@ -407,6 +424,38 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, PlyError> {
             mesh.indices.reserve(count.saturating_mul(3));
             let nv = mesh.positions.len() as f64;
             let mut poly: Vec<u32> = Vec::with_capacity(8);
+            let int_faces = match e.props.as_slice() {
+                [(_, Prop::List(Ty::U8, t @ (Ty::I32 | Ty::U32)))] if format != Format::Ascii => Some(*t),
+                _ => None,
+            };
+            if let Some(t) = int_faces {
+                // The common case, faces of one uchar-counted int list, read without per-value dispatch.
+                let le = format == Format::Le;
+                let nvu = mesh.positions.len() as u64;
+                for r in 0..count {
+                    let trunc = || truncated(data_line, "face", r, count);
+                    let n = *d.bytes.get(d.pos).ok_or_else(trunc)? as usize;
+                    let rec = d.bytes.get(d.pos + 1..d.pos + 1 + 4 * n).ok_or_else(trunc)?;
+                    poly.clear();
+                    for c in rec.chunks_exact(4) {
+                        let a = [c[0], c[1], c[2], c[3]];
+                        let v = if le { u32::from_le_bytes(a) } else { u32::from_be_bytes(a) };
+                        if v as u64 >= nvu {
+                            let shown = if t == Ty::I32 { (v as i32).to_string() } else { v.to_string() };
+                            return Err(PlyError::new(
+                                data_line,
+                                format!("expected vertex indices below {nvu} in face {r}, found {shown}"),
+                            ));
+                        }
+                        poly.push(v);
+                    }
+                    d.pos += 1 + 4 * n;
+                    for j in 1..poly.len().saturating_sub(1) {
+                        mesh.indices.extend_from_slice(&[poly[0], poly[j], poly[j + 1]]);
+                    }
+                }
+                continue;
+            }
             for r in 0..count {
                 for (k, (_, p)) in e.props.iter().enumerate() {
                     match p {
