@@ -14,7 +14,7 @@
 //!
 //! Modules, one concept each: [`constants`], [`particle`], [`refractive_index`], [`material`],
 //! [`density_effect`], [`medium`], [`band`], [`frank_tamm`], [`wavelength_sampler`], [`cone`],
-//! [`stopping_power`], [`estar`], [`csda`], [`scattering`], [`transport`], [`rng`], [`vector`],
+//! [`stopping_power`], [`estar`], [`csda`], [`scattering`], [`mod@transport`], [`rng`], [`vector`],
 //! [`quadrature`], [`yield_table`].
 
 pub mod band;
