@@ -197,6 +197,23 @@ mod tests {
     }
 
     #[test]
+    fn dispersive_pdf_is_frank_tamm_to_interpolation_accuracy() {
+        let band = Band::new(300.0, 700.0).unwrap();
+        let idx = RefractiveIndex::named("water").unwrap();
+        let beta = 0.98;
+        let sampler = WavelengthSampler::new(beta, &idx, band).unwrap();
+        let total = crate::frank_tamm::photons_per_cm(1.0, beta, &idx, band);
+        let mut worst = 0.0f64;
+        for k in 0..=1000 {
+            let w = 300.0 + 0.4 * k as f64;
+            let exact = crate::frank_tamm::photons_per_cm_per_nm(1.0, beta, &idx, w) / total;
+            worst = worst.max((sampler.pdf(w) / exact - 1.0).abs());
+        }
+        // Measured 8e-8 with 256 intervals.
+        assert!(worst < 2e-7, "{worst}");
+    }
+
+    #[test]
     fn constant_index_is_exact_frank_tamm() {
         let band = Band::new(300.0, 700.0).unwrap();
         let sampler = WavelengthSampler::new(0.9, &RefractiveIndex::constant(1.5), band).unwrap();
