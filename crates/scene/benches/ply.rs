@@ -30,7 +30,8 @@ fn write_grid(path: &Path, n: u32, gzip: bool) -> usize {
             let a = j * (n + 1) + i;
             for f in [[a, a + 1, a + n + 2], [a, a + n + 2, a + n + 1]] {
                 b.push(3);
-                f.iter().for_each(|x| b.extend_from_slice(&(*x as i32).to_le_bytes()));
+                f.iter()
+                    .for_each(|x| b.extend_from_slice(&(*x as i32).to_le_bytes()));
             }
         }
     }
@@ -52,7 +53,11 @@ fn main() {
     for (name, gzip) in [("grid.ply", false), ("grid.ply.gz", true)] {
         let size = write_grid(&dir.join(name), n, gzip);
         let scene = dir.join(format!("{name}.pbrt"));
-        std::fs::write(&scene, format!("WorldBegin\nShape \"plymesh\" \"string filename\" \"{name}\"\n")).unwrap();
+        std::fs::write(
+            &scene,
+            format!("WorldBegin\nShape \"plymesh\" \"string filename\" \"{name}\"\n"),
+        )
+        .unwrap();
         let mut times = Vec::new();
         let mut tris = 0;
         for _ in 0..5 {

@@ -16,6 +16,29 @@ fn white() -> SpectrumDesc {
     SpectrumDesc::Rgb([1.0, 1.0, 1.0])
 }
 
+/// A grey factor from a spectrum: a constant, or an RGB triple with equal parts.
+fn grey(s: &SpectrumDesc) -> Option<f32> {
+    match s {
+        SpectrumDesc::Constant(v) => Some(*v),
+        SpectrumDesc::Rgb([r, g, b]) if r == g && g == b => Some(*r),
+        _ => None,
+    }
+}
+
+/// A light's `scale`: a float (v4) or a spectrum (v3 `"rgb scale"`), which must be grey.
+fn light_scale(p: &mut Params, loc: &Loc, w: &mut Vec<Warning>) -> f32 {
+    let Some((s, k)) = p.spectrum("scale", w) else {
+        return 1.0;
+    };
+    grey(&s).map(|g| g * k).unwrap_or_else(|| {
+        w.push(Warning {
+            loc: p.loc("scale").unwrap_or_else(|| loc.clone()),
+            message: format!("a coloured light scale ({s:?}) is not supported; 1 is used instead"),
+        });
+        1.0
+    })
+}
+
 /// `LightSource "ty" ...`; `None` (with a warning) for light types that are not supported.
 pub(crate) fn light(
     ty: &str,
@@ -24,7 +47,11 @@ pub(crate) fn light(
     base: &Path,
     w: &mut Vec<Warning>,
 ) -> Option<LightKind> {
-    let scale = p.f32_or("scale", 1.0, w);
+    let mut scale = if ty == "cherenkov" {
+        1.0
+    } else {
+        light_scale(p, &loc, w)
+    };
     Some(match ty {
         "point" => {
             let (intensity, k) = illuminant(p, "I", white(), w);
@@ -64,10 +91,19 @@ pub(crate) fn light(
             let has_l = p.peek("L").is_some();
             let (radiance, k) = illuminant(p, "L", white(), w);
             if file.is_some() && has_l {
-                w.push(Warning {
-                    loc: p.loc("L").unwrap_or_else(|| loc.clone()),
-                    message: "infinite light has both an image and \"L\"; the image is used".into(),
-                });
+                // pbrt-v3 multiplies the map by L; a grey L folds into the scale.
+                match grey(&radiance) {
+                    Some(g) => scale *= g * k,
+                    None => w.push(Warning {
+                        loc: p.loc("L").unwrap_or_else(|| loc.clone()),
+                        message:
+                            "a coloured \"L\" multiplying an environment image is not supported; \
+                                  the image is used without it instead"
+                                .into(),
+                    }),
+                }
+            } else {
+                scale *= k;
             }
             p.ignore(&["samples", "portal"]);
             let filename = file.map(|f| base.join(f));
@@ -87,7 +123,7 @@ pub(crate) fn light(
                 },
                 filename,
                 equal_area,
-                scale: scale * k,
+                scale,
                 illuminance: p.float("illuminance", w).map(|v| v as f32),
             }
         }

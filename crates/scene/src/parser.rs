@@ -14,6 +14,9 @@ use std::sync::Arc;
 /// Deepest allowed nesting of `Include`/`Import`.
 const MAX_INCLUDE_DEPTH: usize = 64;
 
+/// Deepest allowed nesting of attribute, transform and object blocks.
+const MAX_BLOCK_DEPTH: usize = 10_000;
+
 /// Default parameters set by `Attribute "target" ...` (pbrt-v4).
 #[derive(Clone, Debug, Default)]
 struct Attributes {
@@ -382,8 +385,8 @@ impl Parser {
                 self.named_coords.insert("world".into(), self.state.ctm);
             }
             b"WorldEnd" => {}
-            b"AttributeBegin" => self.stack.push((Block::Attribute, self.state.clone(), loc)),
-            b"TransformBegin" => self.stack.push((Block::Transform, self.state.clone(), loc)),
+            b"AttributeBegin" => self.push(Block::Attribute, loc)?,
+            b"TransformBegin" => self.push(Block::Transform, loc)?,
             b"AttributeEnd" => self.pop(Block::Attribute, loc),
             b"TransformEnd" => self.pop(Block::Transform, loc),
             b"Attribute" => {
@@ -555,7 +558,7 @@ impl Parser {
                         format!("expected ObjectEnd before a new ObjectBegin, found ObjectBegin \"{name}\""),
                     ));
                 }
-                self.stack.push((Block::Object, self.state.clone(), loc));
+                self.push(Block::Object, loc)?;
                 let idx = self.scene.objects.len();
                 self.scene.objects.push(ObjectDesc {
                     name: name.clone(),
@@ -617,6 +620,17 @@ impl Parser {
                 }
             }
         }
+        Ok(())
+    }
+
+    fn push(&mut self, block: Block, loc: Loc) -> Result<(), SceneError> {
+        if self.stack.len() >= MAX_BLOCK_DEPTH {
+            return Err(SceneError::new(
+                loc,
+                format!("expected at most {MAX_BLOCK_DEPTH} nested blocks, found more"),
+            ));
+        }
+        self.stack.push((block, self.state.clone(), loc));
         Ok(())
     }
 

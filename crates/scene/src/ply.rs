@@ -376,7 +376,9 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, PlyError> {
             let mut vals = vec![0.0f64; e.props.len()];
             // The common case, binary records of floats only, is read without per-value dispatch.
             let all_f32 = format != Format::Ascii
-                && e.props.iter().all(|(_, p)| matches!(p, Prop::Scalar(Ty::F32)));
+                && e.props
+                    .iter()
+                    .all(|(_, p)| matches!(p, Prop::Scalar(Ty::F32)));
             let le = format == Format::Le;
             let stride = 4 * vals.len();
             for r in 0..count {
@@ -387,7 +389,11 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, PlyError> {
                         .ok_or_else(|| truncated(data_line, "vertex", r, count))?;
                     for (v, c) in vals.iter_mut().zip(rec.chunks_exact(4)) {
                         let a = [c[0], c[1], c[2], c[3]];
-                        *v = if le { f32::from_le_bytes(a) } else { f32::from_be_bytes(a) } as f64;
+                        *v = if le {
+                            f32::from_le_bytes(a)
+                        } else {
+                            f32::from_be_bytes(a)
+                        } as f64;
                     }
                     d.pos += stride;
                 } else {
@@ -425,7 +431,9 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, PlyError> {
             let nv = mesh.positions.len() as f64;
             let mut poly: Vec<u32> = Vec::with_capacity(8);
             let int_faces = match e.props.as_slice() {
-                [(_, Prop::List(Ty::U8, t @ (Ty::I32 | Ty::U32)))] if format != Format::Ascii => Some(*t),
+                [(_, Prop::List(Ty::U8, t @ (Ty::I32 | Ty::U32)))] if format != Format::Ascii => {
+                    Some(*t)
+                }
                 _ => None,
             };
             if let Some(t) = int_faces {
@@ -435,13 +443,24 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, PlyError> {
                 for r in 0..count {
                     let trunc = || truncated(data_line, "face", r, count);
                     let n = *d.bytes.get(d.pos).ok_or_else(trunc)? as usize;
-                    let rec = d.bytes.get(d.pos + 1..d.pos + 1 + 4 * n).ok_or_else(trunc)?;
+                    let rec = d
+                        .bytes
+                        .get(d.pos + 1..d.pos + 1 + 4 * n)
+                        .ok_or_else(trunc)?;
                     poly.clear();
                     for c in rec.chunks_exact(4) {
                         let a = [c[0], c[1], c[2], c[3]];
-                        let v = if le { u32::from_le_bytes(a) } else { u32::from_be_bytes(a) };
+                        let v = if le {
+                            u32::from_le_bytes(a)
+                        } else {
+                            u32::from_be_bytes(a)
+                        };
                         if v as u64 >= nvu {
-                            let shown = if t == Ty::I32 { (v as i32).to_string() } else { v.to_string() };
+                            let shown = if t == Ty::I32 {
+                                (v as i32).to_string()
+                            } else {
+                                v.to_string()
+                            };
                             return Err(PlyError::new(
                                 data_line,
                                 format!("expected vertex indices below {nvu} in face {r}, found {shown}"),
@@ -451,7 +470,8 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, PlyError> {
                     }
                     d.pos += 1 + 4 * n;
                     for j in 1..poly.len().saturating_sub(1) {
-                        mesh.indices.extend_from_slice(&[poly[0], poly[j], poly[j + 1]]);
+                        mesh.indices
+                            .extend_from_slice(&[poly[0], poly[j], poly[j + 1]]);
                     }
                 }
                 continue;

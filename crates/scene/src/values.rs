@@ -42,7 +42,21 @@ pub(crate) fn spectrum_tex_opt(
         }
         return None;
     }
-    p.spectrum(name, w).map(|(s, _)| SpectrumTex::Value(s))
+    unscaled(p, name, w).map(SpectrumTex::Value)
+}
+
+/// A spectrum value whose pbrt-v3 blackbody scale cannot be folded anywhere: a scale other than 1 warns.
+fn unscaled(p: &mut Params, name: &str, w: &mut Vec<Warning>) -> Option<SpectrumDesc> {
+    let (s, k) = p.spectrum(name, w)?;
+    if k != 1.0 {
+        let loc = p.loc(name).unwrap_or_default();
+        warn(
+            w,
+            loc,
+            format!("the blackbody scale {k} of \"{name}\" cannot apply here; 1 is used instead"),
+        );
+    }
+    Some(s)
 }
 
 /// A float parameter that may be a float texture; `default` when absent.
@@ -96,7 +110,7 @@ pub(crate) fn spectrum(
         );
         return default;
     }
-    p.spectrum(name, w).map_or(default, |(s, _)| s)
+    unscaled(p, name, w).unwrap_or(default)
 }
 
 /// An illuminant spectrum and the factor to fold into its owner's scale (pbrt-v3 `blackbody [T s]`).

@@ -399,3 +399,21 @@ fn bad_input_never_panics_on_odd_bytes() {
         let _ = parse_str(src, "odd.pbrt", Path::new("."));
     }
 }
+
+#[test]
+fn deep_nesting_is_a_clean_error() {
+    let src = "AttributeBegin\n".repeat(20_000);
+    let e = error(&src);
+    assert_eq!(e.loc.line, 10_001);
+    assert!(e.message.contains("nested blocks"), "{e}");
+}
+
+#[test]
+fn v3_blackbody_scale_outside_lights_warns() {
+    warns(
+        "WorldBegin\nMaterial \"diffuse\" \"blackbody reflectance\" [ 5000 2 ]\nShape \"sphere\"",
+        2,
+        20,
+        "blackbody scale 2",
+    );
+}

@@ -467,3 +467,15 @@ fn include_and_import_resolve_relative_to_the_including_file() {
     assert_eq!((s.shapes[0].loc.line, s.shapes[0].loc.col), (1, 1));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn v3_light_scales_fold_into_the_scale() {
+    let s = scene(
+        "WorldBegin\nLightSource \"infinite\" \"string mapname\" \"sky.exr\" \"rgb L\" [2 2 2] \"rgb scale\" [3 3 3]\n\
+         LightSource \"point\" \"blackbody I\" [ 3000 5 ] \"float scale\" 2\n",
+    );
+    assert!(
+        matches!(s.lights[0].kind, LightKind::Infinite { scale, equal_area: false, .. } if scale == 6.0)
+    );
+    assert!(matches!(s.lights[1].kind, LightKind::Point { scale, .. } if scale == 10.0));
+}
