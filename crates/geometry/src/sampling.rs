@@ -154,7 +154,8 @@ impl Geometry {
     }
 
     /// Solid-angle density with which [`Geometry::sample_toward`] from `reference` produces point `p`
-    /// (normal `n`) on world primitive `prim`; 0 if it cannot.
+    /// (normal `n`) on world primitive `prim`; 0 if it cannot. For a cone-sampled sphere this is the
+    /// cone's density whatever `p` is: meant for the first hit seen from `reference` (the visible cap).
     pub fn pdf_toward(&self, prim: u32, reference: Vec3, p: Vec3, n: Vec3) -> f32 {
         let pdf_area = match self.prim_items.get(prim as usize) {
             Some(&Item::Tri(..)) => {
