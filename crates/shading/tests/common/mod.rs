@@ -170,8 +170,8 @@ pub fn albedo(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64, mode: TransportMode) -
         let u = Vec2::new(rng.next_f32(), rng.next_f32());
         if let Some(s) = bsdf.sample_f(wo, uc, u, mode) {
             let w = s.wi.z.abs() / s.pdf;
-            for i in 0..4 {
-                sum[i] += (s.f[i] * w) as f64;
+            for (acc, f) in sum.iter_mut().zip(s.f.0) {
+                *acc += (f * w) as f64;
             }
         }
     }
