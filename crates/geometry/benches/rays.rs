@@ -109,6 +109,7 @@ fn main() {
         .collect();
     let wanted = |name: &str| filter.is_empty() || filter.iter().any(|f| name.contains(f.as_str()));
     if wanted("soup") {
+        run("soup-100k", &soup(100_000));
         run("soup-1M", &soup(1_000_000));
     }
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scene/tests/data");
