@@ -46,6 +46,58 @@ fn write_grid(path: &Path, n: u32, gzip: bool) -> usize {
     bytes.len()
 }
 
+/// Writes a pbrt text scene with one `trianglemesh` of an n x n grid (2 n^2 triangles).
+fn write_text_grid(path: &Path, n: u32) -> usize {
+    let mut s = String::from("WorldBegin\nShape \"trianglemesh\"\n  \"point3 P\" [\n");
+    for j in 0..=n {
+        for i in 0..=n {
+            s.push_str(&format!(
+                "{} {} 0.0125 ",
+                i as f32 / n as f32,
+                j as f32 / n as f32
+            ));
+        }
+        s.push('\n');
+    }
+    s.push_str("]\n  \"integer indices\" [\n");
+    for j in 0..n {
+        for i in 0..n {
+            let a = j * (n + 1) + i;
+            s.push_str(&format!(
+                "{} {} {} {} {} {}\n",
+                a,
+                a + 1,
+                a + n + 2,
+                a,
+                a + n + 2,
+                a + n + 1
+            ));
+        }
+    }
+    s.push_str("]\n");
+    std::fs::write(path, &s).unwrap();
+    s.len()
+}
+
+fn time_scene(label: &str, scene: &Path, size: usize) {
+    let mut times = Vec::new();
+    let mut tris = 0;
+    for _ in 0..5 {
+        let t = Instant::now();
+        let s = cherenkov_scene::parse_file(scene).expect("benchmark scene parses");
+        times.push(t.elapsed().as_secs_f64());
+        tris = s.triangle_count();
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "{label}: {tris} triangles, {:.1} MB on disk: best {:.1} ms, median {:.1} ms ({:.1} M triangles/s)",
+        size as f64 / 1e6,
+        times[0] * 1e3,
+        times[2] * 1e3,
+        tris as f64 / times[2] / 1e6
+    );
+}
+
 fn main() {
     let dir = std::env::temp_dir().join(format!("cherenkov-ply-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -58,22 +110,10 @@ fn main() {
             format!("WorldBegin\nShape \"plymesh\" \"string filename\" \"{name}\"\n"),
         )
         .unwrap();
-        let mut times = Vec::new();
-        let mut tris = 0;
-        for _ in 0..5 {
-            let t = Instant::now();
-            let s = cherenkov_scene::parse_file(&scene).expect("benchmark scene parses");
-            times.push(t.elapsed().as_secs_f64());
-            tris = s.triangle_count();
-        }
-        times.sort_by(f64::total_cmp);
-        println!(
-            "{name}: {tris} triangles, {:.1} MB on disk: best {:.1} ms, median {:.1} ms ({:.1} M triangles/s)",
-            size as f64 / 1e6,
-            times[0] * 1e3,
-            times[2] * 1e3,
-            tris as f64 / times[2] / 1e6
-        );
+        time_scene(name, &scene, size);
     }
+    let text = dir.join("grid-text.pbrt");
+    let size = write_text_grid(&text, n);
+    time_scene("grid-text.pbrt (trianglemesh)", &text, size);
     std::fs::remove_dir_all(&dir).unwrap();
 }

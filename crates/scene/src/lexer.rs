@@ -167,7 +167,11 @@ impl<'a> Lexer<'a> {
                 return Ok(None);
             };
             match b {
-                b' ' | b'\t' | b'\r' | b'\n' | 0x0B | 0x0C => self.bump(b),
+                b' ' | b'\t' | b'\r' | 0x0B | 0x0C => {
+                    self.pos += 1;
+                    self.col += 1;
+                }
+                b'\n' => self.bump(b),
                 b'#' => {
                     while let Some(&c) = src.get(self.pos) {
                         if c == b'\n' {
@@ -231,13 +235,16 @@ impl<'a> Lexer<'a> {
                 Ok(Some(tok(TokKind::Str, text, escaped)))
             }
             _ => {
-                while let Some(&c) = src.get(self.pos) {
-                    if matches!(c, b' ' | b'\t' | b'\r' | b'\n' | b'"' | b'[' | b']' | b'#') {
-                        break;
-                    }
-                    self.bump(c);
-                }
-                let text = &src[start..self.pos];
+                // No newline inside a bare token: find its end, then advance the column once.
+                let len = src[start..]
+                    .iter()
+                    .position(|&c| {
+                        matches!(c, b' ' | b'\t' | b'\r' | b'\n' | b'"' | b'[' | b']' | b'#')
+                    })
+                    .unwrap_or(src.len() - start);
+                let text = &src[start..start + len];
+                self.pos += len;
+                self.col += text.iter().filter(|&&c| c & 0xC0 != 0x80).count() as u32;
                 let kind = if b.is_ascii_digit() || b == b'-' || b == b'+' || b == b'.' {
                     TokKind::Num
                 } else {

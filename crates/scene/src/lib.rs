@@ -11,6 +11,8 @@
 //! Malformed input is a [`SceneError`] (`file:line:col: expected ..., found ...`); anything unknown or
 //! unsupported is a [`Warning`] in [`Scene::warnings`] saying what is used instead.
 
+#![warn(missing_docs)]
+
 mod camera;
 pub mod description;
 mod error;

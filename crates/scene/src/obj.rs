@@ -43,3 +43,36 @@ pub(crate) fn read_obj(path: &Path) -> Result<Mesh, String> {
     m.uvs = (all_uv && !uvs.is_empty()).then_some(uvs);
     Ok(m)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quads_and_malformed_files() {
+        let dir = std::env::temp_dir().join(format!("cherenkov-obj-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("q.obj");
+        std::fs::write(
+            &p,
+            "o a\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\n",
+        )
+        .unwrap();
+        let m = read_obj(&p).unwrap();
+        assert_eq!(m.indices.len(), 6);
+        assert!(m.normals.is_some() && m.uvs.is_none());
+        for bad in [
+            "f 1 2 99\n",
+            "v 0 0\nf 1 1 1\n",
+            "v x y z\n",
+            "f\n",
+            "vt 0\nf 1/5 1/5 1/5\n",
+            "v 0 0 0\nf 0 -5 1\n",
+        ] {
+            std::fs::write(&p, bad).unwrap();
+            let _ = read_obj(&p);
+        }
+        assert!(read_obj(&dir.join("none.obj")).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -57,29 +57,35 @@ fn read_value(lx: &mut Lexer) -> Result<Raw, SceneError> {
     if first.kind != TokKind::Open {
         return one(&first, lx);
     }
+    // Values are added to the list in place: a mesh has millions of them.
     let mut raw: Option<Raw> = None;
     loop {
         let t = lx.next()?;
         let Some(t) = t else {
             return Err(err(lx, None, "']' closing the value list"));
         };
-        if t.kind == TokKind::Close {
-            return Ok(raw.unwrap_or(Raw::Nums(Vec::new())));
-        }
-        let v = one(&t, lx).map_err(|e| {
-            if t.kind == TokKind::Num {
-                e
-            } else {
-                err(lx, Some(&t), "a number, a string or ']'")
+        match (&mut raw, t.kind) {
+            (_, TokKind::Close) => return Ok(raw.unwrap_or(Raw::Nums(Vec::new()))),
+            (Some(Raw::Nums(a)), TokKind::Num) => match t.number() {
+                Some(v) => a.push(v),
+                None => return Err(err(lx, Some(&t), "a finite number")),
+            },
+            (Some(Raw::Strs(a)), TokKind::Str) => a.push(t.string().into_owned()),
+            (Some(Raw::Bools(a)), TokKind::Word) if t.text == b"true" || t.text == b"false" => {
+                a.push(t.text == b"true")
             }
-        })?;
-        match (&mut raw, v) {
-            (None, v) => raw = Some(v),
-            (Some(Raw::Nums(a)), Raw::Nums(b)) => a.extend(b),
-            (Some(Raw::Strs(a)), Raw::Strs(b)) => a.extend(b),
-            (Some(Raw::Bools(a)), Raw::Bools(b)) => a.extend(b),
+            (None, _) => {
+                raw = Some(one(&t, lx).map_err(|e| {
+                    if t.kind == TokKind::Num {
+                        e
+                    } else {
+                        err(lx, Some(&t), "a number, a string or ']'")
+                    }
+                })?)
+            }
             (Some(Raw::Nums(_)), _) => return Err(err(lx, Some(&t), "a number")),
-            (Some(_), _) => return Err(err(lx, Some(&t), "a string")),
+            (Some(Raw::Strs(_)), _) => return Err(err(lx, Some(&t), "a string")),
+            (Some(Raw::Bools(_)), _) => return Err(err(lx, Some(&t), "true or false")),
         }
     }
 }
