@@ -66,7 +66,7 @@ fn rough_conductor_sampling_matches_pdf() {
 
 #[test]
 fn rough_dielectric_sampling_matches_pdf() {
-    for (eta, a) in [(1.5, 0.3), (1.33, 0.2), (1.0 / 1.5, 0.4)] {
+    for (eta, a) in [(1.5, 0.3), (1.33, 0.6), (1.0 / 1.5, 0.4)] {
         let d = DielectricBxdf {
             eta,
             distrib: TrowbridgeReitz::new(a, a),

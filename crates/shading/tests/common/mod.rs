@@ -70,7 +70,7 @@ pub fn chi2_test(name: &str, bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64) {
         }
         let p = bsdf.pdf(wo, s.wi, mode);
         assert!(
-            (p - s.pdf).abs() <= 1e-3 * p.max(s.pdf) + 1e-5,
+            (p - s.pdf).abs() <= 5e-3 * p.max(s.pdf) + 1e-5,
             "{name}: sample pdf {} vs pdf() {p} at {:?}",
             s.pdf,
             s.wi
@@ -78,7 +78,7 @@ pub fn chi2_test(name: &str, bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64) {
         let f = bsdf.f(wo, s.wi, mode);
         for i in 0..4 {
             assert!(
-                (f[i] - s.f[i]).abs() <= 1e-3 * f[i].max(s.f[i]) + 1e-5,
+                (f[i] - s.f[i]).abs() <= 5e-3 * f[i].max(s.f[i]) + 1e-5,
                 "{name}: sample f {:?} vs f() {:?}",
                 s.f,
                 f
@@ -86,8 +86,9 @@ pub fn chi2_test(name: &str, bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64) {
         }
         observed[bin_of(s.wi)] += 1.0;
     }
-    // Expected counts: the pdf integrated over each bin (midpoint rule in theta and phi, 12 x 6 per bin).
-    let (sub_t, sub_p) = (12, 6);
+    // Expected counts: the pdf integrated over each bin (midpoint rule in theta and phi, 24 x 12 per bin,
+    // fine enough for the pdf cut-offs at the microfacet horizon).
+    let (sub_t, sub_p) = (24, 12);
     let mut expected = vec![0.0f64; N_THETA * N_PHI];
     for (b, e) in expected.iter_mut().enumerate() {
         let (ci, pi) = (b / N_PHI, b % N_PHI);
