@@ -13,6 +13,7 @@
 
 #![warn(missing_docs)]
 
+mod args;
 mod camera;
 pub mod description;
 mod error;
@@ -25,6 +26,7 @@ mod parser;
 mod ply;
 mod shapes;
 pub mod spectra;
+mod state;
 mod subdiv;
 mod textures;
 mod transform;

@@ -2,10 +2,12 @@
 //! media, attribute blocks, object prototypes) and hands each directive's parameters to the builder of
 //! its kind. Both pbrt-v3 and pbrt-v4 directives are accepted.
 
+use crate::args::{err_at, numbers, string_arg};
 use crate::description::*;
 use crate::error::SceneError;
 use crate::lexer::{Lexer, TokKind, Token};
 use crate::params::{parse_params, Params};
+use crate::state::{Block, State};
 use crate::{camera, lights, materials, shapes, textures, transform as xf};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -16,52 +18,6 @@ const MAX_INCLUDE_DEPTH: usize = 64;
 
 /// Deepest allowed nesting of attribute, transform and object blocks.
 const MAX_BLOCK_DEPTH: usize = 10_000;
-
-/// Default parameters set by `Attribute "target" ...` (pbrt-v4).
-#[derive(Clone, Debug, Default)]
-struct Attributes {
-    shape: Vec<Param>,
-    light: Vec<Param>,
-    material: Vec<Param>,
-    medium: Vec<Param>,
-    texture: Vec<Param>,
-}
-
-/// What opened a saved state.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Block {
-    Attribute,
-    Transform,
-    Object,
-}
-
-/// pbrt's graphics state.
-#[derive(Clone, Debug)]
-struct State {
-    /// CTM at the start and end time (only the start is used for geometry).
-    ctm: [Transform; 2],
-    active: [bool; 2],
-    reverse_orientation: bool,
-    material: Option<u32>,
-    area_light: Option<AreaLightDesc>,
-    /// (inside, outside) medium names, when `MediumInterface` was given.
-    media: Option<(String, String)>,
-    attributes: Attributes,
-}
-
-impl Default for State {
-    fn default() -> Self {
-        State {
-            ctm: [Transform::IDENTITY; 2],
-            active: [true, true],
-            reverse_orientation: false,
-            material: None,
-            area_light: None,
-            media: None,
-            attributes: Attributes::default(),
-        }
-    }
-}
 
 /// Names and tables shared by the builders of materials, textures and shapes.
 pub(crate) struct Tables {
@@ -90,61 +46,6 @@ pub(crate) struct Parser {
     camera_medium: Option<(String, Loc)>,
     seed_option: Option<u64>,
     warned_motion: bool,
-}
-
-fn err_at(lx: &Lexer, t: Option<&Token>, expected: &str) -> SceneError {
-    match t {
-        Some(t) => SceneError::new(
-            lx.loc(t),
-            format!("expected {expected}, found {}", t.describe()),
-        ),
-        None => SceneError::new(
-            lx.end_loc(),
-            format!("expected {expected}, found the end of the file"),
-        ),
-    }
-}
-
-/// Reads `N` numbers, optionally between brackets.
-fn numbers<const N: usize>(lx: &mut Lexer, what: &str) -> Result<[f64; N], SceneError> {
-    let bracket = matches!(lx.peek()?, Some(t) if t.kind == TokKind::Open);
-    if bracket {
-        lx.next()?;
-    }
-    let mut out = [0.0; N];
-    for (i, o) in out.iter_mut().enumerate() {
-        let t = lx.next()?;
-        match t.as_ref().and_then(|t| t.number()) {
-            Some(v) => *o = v,
-            None => {
-                return Err(err_at(
-                    lx,
-                    t.as_ref(),
-                    &format!("{what} (number {} of {N})", i + 1),
-                ));
-            }
-        }
-    }
-    if bracket {
-        let t = lx.next()?;
-        if !matches!(t, Some(t) if t.kind == TokKind::Close) {
-            return Err(err_at(
-                lx,
-                t.as_ref(),
-                &format!("']' after the {N} numbers of {what}"),
-            ));
-        }
-    }
-    Ok(out)
-}
-
-/// Reads one quoted string argument.
-fn string_arg(lx: &mut Lexer, what: &str) -> Result<(String, Loc), SceneError> {
-    let t = lx.next()?;
-    match t {
-        Some(t) if t.kind == TokKind::Str => Ok((t.string().into_owned(), lx.loc(&t))),
-        _ => Err(err_at(lx, t.as_ref(), what)),
-    }
 }
 
 impl Parser {
