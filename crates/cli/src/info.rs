@@ -53,6 +53,16 @@ fn material_name(k: &MaterialKind) -> &'static str {
     }
 }
 
+fn filter_name(k: &FilterKind) -> String {
+    match k {
+        FilterKind::Box => "box".into(),
+        FilterKind::Triangle => "triangle".into(),
+        FilterKind::Gaussian { sigma, .. } => format!("gaussian (sigma {sigma})"),
+        FilterKind::Mitchell { b, c } => format!("mitchell (B {b}, C {c})"),
+        FilterKind::Sinc { tau } => format!("sinc (tau {tau})"),
+    }
+}
+
 fn light_name(k: &LightKind) -> &'static str {
     match k {
         LightKind::Point { .. } => "point",
@@ -140,8 +150,10 @@ pub fn summary(name: &str, s: &Scene, max_warnings: usize) -> String {
     );
     let _ = writeln!(
         o,
-        "filter: {:?}, radius {} x {}",
-        s.filter.kind, s.filter.radius[0], s.filter.radius[1]
+        "filter: {}, radius {} x {}",
+        filter_name(&s.filter.kind),
+        s.filter.radius[0],
+        s.filter.radius[1]
     );
     let _ = writeln!(
         o,

@@ -30,6 +30,7 @@ fn prints_what_the_cornell_box_holds() {
         "camera: perspective, fov 19.5, at (0, 1, 6.8) looking along (0, 0, -1)",
         "film: 256x256, crop window [0 1 0 1], output \"cornell-path-256.exr\"",
         "sampler: sobol, 64 samples per pixel",
+        "filter: triangle, radius 1 x 1",
         "integrator: path, max depth 5",
         "shapes: 8 (8 mesh)",
         "triangles: 36",
