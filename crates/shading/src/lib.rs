@@ -18,4 +18,4 @@ pub use material::Materials;
 pub use spectrum::{
     linear_srgb_to_xyz, luminance, sampled_to_xyz, xyz_to_linear_srgb, Spectrum, SpectrumUsage,
 };
-pub use texture::Textures;
+pub use texture::{rgb_to_sampled, Textures};

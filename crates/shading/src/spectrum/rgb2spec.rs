@@ -11,7 +11,7 @@ use super::cie::{cie_xyz, CIE_LAMBDA_MAX, CIE_LAMBDA_MIN, CIE_SAMPLES, CIE_Y_INT
 use super::color::srgb;
 use super::illuminant::d65;
 use std::collections::HashMap;
-use std::sync::{Mutex, OnceLock};
+use std::sync::{OnceLock, RwLock};
 
 /// The sigmoid of Jakob & Hanika, with its limits at +-infinity.
 #[inline]
@@ -258,14 +258,14 @@ pub fn fit_rgb(rgb: [f32; 3]) -> SigmoidPolynomial {
 
 /// [`fit_rgb`] through a process-wide cache (scene constants are fitted once).
 pub fn fit_rgb_cached(rgb: [f32; 3]) -> SigmoidPolynomial {
-    static CACHE: OnceLock<Mutex<HashMap<[u32; 3], SigmoidPolynomial>>> = OnceLock::new();
+    static CACHE: OnceLock<RwLock<HashMap<[u32; 3], SigmoidPolynomial>>> = OnceLock::new();
     let key = rgb.map(f32::to_bits);
-    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
-    if let Some(s) = cache.lock().ok().and_then(|m| m.get(&key).copied()) {
+    let cache = CACHE.get_or_init(|| RwLock::new(HashMap::new()));
+    if let Some(s) = cache.read().ok().and_then(|m| m.get(&key).copied()) {
         return s;
     }
     let s = fit_rgb(rgb);
-    if let Ok(mut m) = cache.lock() {
+    if let Ok(mut m) = cache.write() {
         m.insert(key, s);
     }
     s
@@ -302,38 +302,56 @@ impl SigmoidTable {
         let n = TABLE_RES;
         let z_grid: [f32; TABLE_RES] =
             std::array::from_fn(|k| smoothstep(smoothstep(k as f64 / (n - 1) as f64)) as f32);
-        let mut coeffs = vec![[0.0f32; 3]; 3 * n * n * n];
+        // One thread per largest component: the three slices are independent.
+        let slices: Vec<Vec<[f32; 3]>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..3)
+                .map(|l| scope.spawn(move || Self::build_slice(l, &z_grid)))
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_else(|_| vec![[0.0; 3]; n * n * n]))
+                .collect()
+        });
+        SigmoidTable {
+            z_grid,
+            coeffs: slices.concat(),
+        }
+    }
+
+    /// Fits the slice whose largest component is `l`, laid out [z][x][y].
+    fn build_slice(l: usize, z_grid: &[f32; TABLE_RES]) -> Vec<[f32; 3]> {
+        let n = TABLE_RES;
+        let mut coeffs = vec![[0.0f32; 3]; n * n * n];
+        let at = |zi: usize, xi: usize, yi: usize| (zi * n + xi) * n + yi;
         let start_z = n / 5;
-        for l in 0..3 {
-            for xi in 0..n {
-                for yi in 0..n {
-                    let x = xi as f64 / (n - 1) as f64;
-                    let y = yi as f64 / (n - 1) as f64;
-                    let rgb_at = |zi: usize| {
-                        let z = (z_grid[zi] as f64).max(1e-3);
-                        let mut rgb = [0.0; 3];
-                        rgb[l] = z;
-                        rgb[(l + 1) % 3] = x * z;
-                        rgb[(l + 2) % 3] = y * z;
-                        rgb
-                    };
-                    // Walk up and down in z from a middle value, each fit starting from its neighbour.
-                    let mid = fit_normalised(rgb_at(start_z), None);
-                    coeffs[Self::index(l, start_z, xi, yi)] = to_nm(mid);
-                    let mut c = mid;
-                    for zi in start_z + 1..n {
-                        c = fit_normalised(rgb_at(zi), Some(c));
-                        coeffs[Self::index(l, zi, xi, yi)] = to_nm(c);
-                    }
-                    let mut c = mid;
-                    for zi in (0..start_z).rev() {
-                        c = fit_normalised(rgb_at(zi), Some(c));
-                        coeffs[Self::index(l, zi, xi, yi)] = to_nm(c);
-                    }
+        for xi in 0..n {
+            for yi in 0..n {
+                let x = xi as f64 / (n - 1) as f64;
+                let y = yi as f64 / (n - 1) as f64;
+                let rgb_at = |zi: usize| {
+                    let z = (z_grid[zi] as f64).max(1e-3);
+                    let mut rgb = [0.0; 3];
+                    rgb[l] = z;
+                    rgb[(l + 1) % 3] = x * z;
+                    rgb[(l + 2) % 3] = y * z;
+                    rgb
+                };
+                // Walk up and down in z from a middle value, each fit starting from its neighbour.
+                let mid = fit_normalised(rgb_at(start_z), None);
+                coeffs[at(start_z, xi, yi)] = to_nm(mid);
+                let mut c = mid;
+                for zi in start_z + 1..n {
+                    c = fit_normalised(rgb_at(zi), Some(c));
+                    coeffs[at(zi, xi, yi)] = to_nm(c);
+                }
+                let mut c = mid;
+                for zi in (0..start_z).rev() {
+                    c = fit_normalised(rgb_at(zi), Some(c));
+                    coeffs[at(zi, xi, yi)] = to_nm(c);
                 }
             }
         }
-        SigmoidTable { z_grid, coeffs }
+        coeffs
     }
 
     /// Interpolated coefficients for a reflectance `rgb` (clamped to [0, 1]).
