@@ -2,10 +2,10 @@
 //! of the geometric normal contradicts the lobe (reflection with `wi` behind the surface, transmission
 //! with `wi` in front), as pbrt does, so interpolated normals cannot leak light through a surface.
 
-use crate::bxdf::coated::CoatedDiffuseBxdf;
 use crate::bxdf::conductor::ConductorBxdf;
 use crate::bxdf::dielectric::{DielectricBxdf, ThinDielectricBxdf};
 use crate::bxdf::diffuse::{DiffuseBxdf, DiffuseTransmissionBxdf};
+use crate::bxdf::layered::CoatedDiffuseBxdf;
 use crate::bxdf::lobes::Lobes;
 use crate::bxdf::{BsdfFlags, BsdfSample, TransportMode};
 use cherenkov_core::math::{Frame, Vec2, Vec3};
@@ -25,7 +25,7 @@ pub enum Bxdf {
     Dielectric(DielectricBxdf),
     /// Thin dielectric sheet.
     ThinDielectric(ThinDielectricBxdf),
-    /// Dielectric coat over a diffuse base.
+    /// Dielectric coat over a diffuse base (stochastic layered evaluation).
     CoatedDiffuse(CoatedDiffuseBxdf),
     /// pbrt-v3 multi-lobe BSDF (plastic, substrate, uber, translucent).
     Lobes(Lobes),
@@ -40,7 +40,7 @@ impl Bxdf {
             Bxdf::Conductor(b) => b.f(wo, wi),
             Bxdf::Dielectric(b) => b.f(wo, wi, mode),
             Bxdf::ThinDielectric(_) => SampledSpectrum::zero(),
-            Bxdf::CoatedDiffuse(b) => b.f(wo, wi),
+            Bxdf::CoatedDiffuse(b) => b.f(wo, wi, mode),
             Bxdf::Lobes(b) => b.f(wo, wi, mode),
         }
     }
@@ -53,20 +53,20 @@ impl Bxdf {
             Bxdf::Conductor(b) => b.sample_f(wo, u),
             Bxdf::Dielectric(b) => b.sample_f(wo, uc, u, mode),
             Bxdf::ThinDielectric(b) => b.sample_f(wo, uc),
-            Bxdf::CoatedDiffuse(b) => b.sample_f(wo, uc, u),
+            Bxdf::CoatedDiffuse(b) => b.sample_f(wo, uc, u, mode),
             Bxdf::Lobes(b) => b.sample_f(wo, uc, u, mode),
         }
     }
 
     /// Density in the local frame.
-    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> f32 {
         match self {
             Bxdf::Diffuse(b) => b.pdf(wo, wi),
             Bxdf::DiffuseTransmission(b) => b.pdf(wo, wi),
             Bxdf::Conductor(b) => b.pdf(wo, wi),
             Bxdf::Dielectric(b) => b.pdf(wo, wi),
             Bxdf::ThinDielectric(_) => 0.0,
-            Bxdf::CoatedDiffuse(b) => b.pdf(wo, wi),
+            Bxdf::CoatedDiffuse(b) => b.pdf(wo, wi, mode),
             Bxdf::Lobes(b) => b.pdf(wo, wi),
         }
     }
@@ -176,12 +176,12 @@ impl Bsdf {
     }
 
     /// Density of [`sample_f`](Self::sample_f) for a world-space pair; 0 for delta lobes.
-    pub fn pdf(&self, wo: Vec3, wi: Vec3, _mode: TransportMode) -> f32 {
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> f32 {
         let (wo_l, wi_l) = (self.to_local(wo), self.to_local(wi));
         if wo_l.z == 0.0 || !self.sides_agree(wo, wi, wo_l, wi_l) {
             return 0.0;
         }
-        let p = self.bxdf.pdf(wo_l, wi_l);
+        let p = self.bxdf.pdf(wo_l, wi_l, mode);
         if p.is_finite() {
             p.max(0.0)
         } else {

@@ -1,11 +1,11 @@
-//! Every BSDF's sampling routine matches its pdf (chi-square), and sample values match `f`.
+//! Every BSDF with an exact pdf samples by it (chi-square), and sample values match `f`. The stochastic
+//! layered BSDF (coated diffuse) is checked in `energy.rs` instead.
 
 mod common;
 
 use cherenkov_core::math::Vec3;
 use cherenkov_core::spectrum::SampledSpectrum;
 use cherenkov_shading::bsdf::Bxdf;
-use cherenkov_shading::bxdf::coated::CoatedDiffuseBxdf;
 use cherenkov_shading::bxdf::conductor::{ConductorBxdf, ConductorFresnel};
 use cherenkov_shading::bxdf::dielectric::DielectricBxdf;
 use cherenkov_shading::bxdf::diffuse::{DiffuseBxdf, DiffuseTransmissionBxdf};
@@ -77,14 +77,6 @@ fn rough_dielectric_sampling_matches_pdf() {
             true,
         );
     }
-}
-
-#[test]
-fn coated_diffuse_sampling_matches_pdf() {
-    let rough = CoatedDiffuseBxdf::new(grey(0.6), 1.5, TrowbridgeReitz::new(0.3, 0.3));
-    check("coated rough", Bxdf::CoatedDiffuse(rough), true);
-    let smooth = CoatedDiffuseBxdf::new(grey(0.6), 1.5, TrowbridgeReitz::new(0.0, 0.0));
-    check("coated smooth", Bxdf::CoatedDiffuse(smooth), false);
 }
 
 #[test]

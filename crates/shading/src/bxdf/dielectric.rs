@@ -8,6 +8,29 @@ use super::{abs_cos_theta, cos_theta, same_hemisphere, BsdfFlags, BsdfSample, Tr
 use cherenkov_core::math::{reflect, sqr, Vec2, Vec3};
 use cherenkov_core::spectrum::SampledSpectrum;
 
+/// Which of reflection and transmission a sampling routine may choose.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Restrict {
+    /// Either.
+    Both,
+    /// Reflection only.
+    Reflection,
+    /// Transmission only.
+    Transmission,
+}
+
+impl Restrict {
+    /// The (reflection, transmission) sampling weights for Fresnel reflectance `f`.
+    #[inline]
+    pub fn apply(self, f: f32) -> (f32, f32) {
+        match self {
+            Restrict::Both => (f, 1.0 - f),
+            Restrict::Reflection => (f, 0.0),
+            Restrict::Transmission => (0.0, 1.0 - f),
+        }
+    }
+}
+
 /// Interface between two dielectrics.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DielectricBxdf {
@@ -94,12 +117,24 @@ impl DielectricBxdf {
 
     /// Samples reflection or refraction in proportion to the Fresnel terms.
     pub fn sample_f(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
+        self.sample_f_restricted(wo, uc, u, mode, Restrict::Both)
+    }
+
+    /// [`sample_f`](Self::sample_f) limited to reflection or transmission (pbrt-v4's
+    /// `BxDFReflTransFlags`), as layered BSDFs need.
+    pub fn sample_f_restricted(
+        &self,
+        wo: Vec3,
+        uc: f32,
+        u: Vec2,
+        mode: TransportMode,
+        restrict: Restrict,
+    ) -> Option<BsdfSample> {
         if wo.z == 0.0 {
             return None;
         }
         if self.is_specular() {
-            let r = fr_dielectric(cos_theta(wo), self.eta);
-            let t = 1.0 - r;
+            let (r, t) = restrict.apply(fr_dielectric(cos_theta(wo), self.eta));
             if r + t <= 0.0 {
                 return None;
             }
@@ -132,8 +167,10 @@ impl DielectricBxdf {
         }
         let d = &self.distrib;
         let wm = d.sample_wm(wo, u);
-        let r = fr_dielectric(wo.dot(wm), self.eta);
-        let t = 1.0 - r;
+        let (r, t) = restrict.apply(fr_dielectric(wo.dot(wm), self.eta));
+        if r + t <= 0.0 {
+            return None;
+        }
         if uc < r / (r + t) {
             let wi = reflect(wo, wm);
             if !same_hemisphere(wo, wi) {
@@ -181,14 +218,21 @@ impl DielectricBxdf {
 
     /// Density of [`sample_f`](Self::sample_f) (0 when specular).
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        self.pdf_restricted(wo, wi, Restrict::Both)
+    }
+
+    /// Density of [`sample_f_restricted`](Self::sample_f_restricted).
+    pub fn pdf_restricted(&self, wo: Vec3, wi: Vec3, restrict: Restrict) -> f32 {
         if self.is_specular() {
             return 0.0;
         }
         let Some((wm, etap, reflect)) = self.half_vector(wo, wi) else {
             return 0.0;
         };
-        let r = fr_dielectric(wo.dot(wm), self.eta);
-        let t = 1.0 - r;
+        let (r, t) = restrict.apply(fr_dielectric(wo.dot(wm), self.eta));
+        if r + t <= 0.0 {
+            return 0.0;
+        }
         let d = &self.distrib;
         if reflect {
             d.pdf(wo, wm) / (4.0 * wo.dot(wm).abs()) * r / (r + t)

@@ -2,11 +2,11 @@
 //! away from the surface, `f` carries no cosine, and specular lobes return their delta weights from
 //! `sample_f` only (`f` and `pdf` are 0 for them).
 
-pub mod coated;
 pub mod conductor;
 pub mod dielectric;
 pub mod diffuse;
 pub mod fresnel;
+pub mod layered;
 pub mod lobes;
 pub mod microfacet;
 

@@ -4,16 +4,16 @@
 //! pbrt-v4 materials follow pbrt-v4; pbrt-v3's `plastic`, `substrate`, `uber` and `translucent` are
 //! built from pbrt-v3's own lobes ([`crate::bxdf::lobes`]), `plastic` with pbrt-v3's Fresnel
 //! (`FresnelDielectric(1.5, 1)`, i.e. reflectance for light leaving a 1.5 medium, as pbrt-v3 has it).
-//! `coateddiffuse` is approximated deterministically ([`crate::bxdf::coated`]). Bump maps are ignored
-//! with a warning.
+//! `coateddiffuse` is pbrt-v4's stochastic layered BSDF ([`crate::bxdf::layered`]). Bump maps are
+//! ignored with a warning.
 
 pub mod roughness;
 
 use crate::bsdf::{Bsdf, Bxdf};
-use crate::bxdf::coated::CoatedDiffuseBxdf;
 use crate::bxdf::conductor::{ConductorBxdf, ConductorFresnel};
 use crate::bxdf::dielectric::{DielectricBxdf, ThinDielectricBxdf};
 use crate::bxdf::diffuse::{DiffuseBxdf, DiffuseTransmissionBxdf};
+use crate::bxdf::layered::CoatedDiffuseBxdf;
 use crate::bxdf::lobes::{Lobe, LobeFresnel, Lobes};
 use crate::bxdf::microfacet::TrowbridgeReitz;
 use crate::spectrum::{Spectrum, SpectrumUsage};
@@ -96,6 +96,7 @@ enum Compiled {
         r: TexInput,
         rough: RoughnessParam,
         eta: Eta,
+        thickness: TexInput,
     },
     Plastic {
         kd: TexInput,
@@ -227,16 +228,14 @@ impl Materials {
                 MaterialKind::CoatedDiffuse {
                     reflectance,
                     roughness,
-                    thickness: _,
+                    thickness,
                     eta,
-                } => {
-                    w("coateddiffuse is approximated (deterministic coat + diffuse base, no layer absorption)".into());
-                    Compiled::CoatedDiffuse {
-                        r: spec_input(reflectance, "reflectance", Albedo, &mut w),
-                        rough: RoughnessParam::new(roughness, conv, &mut w),
-                        eta: Eta::new(eta, &mut w),
-                    }
-                }
+                } => Compiled::CoatedDiffuse {
+                    thickness: TexInput::from_float(thickness),
+                    r: spec_input(reflectance, "reflectance", Albedo, &mut w),
+                    rough: RoughnessParam::new(roughness, conv, &mut w),
+                    eta: Eta::new(eta, &mut w),
+                },
                 MaterialKind::Plastic {
                     kd,
                     ks,
@@ -421,10 +420,16 @@ impl Materials {
                 distrib: TrowbridgeReitz::new(0.0, 0.0),
                 fresnel: ConductorFresnel::Constant(albedo(r, w)),
             }),
-            Compiled::CoatedDiffuse { r, rough, eta } => {
+            Compiled::CoatedDiffuse {
+                r,
+                rough,
+                eta,
+                thickness,
+            } => {
                 let r = albedo(r, w);
                 let distrib = rough.distribution(tex, uv);
-                Bxdf::CoatedDiffuse(CoatedDiffuseBxdf::new(r, eta.sample(w), distrib))
+                let thickness = tex.eval_float(thickness, uv);
+                Bxdf::CoatedDiffuse(CoatedDiffuseBxdf::new(r, eta.sample(w), distrib, thickness))
             }
             Compiled::Plastic { kd, ks, rough } => {
                 let mut l = Lobes::default();
