@@ -4,6 +4,7 @@
 //! Data flows one way: [`scene::RenderScene::build`] turns a `cherenkov_scene::Scene` into what the
 //! integrators query; [`render::render_path`] fills a `cherenkov_film::Film`; the caller writes images.
 
+pub mod cherenkov;
 pub mod color;
 pub mod distribution;
 pub mod envmap;

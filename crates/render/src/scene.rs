@@ -6,6 +6,7 @@
 //! is scaled to luminance 1 before `scale` applies (pbrt-v4 semantics). `power` / `illuminance`
 //! (pbrt-v4) replace the scale so the light emits exactly that power.
 
+use crate::cherenkov::{beam_light, surface_light, SceneMedia};
 use crate::color::photometric;
 use crate::light::{
     AreaLight, DistantLight, InfiniteLight, Light, LightSampler, PointLight, SpotLight,
@@ -91,13 +92,21 @@ impl RenderScene {
         };
 
         let mut lights = Vec::new();
+        // The scene's media for particle tracking, made when the first Cherenkov light needs them.
+        let mut cherenkov_media: Option<SceneMedia> = None;
         for (shape_index, shape) in scene.shapes.iter().enumerate() {
             let Some(area) = &shape.area_light else {
                 continue;
             };
             match area {
-                AreaLightDesc::Diffuse { l, two_sided, scale, power } => {
-                    let (spectrum, norm) = illuminant(l).map_err(|e| format!("{}: {e}", shape.loc))?;
+                AreaLightDesc::Diffuse {
+                    l,
+                    two_sided,
+                    scale,
+                    power,
+                } => {
+                    let (spectrum, norm) =
+                        illuminant(l).map_err(|e| format!("{}: {e}", shape.loc))?;
                     let mut k = scale * norm;
                     let prims = geometry.shape_primitives(shape_index);
                     if let Some(phi) = power {
@@ -119,14 +128,19 @@ impl RenderScene {
                         }));
                     }
                 }
-                AreaLightDesc::Cherenkov(_) => warnings.push(format!(
-                    "{}: AreaLightSource \"cherenkov\" is not rendered yet; the shape is not a light",
-                    shape.loc
-                )),
+                AreaLightDesc::Cherenkov(params) => {
+                    let media = cherenkov_media
+                        .get_or_insert_with(|| SceneMedia::new(scene, &geometry, &mut warnings));
+                    let prims = geometry.shape_primitives(shape_index);
+                    let key = 1 << 32 | shape_index as u64;
+                    let light = surface_light(params, prims, media, &geometry, key, &mut warnings)
+                        .map_err(|e| format!("{}: {e}", shape.loc))?;
+                    lights.push(Light::Cherenkov(light));
+                }
             }
         }
 
-        for light in &scene.lights {
+        for (index, light) in scene.lights.iter().enumerate() {
             let t = &light.transform;
             let err = |e: String| format!("{}: {e}", light.loc);
             match &light.kind {
@@ -242,10 +256,13 @@ impl RenderScene {
                         }
                     }
                 }
-                LightKind::Cherenkov(_) => warnings.push(format!(
-                    "{}: LightSource \"cherenkov\" is not rendered yet; ignored",
-                    light.loc
-                )),
+                LightKind::Cherenkov(params) => {
+                    let media = cherenkov_media
+                        .get_or_insert_with(|| SceneMedia::new(scene, &geometry, &mut warnings));
+                    let l = beam_light(params, t, media, &geometry, index as u64, &mut warnings)
+                        .map_err(err)?;
+                    lights.push(Light::Cherenkov(l));
+                }
             }
         }
         for l in &mut lights {

@@ -407,7 +407,11 @@ fn trace_photons(
         let first_deposit = if light.reachable_by_nee() { 2 } else { 1 };
         let mut ray = le.ray;
         let mut hits = 0u32;
-        let mut single = false;
+        // A photon whose direction depends on its wavelength (a Cherenkov cone) carries the first only.
+        let mut single = light.emits_one_wavelength();
+        if single {
+            keep_hero_wavelength(&mut beta);
+        }
         let mut crossings = 0;
         while let Some(hit) = scene.geometry.intersect(&ray) {
             if hit.material == NONE || scene.materials.is_interface(hit.material) {

@@ -21,6 +21,7 @@ pub use point::PointLight;
 pub use sampler::LightSampler;
 pub use spot::SpotLight;
 
+use crate::cherenkov::CherenkovLight;
 use cherenkov_core::math::{Vec2, Vec3};
 use cherenkov_core::ray::Ray;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
@@ -80,6 +81,8 @@ pub enum Light {
     Distant(DistantLight),
     /// Environment: constant or image, around the scene.
     Infinite(InfiniteLight),
+    /// Charged-particle tracks emitting Cherenkov light (photon mapping only).
+    Cherenkov(CherenkovLight),
 }
 
 impl Light {
@@ -98,6 +101,7 @@ impl Light {
             Light::Spot(l) => l.sample_li(ctx, w),
             Light::Distant(l) => l.sample_li(ctx, w),
             Light::Infinite(l) => l.sample_li(ctx, u, w),
+            Light::Cherenkov(_) => None,
         }
     }
 
@@ -115,7 +119,7 @@ impl Light {
         match self {
             Light::Area(l) => geometry.pdf_toward(l.prim, ctx.p, p_light, n_light),
             Light::Infinite(l) => l.pdf_li(wi),
-            Light::Point(_) | Light::Spot(_) | Light::Distant(_) => 0.0,
+            Light::Point(_) | Light::Spot(_) | Light::Distant(_) | Light::Cherenkov(_) => 0.0,
         }
     }
 
@@ -134,6 +138,7 @@ impl Light {
             Light::Spot(l) => l.sample_le(u1, w),
             Light::Distant(l) => l.sample_le(u1, w),
             Light::Infinite(l) => l.sample_le(u1, u2, w),
+            Light::Cherenkov(l) => l.sample_le(u1, u2, w),
         }
     }
 
@@ -145,19 +150,30 @@ impl Light {
             Light::Spot(l) => l.power(),
             Light::Distant(l) => l.power(),
             Light::Infinite(l) => l.power(),
+            Light::Cherenkov(l) => l.power(),
         }
     }
 
     /// Power at the given wavelengths (photon emission chooses lights with it each SPPM iteration; a
     /// light whose spectrum matters for the choice, such as a Cherenkov light, overrides the mean).
-    pub fn power_at(&self, geometry: &Geometry, _w: &SampledWavelengths) -> f32 {
-        self.power(geometry)
+    pub fn power_at(&self, geometry: &Geometry, w: &SampledWavelengths) -> f32 {
+        match self {
+            Light::Cherenkov(l) => l.power_at(w),
+            _ => self.power(geometry),
+        }
     }
 
     /// True if next-event estimation can sample this light from a point (every light but a Cherenkov
     /// light, whose cone no point sampling can find).
     pub fn reachable_by_nee(&self) -> bool {
-        true
+        !matches!(self, Light::Cherenkov(_))
+    }
+
+    /// True if the photons of this light carry only the first wavelength (their direction depends on
+    /// it, as on a Cherenkov cone): `sample_le` returns the true value at that wavelength in `l[0]` and
+    /// the photon pass keeps it alone, as for a dispersive event.
+    pub fn emits_one_wavelength(&self) -> bool {
+        matches!(self, Light::Cherenkov(_))
     }
 
     /// True if the light sits at infinity (its radiance is found by rays that escape the scene).

@@ -1,0 +1,334 @@
+//! The Cherenkov light: photons emitted along particle tracks (the paper's light source, DESIGN.md
+//! section 5).
+//!
+//! Default (`"string sampling" "yield"`): a photon of the iteration's first wavelength lambda picks a
+//! medium in proportion to its track length times the Frank-Tamm yield d2N/(dx dlambda) there, a segment
+//! of that medium by length (straight tracks keep beta, so the yield per length is the medium's), a point
+//! uniform along it and a direction on the cone cos theta = 1/(beta n(lambda)) with uniform azimuth. Every
+//! choice is proportional to the emitted power, so every photon carries the light's whole spectral power
+//! at lambda: rate / M x (sum over segments of length x d2N/(dx dlambda)) x h c / lambda, times `scale`.
+//!
+//! Paper (`"string sampling" "paper"`): a point uniform over all track length (pdf 1 / L), a cone
+//! direction where the particle is superluminal at lambda and an isotropic one where it is not, weighed by
+//! the paper's mixture pdf p(S)/(2 pi) + (1 - p(S))/(4 pi) with p(S) the superluminal fraction of the
+//! length, and the magnitude of the Frank-Tamm expression as the power also below threshold. Where the
+//! paper's assumptions hold (one constant index, superluminal everywhere) both modes are the same
+//! estimator of the same light.
+//!
+//! Units: the light's spectral power is in W/nm divided by `metersperunit`^2, so that SPPM's density
+//! estimate over areas in scene units yields spectral radiance in W m^-2 sr^-1 nm^-1.
+
+use super::media::SceneMedia;
+use super::params::{EmitterParams, Sampling, Subluminal};
+use super::tracks::TrackSet;
+use cherenkov_core::math::{Frame, Vec2, Vec3, INV_2PI, INV_4PI, PI};
+use cherenkov_core::ray::Ray;
+use cherenkov_core::sampling::sample_uniform_sphere;
+use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
+use cherenkov_physics::constants::{FINE_STRUCTURE, HC_EV_NM, NM_PER_CM};
+use cherenkov_physics::{frank_tamm, Band, RefractiveIndex};
+use std::sync::Arc;
+
+use crate::light::LightLeSample;
+
+/// Joules per electronvolt (exact, SI 2019).
+const JOULE_PER_EV: f64 = 1.602_176_634e-19;
+
+/// A medium that tracks of this light cross, with their total length in it.
+#[derive(Clone, Debug)]
+struct TrackMedium {
+    index: RefractiveIndex,
+    name: String,
+    /// Range of this medium's segments in the track set.
+    range: std::ops::Range<u32>,
+    /// Total length in scene units.
+    length: f64,
+}
+
+#[derive(Debug)]
+struct Inner {
+    tracks: TrackSet,
+    media: Vec<TrackMedium>,
+    charge_e: f64,
+    beta: f64,
+    kinetic_energy_mev: f64,
+    particle: &'static str,
+    sampling: Sampling,
+    subluminal: Subluminal,
+    /// Particles per second each track stands for.
+    rate_per_track: f64,
+    /// scale / metersperunit^2.
+    power_factor: f64,
+    cm_per_unit: f64,
+    /// Mean spectral power over 360-830 nm, W/nm (scaled).
+    mean_power: f32,
+}
+
+/// A light made of particle tracks; cheap to clone (the tracks are shared).
+#[derive(Clone, Debug)]
+pub struct CherenkovLight {
+    inner: Arc<Inner>,
+}
+
+/// What `cherenkov info` reports about a Cherenkov light's tracks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrackReport {
+    /// Particle name.
+    pub particle: &'static str,
+    /// Kinetic energy, MeV.
+    pub kinetic_energy_mev: f64,
+    /// Speed, units of c.
+    pub beta: f64,
+    /// Tracks traced.
+    pub tracks: u32,
+    /// Segments stored.
+    pub segments: usize,
+    /// Total track length, m.
+    pub total_length_m: f64,
+    /// Length where the particle is above threshold somewhere in 360-830 nm, m.
+    pub superluminal_length_m: f64,
+    /// Photons per second emitted over 360-830 nm (before `scale`).
+    pub photons_per_s: f64,
+    /// The smallest and largest Cherenkov angle over the media and 360-830 nm, degrees.
+    pub angle_range_deg: Option<(f64, f64)>,
+    /// (medium name, length in m) per medium crossed.
+    pub media: Vec<(String, f64)>,
+}
+
+impl CherenkovLight {
+    /// The light of `tracks` traced with `params` through `media`.
+    pub fn new(params: &EmitterParams, tracks: TrackSet, media: &SceneMedia) -> CherenkovLight {
+        let track_media = tracks
+            .media
+            .iter()
+            .map(|(m, range, length)| TrackMedium {
+                index: media.indices[*m as usize].clone(),
+                name: media.names[*m as usize].clone(),
+                range: range.clone(),
+                length: *length,
+            })
+            .collect();
+        let mpu = params.meters_per_unit;
+        let mut inner = Inner {
+            rate_per_track: params.rate_per_s / tracks.tracks.max(1) as f64,
+            tracks,
+            media: track_media,
+            charge_e: params.particle.charge_e,
+            beta: params.beta(),
+            kinetic_energy_mev: params.kinetic_energy_mev,
+            particle: params.particle.name(),
+            sampling: params.sampling,
+            subluminal: params.subluminal,
+            power_factor: params.scale / (mpu * mpu),
+            cm_per_unit: mpu * 100.0,
+            mean_power: 0.0,
+        };
+        let steps = 94;
+        let mean = (0..steps)
+            .map(|i| inner.spectral_power(360.0 + 470.0 * (i as f64 + 0.5) / steps as f64))
+            .sum::<f64>()
+            / steps as f64;
+        inner.mean_power = mean as f32;
+        CherenkovLight {
+            inner: Arc::new(inner),
+        }
+    }
+
+    /// Photons per second per nm emitted at `wavelength_nm` (before `scale`).
+    pub fn spectral_photon_rate(&self, wavelength_nm: f64) -> f64 {
+        self.inner.spectral_photon_rate(wavelength_nm)
+    }
+
+    /// The spectral power at `wavelength_nm` that photons carry: W/nm x scale / metersperunit^2.
+    pub fn spectral_power(&self, wavelength_nm: f64) -> f64 {
+        self.inner.spectral_power(wavelength_nm)
+    }
+
+    /// Mean power over 360-830 nm (for choosing among lights).
+    pub fn power(&self) -> f32 {
+        self.inner.mean_power
+    }
+
+    /// Mean power at the wavelengths `w`.
+    pub fn power_at(&self, w: &SampledWavelengths) -> f32 {
+        let sum: f64 = w
+            .lambda
+            .iter()
+            .map(|&l| self.inner.spectral_power(l as f64))
+            .sum();
+        (sum / w.lambda.len() as f64) as f32
+    }
+
+    /// The track report.
+    pub fn report(&self) -> TrackReport {
+        let s = &self.inner;
+        let m_per_unit = s.cm_per_unit / 100.0;
+        let band = Band::VISIBLE;
+        let mut superluminal = 0.0;
+        let mut photons = 0.0;
+        let mut angles: Option<(f64, f64)> = None;
+        for m in &s.media {
+            let n_max = m.index.max_n_in(band.from_nm, band.to_nm);
+            if s.beta * n_max > 1.0 {
+                superluminal += m.length;
+            }
+            photons += frank_tamm::photons_per_cm(s.charge_e, s.beta, &m.index, band)
+                * m.length
+                * s.cm_per_unit;
+            for i in 0..=94 {
+                let l = band.from_nm + 5.0 * i as f64;
+                if let Some(a) = frank_tamm::angle_rad(s.beta, m.index.n(l)) {
+                    let a = a.to_degrees();
+                    angles = Some(angles.map_or((a, a), |(lo, hi)| (lo.min(a), hi.max(a))));
+                }
+            }
+        }
+        TrackReport {
+            particle: s.particle,
+            kinetic_energy_mev: s.kinetic_energy_mev,
+            beta: s.beta,
+            tracks: s.tracks.tracks,
+            segments: s.tracks.segments.len(),
+            total_length_m: s.tracks.total_length * m_per_unit,
+            superluminal_length_m: superluminal * m_per_unit,
+            photons_per_s: photons * s.rate_per_track,
+            angle_range_deg: angles,
+            media: s
+                .media
+                .iter()
+                .map(|m| (m.name.clone(), m.length * m_per_unit))
+                .collect(),
+        }
+    }
+
+    /// Emits a photon of the first wavelength of `w` (the others carry nothing: the direction depends on
+    /// the wavelength); the pdfs of the choices are folded into `l` except in paper mode.
+    #[inline]
+    pub fn sample_le(&self, u1: Vec2, u2: Vec2, w: &SampledWavelengths) -> Option<LightLeSample> {
+        let s = &self.inner;
+        let lambda = w.lambda[0] as f64;
+        let (seg, value, pdf_pos, pdf_dir, cone) = match s.sampling {
+            Sampling::Yield => {
+                let total: f64 = s
+                    .media
+                    .iter()
+                    .map(|m| m.length * s.emission(m, lambda).0)
+                    .sum();
+                if !(total > 0.0) {
+                    return None;
+                }
+                let mut target = u1.x as f64 * total;
+                let mut chosen = s.media.len() - 1;
+                for (i, m) in s.media.iter().enumerate() {
+                    let e = m.length * s.emission(m, lambda).0;
+                    if target < e || i + 1 == s.media.len() {
+                        chosen = i;
+                        target = if e > 0.0 { target / e } else { 0.0 };
+                        break;
+                    }
+                    target -= e;
+                }
+                let m = &s.media[chosen];
+                let (_, cone) = s.emission(m, lambda);
+                let base = s.tracks.before(m.range.start as usize);
+                let seg = s
+                    .tracks
+                    .find(m.range.clone(), base + target.clamp(0.0, 1.0) * m.length);
+                let value = total * s.rate_per_track * HC_EV_NM / lambda * JOULE_PER_EV;
+                (seg, value, 1.0f32, 1.0f32, cone)
+            }
+            Sampling::Paper => {
+                let total = s.tracks.total_length;
+                if !(total > 0.0) {
+                    return None;
+                }
+                let seg = s
+                    .tracks
+                    .find(0..s.tracks.segments.len() as u32, u1.x as f64 * total);
+                let m = s.media.iter().find(|m| m.range.contains(&(seg as u32)))?;
+                let (e, cone) = s.emission(m, lambda);
+                if !(e > 0.0) {
+                    return None;
+                }
+                let superluminal: f64 = s
+                    .media
+                    .iter()
+                    .filter(|m| s.beta * m.index.n(lambda) > 1.0)
+                    .map(|m| m.length)
+                    .sum();
+                let p_s = superluminal / total;
+                let pdf_dir = p_s * INV_2PI as f64 + (1.0 - p_s) * INV_4PI as f64;
+                let per_dir = if cone { INV_2PI } else { INV_4PI } as f64;
+                let value = e * per_dir * s.rate_per_track * HC_EV_NM / lambda * JOULE_PER_EV;
+                (seg, value, (1.0 / total) as f32, pdf_dir as f32, cone)
+            }
+        };
+        let segment = &s.tracks.segments[seg];
+        let o = segment.start + segment.dir * (u1.y * segment.length);
+        let d = if cone {
+            let n = s
+                .media
+                .iter()
+                .find(|m| m.range.contains(&(seg as u32)))
+                .map_or(1.0, |m| m.index.n(lambda));
+            let cos = (1.0 / (s.beta * n)).min(1.0) as f32;
+            let sin = (1.0 - cos * cos).max(0.0).sqrt();
+            let phi = 2.0 * PI * u2.x;
+            Frame::from_normal(segment.dir).from_local(Vec3::new(
+                sin * phi.cos(),
+                sin * phi.sin(),
+                cos,
+            ))
+        } else {
+            sample_uniform_sphere(u2)
+        };
+        let mut l = SampledSpectrum::zero();
+        l[0] = (value * s.power_factor) as f32;
+        if !(l[0] > 0.0 && l[0].is_finite()) {
+            return None;
+        }
+        Some(LightLeSample {
+            ray: Ray::new(o, d),
+            l,
+            n: Vec3::ZERO,
+            pdf_pos,
+            pdf_dir,
+        })
+    }
+}
+
+impl Inner {
+    /// Photons per scene unit of track per nm at `lambda` in medium `m`, and whether they leave on the
+    /// cone (else isotropically).
+    #[inline]
+    fn emission(&self, m: &TrackMedium, lambda: f64) -> (f64, bool) {
+        let n = m.index.n(lambda);
+        let bn = self.beta * n;
+        if bn > 1.0 {
+            let per_cm =
+                frank_tamm::photons_per_cm_per_nm_at_n(self.charge_e, self.beta, n, lambda);
+            (per_cm * self.cm_per_unit, true)
+        } else if self.subluminal == Subluminal::Isotropic && bn > 0.0 {
+            let z2 = self.charge_e * self.charge_e;
+            let per_cm = 2.0 * std::f64::consts::PI * FINE_STRUCTURE * z2 / (lambda * lambda)
+                * (1.0 / (bn * bn) - 1.0)
+                * NM_PER_CM;
+            (per_cm * self.cm_per_unit, false)
+        } else {
+            (0.0, true)
+        }
+    }
+
+    fn spectral_photon_rate(&self, lambda: f64) -> f64 {
+        let per_track: f64 = self
+            .media
+            .iter()
+            .map(|m| m.length * self.emission(m, lambda).0)
+            .sum();
+        per_track * self.rate_per_track
+    }
+
+    fn spectral_power(&self, lambda: f64) -> f64 {
+        self.spectral_photon_rate(lambda) * HC_EV_NM / lambda * JOULE_PER_EV * self.power_factor
+    }
+}

@@ -1,0 +1,357 @@
+//! Which medium a particle is in: the scene's dielectrics as the physics crate's [`MediumLookup`], by ray
+//! casting over our [`Geometry`].
+//!
+//! Every material gets a role: a dielectric (its `eta` is the medium's refractive index, a named medium of
+//! the physics crate, a number or a table), a pass-through surface (interfaces, thin dielectrics) or an
+//! opaque surface (everything else), which absorbs the particle. A track keeps a stack of the closed
+//! dielectric shapes around it: crossing a dielectric shape's surface removes it from the stack if it is
+//! there (leaving) and pushes it otherwise (entering); the index is that of the innermost shape, the top of
+//! the stack, or the ambient vacuum outside every one. The stack a track starts with is found, not
+//! assumed: a ray from the start point counts the crossings of every dielectric shape (an odd count means
+//! the point is inside it), and the enclosing shapes are stacked by the distance to their first crossing
+//! (the innermost shape's surface is met first). Counting by parity needs no consistent winding of the
+//! meshes, so the side a normal faces is never trusted.
+
+use cherenkov_core::interaction::NONE;
+use cherenkov_core::math::Vec3;
+use cherenkov_core::ray::{spawn_ray, Ray};
+use cherenkov_geometry::Geometry;
+use cherenkov_physics::vector::Vec3 as Vec3d;
+use cherenkov_physics::{Material, MediumLookup, RefractiveIndex};
+use cherenkov_scene::{MaterialKind, Scene, SpectrumDesc};
+use cherenkov_shading::{Spectrum, SpectrumUsage};
+use std::cell::RefCell;
+
+/// The medium index of the ambient vacuum.
+pub const AMBIENT: usize = 0;
+
+/// Most surfaces a single cast walks through before giving up.
+const MAX_CROSSINGS: usize = 4096;
+
+/// What a surface does to a particle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Role {
+    /// Bounds a dielectric medium (an index into the media).
+    Dielectric(u32),
+    /// Lets the particle through unchanged.
+    PassThrough,
+    /// Absorbs the particle.
+    Opaque,
+}
+
+/// The scene's media and the surface roles of its materials.
+pub struct SceneMedia {
+    /// Refractive index per medium; index 0 is the ambient vacuum.
+    pub indices: Vec<RefractiveIndex>,
+    /// A name per medium, for reports.
+    pub names: Vec<String>,
+    roles: Vec<Role>,
+    prim_shape: Vec<u32>,
+    lo: Vec3,
+    hi: Vec3,
+    /// Distance beyond a boundary at which the next medium is looked up, scene units.
+    pub nudge: f32,
+    stand_in: Material,
+}
+
+/// A refractive index from a dielectric's `eta`.
+fn index_of(desc: &SpectrumDesc) -> Result<(RefractiveIndex, String), String> {
+    match desc {
+        SpectrumDesc::Constant(n) => Ok((RefractiveIndex::constant(*n as f64), format!("n = {n}"))),
+        SpectrumDesc::Named(name) => match RefractiveIndex::named(name) {
+            Some(ri) => Ok((ri, name.clone())),
+            None => tabulated(desc, name.clone()),
+        },
+        SpectrumDesc::Sampled(pairs) => {
+            let pairs: Vec<(f64, f64)> = pairs.iter().map(|&(l, n)| (l as f64, n as f64)).collect();
+            RefractiveIndex::tabulated(&pairs)
+                .map(|ri| (ri, "table".to_string()))
+                .map_err(|e| e.to_string())
+        }
+        _ => tabulated(desc, "spectrum".to_string()),
+    }
+}
+
+/// Any other index spectrum, tabulated every 5 nm over 360-830 nm.
+fn tabulated(desc: &SpectrumDesc, name: String) -> Result<(RefractiveIndex, String), String> {
+    let s = Spectrum::from_desc(desc, SpectrumUsage::Unbounded)?;
+    let pairs: Vec<(f64, f64)> = (0..=94)
+        .map(|i| {
+            let l = 360.0 + 5.0 * i as f64;
+            (l, s.eval(l as f32) as f64)
+        })
+        .collect();
+    if pairs.iter().any(|&(_, n)| !(n > 0.0 && n.is_finite())) {
+        return Err(format!("eta '{name}' is not a positive index"));
+    }
+    RefractiveIndex::tabulated(&pairs)
+        .map(|ri| (ri, name))
+        .map_err(|e| e.to_string())
+}
+
+impl SceneMedia {
+    /// The media of `scene` as built into `geometry`; problems with an index become warnings (the surface
+    /// then counts as opaque).
+    pub fn new(scene: &Scene, geometry: &Geometry, warnings: &mut Vec<String>) -> SceneMedia {
+        let mut indices = vec![RefractiveIndex::constant(1.0)];
+        let mut names = vec!["vacuum".to_string()];
+        let roles = scene
+            .materials
+            .iter()
+            .map(|m| match &m.kind {
+                MaterialKind::Dielectric { eta, .. } => match index_of(eta) {
+                    Ok((ri, name)) => {
+                        indices.push(ri);
+                        names.push(name);
+                        Role::Dielectric(indices.len() as u32 - 1)
+                    }
+                    Err(e) => {
+                        warnings.push(format!("{}: {e}; particles stop at this material", m.loc));
+                        Role::Opaque
+                    }
+                },
+                MaterialKind::ThinDielectric { .. } | MaterialKind::Interface => Role::PassThrough,
+                _ => Role::Opaque,
+            })
+            .collect();
+        let mut prim_shape = vec![u32::MAX; geometry.primitive_count()];
+        for shape in 0..scene.shapes.len() {
+            for p in geometry.shape_primitives(shape) {
+                if let Some(s) = prim_shape.get_mut(p as usize) {
+                    *s = shape as u32;
+                }
+            }
+        }
+        let (lo, hi) = geometry.bounds();
+        let extent = if lo.x <= hi.x {
+            (hi - lo)
+                .max_element()
+                .max(lo.abs().max_element())
+                .max(hi.abs().max_element())
+        } else {
+            1.0
+        };
+        SceneMedia {
+            indices,
+            names,
+            roles,
+            prim_shape,
+            lo,
+            hi,
+            nudge: (extent * 2e-5).max(1e-6),
+            stand_in: Material::named("water").unwrap_or_else(unreachable_material),
+        }
+    }
+
+    fn role(&self, material: u32) -> Role {
+        if material == NONE {
+            return Role::PassThrough;
+        }
+        self.roles
+            .get(material as usize)
+            .copied()
+            .unwrap_or(Role::Opaque)
+    }
+
+    fn shape_of(&self, prim: u32) -> u32 {
+        self.prim_shape
+            .get(prim as usize)
+            .copied()
+            .unwrap_or(u32::MAX)
+    }
+
+    /// Whether `p` lies inside the scene's bounds (slightly enlarged).
+    fn inside_bounds(&self, p: Vec3) -> bool {
+        let e = Vec3::splat(4.0 * self.nudge);
+        p.cmpge(self.lo - e).all() && p.cmple(self.hi + e).all()
+    }
+
+    /// The distance along unit `d` from `p` to where it leaves the (enlarged) bounds.
+    fn exit_distance(&self, p: Vec3, d: Vec3) -> f32 {
+        let e = Vec3::splat(8.0 * self.nudge);
+        let (lo, hi) = (self.lo - e, self.hi + e);
+        let mut t = f32::INFINITY;
+        for k in 0..3 {
+            if d[k] > 0.0 {
+                t = t.min((hi[k] - p[k]) / d[k]);
+            } else if d[k] < 0.0 {
+                t = t.min((lo[k] - p[k]) / d[k]);
+            }
+        }
+        t.max(0.0)
+    }
+
+    /// The dielectric shapes around `p` as a stack (outermost first) of (shape, medium).
+    pub fn enclosing(&self, geometry: &Geometry, p: Vec3) -> Vec<(u32, u32)> {
+        // A direction off every axis and diagonal, so a cast does not graze the edges of boxes.
+        let d = Vec3::new(0.361_7, 0.589_3, 0.722_4).normalize();
+        let mut seen: Vec<(u32, u32, u32, f32)> = Vec::new();
+        let mut ray = Ray::new(p, d);
+        for _ in 0..MAX_CROSSINGS {
+            let Some(hit) = geometry.intersect(&ray) else {
+                break;
+            };
+            if let Role::Dielectric(m) = self.role(hit.material) {
+                let shape = self.shape_of(hit.prim);
+                let t = (hit.p - p).dot(d);
+                match seen.iter_mut().find(|s| s.0 == shape) {
+                    Some(s) => s.2 += 1,
+                    None => seen.push((shape, m, 1, t)),
+                }
+            }
+            ray = spawn_ray(hit.p, hit.ng, d);
+        }
+        let mut inside: Vec<(u32, u32, u32, f32)> =
+            seen.into_iter().filter(|s| s.2 % 2 == 1).collect();
+        inside.sort_by(|a, b| b.3.total_cmp(&a.3));
+        inside.into_iter().map(|s| (s.0, s.1)).collect()
+    }
+}
+
+/// Water is always a named material of the physics crate; this only keeps construction total.
+fn unreachable_material() -> Material {
+    Material::named("glass-BK7").expect("the physics crate names water and glass-BK7")
+}
+
+/// What the next boundary along the current direction will do.
+#[derive(Clone, Copy, Debug)]
+enum Event {
+    Cross { shape: u32, medium: u32 },
+    Absorb,
+    Leave,
+}
+
+/// The boundary found by the last distance query.
+#[derive(Clone, Copy, Debug)]
+struct Pending {
+    origin_cm: Vec3d,
+    direction: Vec3d,
+    t_cm: f64,
+    event: Event,
+}
+
+#[derive(Debug, Default)]
+struct TrackState {
+    started: bool,
+    ended: bool,
+    stack: Vec<(u32, u32)>,
+    pending: Option<Pending>,
+}
+
+/// One track's view of the scene: the physics crate's [`MediumLookup`] with a stack of media that
+/// boundary crossings update as the transport steps over them (the transport asks for the distance to a
+/// boundary, steps onto it, then asks for the medium just beyond it). Lengths at this interface are cm.
+pub struct Tracker<'a> {
+    media: &'a SceneMedia,
+    geometry: &'a Geometry,
+    cm_per_unit: f64,
+    state: RefCell<TrackState>,
+}
+
+fn to_units(p: Vec3d, cm_per_unit: f64) -> Vec3 {
+    Vec3::new(
+        (p[0] / cm_per_unit) as f32,
+        (p[1] / cm_per_unit) as f32,
+        (p[2] / cm_per_unit) as f32,
+    )
+}
+
+impl<'a> Tracker<'a> {
+    /// A tracker over `geometry` with scene lengths of `cm_per_unit` cm.
+    pub fn new(media: &'a SceneMedia, geometry: &'a Geometry, cm_per_unit: f64) -> Tracker<'a> {
+        Tracker {
+            media,
+            geometry,
+            cm_per_unit,
+            state: RefCell::new(TrackState::default()),
+        }
+    }
+
+    /// Forgets the previous track.
+    pub fn reset(&self) {
+        let mut s = self.state.borrow_mut();
+        s.started = false;
+        s.ended = false;
+        s.stack.clear();
+        s.pending = None;
+    }
+}
+
+impl MediumLookup for Tracker<'_> {
+    fn medium_at(&self, point_cm: Vec3d) -> Option<usize> {
+        let p = to_units(point_cm, self.cm_per_unit);
+        let mut s = self.state.borrow_mut();
+        if !s.started {
+            s.started = true;
+            s.stack = self.media.enclosing(self.geometry, p);
+        }
+        if let Some(pend) = s.pending {
+            let along = (0..3)
+                .map(|k| (point_cm[k] - pend.origin_cm[k]) * pend.direction[k])
+                .sum::<f64>();
+            if along >= pend.t_cm {
+                s.pending = None;
+                match pend.event {
+                    Event::Cross { shape, medium } => {
+                        match s.stack.iter().position(|e| e.0 == shape) {
+                            Some(i) => {
+                                s.stack.remove(i);
+                            }
+                            None => s.stack.push((shape, medium)),
+                        }
+                    }
+                    Event::Absorb | Event::Leave => s.ended = true,
+                }
+            }
+        }
+        if s.ended || !self.media.inside_bounds(p) {
+            return None;
+        }
+        Some(s.stack.last().map_or(AMBIENT, |e| e.1 as usize))
+    }
+
+    fn distance_to_boundary_cm(&self, point_cm: Vec3d, direction: Vec3d) -> f64 {
+        let p = to_units(point_cm, self.cm_per_unit);
+        let d = Vec3::new(
+            direction[0] as f32,
+            direction[1] as f32,
+            direction[2] as f32,
+        )
+        .normalize_or_zero();
+        let mut ray = Ray::new(p, d);
+        let mut found = None;
+        for _ in 0..MAX_CROSSINGS {
+            let Some(hit) = self.geometry.intersect(&ray) else {
+                break;
+            };
+            match self.media.role(hit.material) {
+                Role::PassThrough => ray = spawn_ray(hit.p, hit.ng, d),
+                Role::Opaque => {
+                    found = Some((hit.p, Event::Absorb));
+                    break;
+                }
+                Role::Dielectric(medium) => {
+                    let shape = self.media.shape_of(hit.prim);
+                    found = Some((hit.p, Event::Cross { shape, medium }));
+                    break;
+                }
+            }
+        }
+        let (t_units, event) = match found {
+            Some((q, e)) => (((q - p).dot(d)).max(0.0) as f64, e),
+            None => (self.media.exit_distance(p, d) as f64, Event::Leave),
+        };
+        let t_cm = t_units * self.cm_per_unit;
+        self.state.borrow_mut().pending = Some(Pending {
+            origin_cm: point_cm,
+            direction,
+            t_cm,
+            event,
+        });
+        t_cm
+    }
+
+    fn material(&self, _medium: usize) -> &Material {
+        &self.media.stand_in
+    }
+}
