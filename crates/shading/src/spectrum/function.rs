@@ -334,6 +334,27 @@ mod tests {
     }
 
     #[test]
+    fn rgb_illuminants_reproduce_their_rgb() {
+        // The Cornell box light, rgb L = (17, 12, 4): seen directly it must come out as that RGB.
+        let s = Spectrum::rgb([17.0, 12.0, 4.0], SpectrumUsage::Illuminant);
+        let mut xyz = [0.0f64; 3];
+        let mut l = 360.0f32;
+        while l <= 830.0 {
+            let c = crate::spectrum::cie::cie_xyz(l);
+            for k in 0..3 {
+                xyz[k] += (c[k] * s.eval(l)) as f64;
+            }
+            l += 1.0;
+        }
+        let xyz = xyz.map(|v| (v / crate::spectrum::cie::CIE_Y_INTEGRAL as f64) as f32);
+        let rgb = xyz_to_linear_srgb(xyz);
+        for (got, want) in rgb.iter().zip([17.0f32, 12.0, 4.0]) {
+            assert!((got - want).abs() < 2e-3 * want, "{rgb:?}");
+        }
+        assert_eq!(s.photometric_scale(), 1.0);
+    }
+
+    #[test]
     fn named_spectra_resolve() {
         for n in [
             "metal-Cu-eta",
