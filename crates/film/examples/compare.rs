@@ -1,6 +1,9 @@
 //! Compares two EXR images by the mean relative error of block means (the references' metric).
 //!
-//! `cargo run --release -p cherenkov-film --example compare -- ours.exr reference.exr [block]`
+//! `cargo run --release -p cherenkov-film --example compare -- ours.exr reference.exr [block] [X0 Y0]`
+//!
+//! With X0 Y0, the reference's region of A's size at that offset is compared (a crop render against a
+//! full-frame reference).
 
 use cherenkov_film::{compare, read_exr};
 use std::path::Path;
@@ -12,13 +15,27 @@ fn main() {
         std::process::exit(2);
     }
     let block: u32 = args.get(3).and_then(|b| b.parse().ok()).unwrap_or(16);
-    let (a, b) = match (read_exr(Path::new(&args[1])), read_exr(Path::new(&args[2]))) {
+    let (a, mut b) = match (read_exr(Path::new(&args[1])), read_exr(Path::new(&args[2]))) {
         (Ok(a), Ok(b)) => (a, b),
         (Err(e), _) | (_, Err(e)) => {
             eprintln!("{e}");
             std::process::exit(1);
         }
     };
+    if let (Some(x0), Some(y0)) = (
+        args.get(4).and_then(|v| v.parse::<u32>().ok()),
+        args.get(5).and_then(|v| v.parse::<u32>().ok()),
+    ) {
+        let mut crop = cherenkov_film::Image::new(a.width, a.height);
+        for y in 0..a.height {
+            for x in 0..a.width {
+                if let Some(p) = b.get(x0 + x, y0 + y) {
+                    crop.pixels[(y * a.width + x) as usize] = p;
+                }
+            }
+        }
+        b = crop;
+    }
     let e = compare::block_mean_rel_error(&a, &b, block);
     let l = compare::luminance_block_error(&a, &b, block);
     println!("{} vs {} (blocks {block}x{block}):", args[1], args[2]);

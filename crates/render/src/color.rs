@@ -1,22 +1,13 @@
 //! Turning spectra into colours and RGB inputs into spectra, where the renderer needs it in hot loops.
 
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
-use cherenkov_scene::SpectrumDesc;
-use cherenkov_shading::{sampled_to_xyz, xyz_to_linear_srgb, Spectrum, SpectrumUsage};
+use cherenkov_shading::{sampled_to_xyz, xyz_to_linear_srgb, Spectrum};
 
 /// Linear sRGB of a path's spectral estimate (already divided by nothing: the wavelength pdfs are
 /// applied inside the XYZ estimate).
 #[inline]
 pub fn to_linear_srgb(l: SampledSpectrum, w: &SampledWavelengths) -> [f32; 3] {
     xyz_to_linear_srgb(sampled_to_xyz(l, w))
-}
-
-/// An RGB illuminant (an environment texel) at the path's wavelengths.
-pub fn rgb_illuminant(rgb: [f32; 3], w: &SampledWavelengths) -> SampledSpectrum {
-    match Spectrum::from_desc(&SpectrumDesc::Rgb(rgb), SpectrumUsage::Illuminant) {
-        Ok(s) => s.sample(w),
-        Err(_) => SampledSpectrum::zero(),
-    }
 }
 
 /// Luminance (CIE Y, normalised so that the D65-based RGB white (1,1,1) has Y = 1) of a spectrum,

@@ -8,6 +8,8 @@ use cherenkov_core::math::{Frame, Mat3, Vec2, Vec3, INV_PI, PI};
 use cherenkov_core::ray::Ray;
 use cherenkov_core::sampling::{sample_disk_concentric, sample_uniform_sphere, UNIFORM_SPHERE_PDF};
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
+use cherenkov_shading::spectrum::illuminant::d65;
+use cherenkov_shading::spectrum::rgb2spec::{SigmoidPolynomial, SigmoidTable};
 use cherenkov_shading::Spectrum;
 
 /// An environment image in light space, with its sampling distribution.
@@ -16,6 +18,8 @@ pub struct EnvironmentMap {
     width: u32,
     height: u32,
     texels: Vec<[f32; 3]>,
+    /// Each texel's RGB illuminant spectrum, upsampled once at load: (sigmoid polynomial, scale).
+    spectra: Vec<(SigmoidPolynomial, f32)>,
     distribution: Distribution2D,
 }
 
@@ -32,20 +36,34 @@ impl EnvironmentMap {
                 weights[y * w + x] = t[0].max(t[1]).max(t[2]).max(0.0) * sin_theta;
             }
         }
+        let table = SigmoidTable::get();
+        let spectra = texels
+            .iter()
+            .map(|t| {
+                let m = t[0].max(t[1]).max(t[2]);
+                if m > 0.0 && m.is_finite() {
+                    (table.lookup(t.map(|v| (v / (2.0 * m)).max(0.0))), 2.0 * m)
+                } else {
+                    (SigmoidPolynomial::BLACK, 0.0)
+                }
+            })
+            .collect();
         EnvironmentMap {
             width,
             height,
             texels,
+            spectra,
             distribution: Distribution2D::new(&weights, w, h),
         }
     }
 
-    /// Nearest-texel lookup at (u, v) in [0,1)^2.
+    /// Nearest-texel radiance at (u, v) in [0,1)^2, at the path's wavelengths.
     #[inline]
-    fn lookup(&self, uv: Vec2) -> [f32; 3] {
+    fn radiance(&self, uv: Vec2, lambda: &SampledWavelengths) -> SampledSpectrum {
         let x = ((uv.x * self.width as f32) as i64).rem_euclid(self.width as i64) as usize;
         let y = ((uv.y * self.height as f32) as i64).clamp(0, self.height as i64 - 1) as usize;
-        self.texels[y * self.width as usize + x]
+        let (poly, scale) = &self.spectra[y * self.width as usize + x];
+        SampledSpectrum(lambda.lambda.map(|l| scale * poly.eval(l) * d65(l)))
     }
 
     /// Mean RGB weighted by solid angle.
@@ -148,8 +166,7 @@ impl InfiniteLight {
         match &self.map {
             Some(map) => {
                 let wl = (self.world_to_light * dir).normalize_or_zero();
-                let rgb = map.lookup(direction_to_uv(wl));
-                crate::color::rgb_illuminant(rgb, lambda) * self.scale
+                map.radiance(direction_to_uv(wl), lambda) * self.scale
             }
             None => SampledSpectrum::zero(),
         }
