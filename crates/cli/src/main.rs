@@ -1,6 +1,8 @@
-//! The `cherenkov` command line: render scenes, inspect them, and print Cherenkov spectra.
+//! The `cherenkov` command line: render scenes (whole, in shards, with checkpoints), merge partial
+//! renders, inspect scenes, and print Cherenkov spectra.
 
 mod info;
+mod merge;
 mod render;
 mod spectrum;
 
@@ -19,6 +21,8 @@ struct Cli {
 enum Command {
     /// Render a scene (the built-in example when none is given).
     Render(render::Args),
+    /// Add partial renders (shards, checkpoints) and write the images.
+    Merge(merge::Args),
     /// Parse a scene and print what it holds.
     Info(info::Args),
     /// Print the Cherenkov spectrum of a particle in a medium.
@@ -28,6 +32,7 @@ enum Command {
 fn main() -> ExitCode {
     match Cli::parse().command {
         Command::Render(a) => render::run(a),
+        Command::Merge(a) => merge::run(a),
         Command::Info(a) => info::run(a),
         Command::Spectrum(a) => spectrum::run(a),
     }

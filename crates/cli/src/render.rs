@@ -2,18 +2,26 @@
 //!
 //! Flags override the scene's own settings. Errors print `file:line:col: ...`, exit non-zero and write
 //! nothing. Images are written atomically, so an interrupted render never leaves half a file.
+//!
+//! SPPM renders can be split and interrupted (see `cherenkov_render::partial`): `--shard K/N` renders
+//! the K-th of N iteration sets, an output ending in `.partial` receives the film's exact sums,
+//! `--checkpoint FILE` rewrites such a file every `--checkpoint-every` iterations or seconds and on
+//! Ctrl-C / SIGTERM (then exits 0), and `--resume FILE` continues from one.
 
-use cherenkov_film::Image;
-use cherenkov_render::integrator::sppm::{
-    render_sppm, RadiusUpdate, SppmProgress, SppmSettings, SppmStats,
+use cherenkov_film::{Film, Image};
+use cherenkov_render::integrator::sppm::{RadiusUpdate, SppmProgress, SppmSettings};
+use cherenkov_render::partial::{
+    render_session, scene_hash, sppm_settings_text, IterationSet, Partial, PauseState, Pauses,
+    RenderIdentity, SessionState, Shard, ShardMode,
 };
 use cherenkov_render::render::{render_path, PathSettings, Progress};
 use cherenkov_render::scene::RenderScene;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicU32, Ordering};
-use std::time::Duration;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 /// The built-in example scene, rendered when no scene is given.
 const EXAMPLE_SCENE: &str = include_str!("../scenes/example.pbrt");
@@ -62,6 +70,75 @@ pub struct Args {
     /// No progress bar.
     #[arg(long, short = 'q')]
     pub quiet: bool,
+    /// Render only shard K of N (0 <= K < N) of the SPPM iterations; pair with `-o FILE.partial`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// How shards split the iterations: contiguous blocks or interleaved (i mod N = K).
+    #[arg(long = "shard-mode", value_enum, default_value_t = ShardModeArg::Contiguous)]
+    pub shard_mode: ShardModeArg,
+    /// Keep a checkpoint (a partial file) here, rewritten atomically as the render goes and on
+    /// Ctrl-C / SIGTERM, after which the render exits 0.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// Checkpoint cadence: a number of iterations (`10`) or a time (`90s`, `15m`, `2h`); default 10m.
+    #[arg(long = "checkpoint-every", value_name = "N|TIME", value_parser = parse_cadence)]
+    pub checkpoint_every: Option<Cadence>,
+    /// Continue from this checkpoint or partial file (same scene and settings).
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
+}
+
+/// `--shard-mode` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShardModeArg {
+    /// Shard K renders iterations [K I / N, (K + 1) I / N).
+    Contiguous,
+    /// Shard K renders the iterations i with i mod N = K.
+    Interleaved,
+}
+
+/// How often checkpoints are written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cadence {
+    /// Every this many iterations.
+    Iterations(u32),
+    /// Every this much time.
+    Time(Duration),
+}
+
+fn parse_cadence(s: &str) -> Result<Cadence, String> {
+    let t = s.trim();
+    let split = t
+        .find(|c: char| !c.is_ascii_digit() && c != '.')
+        .unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let bad =
+        || format!("expected a number of iterations or a time like 30s, 10m, 1h; found '{s}'");
+    if unit.is_empty() {
+        let n: u32 = num.parse().map_err(|_| bad())?;
+        if n == 0 {
+            return Err("checkpoint every 0 iterations: use 1 or more".to_string());
+        }
+        return Ok(Cadence::Iterations(n));
+    }
+    let v: f64 = num.parse().map_err(|_| bad())?;
+    let secs = match unit {
+        "s" => v,
+        "m" => v * 60.0,
+        "h" => v * 3600.0,
+        _ => return Err(bad()),
+    };
+    if !(secs > 0.0 && secs < 1e9) {
+        return Err(bad());
+    }
+    Ok(Cadence::Time(Duration::from_secs_f64(secs)))
+}
+
+/// True if `path` names a partial file.
+pub fn is_partial_path(p: &Path) -> bool {
+    p.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("partial"))
 }
 
 fn parse_resolution(s: &str) -> Result<(u32, u32), String> {
@@ -110,6 +187,12 @@ fn render(args: &Args) -> Result<(), String> {
             eprintln!("warning: {}: {}", w.loc, w.message);
         }
     }
+    let partial_mode = args.shard.is_some()
+        || args.checkpoint.is_some()
+        || args.resume.is_some()
+        || args.outputs.iter().any(|o| is_partial_path(o));
+    // The scene as parsed; the overrides below are settings, hashed separately.
+    let source_hash = partial_mode.then(|| scene_hash(&scene));
     if let Some((w, h)) = args.resolution {
         scene.film.x_resolution = w;
         scene.film.y_resolution = h;
@@ -139,9 +222,21 @@ fn render(args: &Args) -> Result<(), String> {
             .and_then(|e| e.to_str())
             .map(|e| e.to_ascii_lowercase())
         {
-            Some(e) if e == "exr" || e == "png" => {}
-            _ => return Err(format!("{}: output must end in .exr or .png", o.display())),
+            Some(e) if e == "exr" || e == "png" || e == "partial" => {}
+            _ => {
+                return Err(format!(
+                    "{}: output must end in .exr, .png or .partial",
+                    o.display()
+                ))
+            }
         }
+    }
+    if partial_mode && integrator != "sppm" {
+        return Err(
+            "--shard, --checkpoint, --resume and .partial outputs need the SPPM integrator \
+             (--integrator sppm): the path tracer cannot be split yet"
+                .to_string(),
+        );
     }
 
     if let Some(n) = args.threads {
@@ -158,11 +253,15 @@ fn render(args: &Args) -> Result<(), String> {
         }
     }
     let (image, metadata, summary, rejected) = if integrator == "sppm" {
-        render_sppm_cmd(args, &scene, &built, &scene_name, &outputs)?
+        match render_sppm_cmd(args, &scene, &built, &scene_name, &outputs, source_hash)? {
+            Some(r) => r,
+            // Interrupted: the checkpoint is written and the message printed.
+            None => return Ok(()),
+        }
     } else {
         render_path_cmd(args, &scene, &built, &scene_name)
     };
-    for o in &outputs {
+    for o in outputs.iter().filter(|o| !is_partial_path(o)) {
         let meta: Vec<(&str, String)> = metadata.iter().map(|(k, v)| (*k, v.clone())).collect();
         cherenkov_film::write_image(o, &image, args.exposure, &meta)?;
     }
@@ -256,13 +355,11 @@ fn render_path_cmd(
     )
 }
 
-fn render_sppm_cmd(
+/// SPPM settings from the flags and the scene's integrator, and its `imagewritefrequency`.
+fn sppm_settings(
     args: &Args,
     scene: &cherenkov_scene::Scene,
-    built: &RenderScene,
-    scene_name: &str,
-    outputs: &[PathBuf],
-) -> Result<Rendered, String> {
+) -> Result<(SppmSettings, Option<u32>), String> {
     let p = &scene.integrator.params;
     let iterations = args
         .iterations
@@ -311,73 +408,233 @@ fn render_sppm_cmd(
     let write_every = p
         .int("imagewritefrequency")
         .filter(|&v| v > 0)
-        .map(|v| v as u32);
-    let bar = progress_bar(args.quiet, iterations as u64, "iterations");
-    // Iterations finished in earlier blocks (imagewritefrequency renders in blocks).
-    let offset = AtomicU32::new(0);
+        .map(|v| v.min(u32::MAX as i64) as u32);
+    Ok((settings, write_every))
+}
+
+/// Sets a flag on the first Ctrl-C or SIGTERM; a second one ends the process at once.
+fn stop_on_signals() -> Result<Arc<AtomicBool>, String> {
+    let flag = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        // Registered first, so it sees the flag still unset on the first signal.
+        signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))
+            .map_err(|e| format!("cannot install a signal handler: {e}"))?;
+        signal_hook::flag::register(sig, Arc::clone(&flag))
+            .map_err(|e| format!("cannot install a signal handler: {e}"))?;
+    }
+    Ok(flag)
+}
+
+/// The partial file of a film holding `done`.
+fn partial_of(identity: &RenderIdentity, settings: &SppmSettings, st: &PauseState) -> Partial {
+    Partial {
+        identity: identity.clone(),
+        seed: settings.seed,
+        total_iterations: settings.iterations,
+        photons_per_iteration: settings.photons_per_iteration.max(1),
+        photons: st.photons,
+        iterations: st.done.clone(),
+        rejected: st.film.rejected_samples(),
+        render_seconds: st.seconds,
+        full: st.film.full_resolution(),
+        bounds: st.film.bounds(),
+        sums: st.film.sums().to_vec(),
+    }
+}
+
+/// Renders SPPM; `None` if a signal stopped it (the checkpoint then holds the progress).
+fn render_sppm_cmd(
+    args: &Args,
+    scene: &cherenkov_scene::Scene,
+    built: &RenderScene,
+    scene_name: &str,
+    outputs: &[PathBuf],
+    source_hash: Option<[u8; 32]>,
+) -> Result<Option<Rendered>, String> {
+    let (settings, write_every) = sppm_settings(args, scene)?;
+    let iterations = settings.iterations;
+    let photons = settings.photons_per_iteration;
+    let film = Film::new(&built.film);
+    let identity = match source_hash {
+        Some(scene_hash) => {
+            if settings.radius_update == RadiusUpdate::Pixel {
+                return Err(
+                    "radiusupdate \"pixel\" ties every iteration to the ones before it, so it cannot \
+                     be sharded, checkpointed or resumed; use radiusupdate \"global\""
+                        .to_string(),
+                );
+            }
+            Some(RenderIdentity {
+                scene_hash,
+                settings: sppm_settings_text(&settings, film.full_resolution(), film.bounds()),
+            })
+        }
+        None => None,
+    };
+    let mode = match args.shard_mode {
+        ShardModeArg::Contiguous => ShardMode::Contiguous,
+        ShardModeArg::Interleaved => ShardMode::Interleaved,
+    };
+    let target = match &args.shard {
+        Some(s) => Shard::parse(s, mode)?.iterations(iterations),
+        None => IterationSet::from_range(0..iterations),
+    };
+    let mut state = SessionState {
+        film,
+        done: IterationSet::new(),
+        photons: 0,
+        seconds: 0.0,
+    };
+    if let (Some(path), Some(identity)) = (&args.resume, &identity) {
+        let p = Partial::read(path)?;
+        if let Some(why) = identity.mismatch(&p.identity) {
+            return Err(format!("{}: cannot resume from it: {why}", path.display()));
+        }
+        if !target.includes(&p.iterations) {
+            return Err(format!(
+                "{}: cannot resume from it: it holds iterations {} but this render covers {target}",
+                path.display(),
+                p.iterations
+            ));
+        }
+        state = SessionState {
+            film: p.film()?,
+            done: p.iterations.clone(),
+            photons: p.photons,
+            seconds: p.render_seconds,
+        };
+        if !args.quiet {
+            eprintln!("resuming from {}: {}", path.display(), p.summary());
+        }
+    }
+
+    let cadence = args.checkpoint.as_ref().map(|_| {
+        args.checkpoint_every
+            .unwrap_or(Cadence::Time(Duration::from_secs(600)))
+    });
+    let pauses = Pauses {
+        every_iterations: [
+            write_every,
+            match cadence {
+                Some(Cadence::Iterations(n)) => Some(n),
+                _ => None,
+            },
+        ]
+        .into_iter()
+        .flatten()
+        .min(),
+        every: match cadence {
+            Some(Cadence::Time(d)) => Some(d),
+            _ => None,
+        },
+    };
+    let stop_flag = match &args.checkpoint {
+        Some(_) => Some(stop_on_signals()?),
+        None => None,
+    };
+    let should_stop = || {
+        stop_flag
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
+    };
+    if let (Some(path), Some(cadence), false) = (&args.checkpoint, cadence, args.quiet) {
+        let every = match cadence {
+            Cadence::Iterations(n) => format!("{n} iterations"),
+            Cadence::Time(d) => format!("{:.0} s", d.as_secs_f64()),
+        };
+        eprintln!(
+            "checkpointing to {} every {every} and on Ctrl-C / SIGTERM",
+            path.display()
+        );
+    }
+
+    let todo_count = target.difference(&state.done).len();
+    let bar = progress_bar(args.quiet, todo_count, "iterations");
     let report = |pr: SppmProgress| {
-        let total_done = offset.load(Ordering::Relaxed) + pr.iterations_done;
-        bar.set_position(total_done as u64);
+        bar.set_position(pr.iterations_done as u64);
         let secs = pr.elapsed.as_secs_f64().max(1e-9);
         bar.set_message(format!(
             "{} photons, {:.0} photons/s",
-            total_done as u64 * photons,
+            pr.photons,
             pr.photons as f64 / secs
         ));
     };
-    let mut film = cherenkov_film::Film::new(&built.film);
-    let mut stats: Option<SppmStats> = None;
-    let mut next = 0u32;
-    let start = std::time::Instant::now();
-    // With imagewritefrequency, render in blocks and write the running image after each block.
-    let block = write_every.unwrap_or(iterations).max(1);
-    while next < iterations {
-        let end = (next + block).min(iterations);
-        let mut s = settings.clone();
-        s.time_limit = settings
-            .time_limit
-            .map(|t| t.saturating_sub(start.elapsed()));
-        let out = render_sppm(built, &s, next..end, &mut film, &report, &|| false);
-        let stopped_early = out.iterations.end < end;
-        next = out.iterations.end;
-        offset.store(next, Ordering::Relaxed);
-        stats = Some(match stats.take() {
-            None => out,
-            Some(mut acc) => {
-                acc.iterations = acc.iterations.start..out.iterations.end;
-                acc.photons += out.photons;
-                acc.camera_time += out.camera_time;
-                acc.photon_time += out.photon_time;
-                acc.grid_entries = acc.grid_entries.max(out.grid_entries);
-                acc
-            }
-        });
-        if write_every.is_some() && next < iterations && !stopped_early {
-            for o in outputs {
-                cherenkov_film::write_image(o, &film.image(0.0), args.exposure, &[])?;
+    let start = Instant::now();
+    let mut last_checkpoint = (Instant::now(), state.done.len());
+    let mut last_image = state.done.len();
+    let mut on_pause = |st: &PauseState| -> Result<(), String> {
+        if let (Some(path), Some(identity), Some(cadence)) = (&args.checkpoint, &identity, cadence)
+        {
+            let due = match cadence {
+                Cadence::Iterations(n) => st.done.len() >= last_checkpoint.1 + u64::from(n),
+                Cadence::Time(d) => last_checkpoint.0.elapsed() >= d,
+            };
+            if due || st.done.includes(&target) {
+                partial_of(identity, &settings, st).write(path)?;
+                last_checkpoint = (Instant::now(), st.done.len());
             }
         }
-        if stopped_early {
-            break;
+        if let Some(n) = write_every {
+            if st.done.len() >= last_image + u64::from(n) && !st.done.includes(&target) {
+                for o in outputs.iter().filter(|o| !is_partial_path(o)) {
+                    cherenkov_film::write_image(o, &st.film.image(0.0), args.exposure, &[])?;
+                }
+                last_image = st.done.len();
+            }
+        }
+        Ok(())
+    };
+    let end = render_session(
+        built,
+        &settings,
+        &target,
+        &mut state,
+        pauses,
+        &report,
+        &should_stop,
+        &mut on_pause,
+    )?;
+    bar.finish_and_clear();
+    if end.stopped {
+        if let (Some(path), Some(identity)) = (&args.checkpoint, &identity) {
+            partial_of(identity, &settings, &state.pause_state()).write(path)?;
+            eprintln!(
+                "interrupted: checkpoint {} holds iterations {} of {target}; continue with --resume {}",
+                path.display(),
+                state.done,
+                path.display()
+            );
+        }
+        return Ok(None);
+    }
+    if let Some(identity) = &identity {
+        let partial = partial_of(identity, &settings, &state.pause_state());
+        for o in outputs.iter().filter(|o| is_partial_path(o)) {
+            partial.write(o)?;
         }
     }
-    bar.finish_and_clear();
-    let out = stats.ok_or("no iterations to render")?;
     let secs = start.elapsed().as_secs_f64();
     let mut metadata = common_metadata(scene_name, "sppm", settings.seed, settings.max_depth, secs);
-    let done = out.iterations.end - out.iterations.start;
+    let done = state.done.len();
     metadata.push(("iterations", done.to_string()));
     metadata.push(("photonsPerIteration", photons.to_string()));
-    metadata.push(("initialRadius", out.initial_radius.to_string()));
+    let radius = end
+        .initial_radius
+        .map_or("none".to_string(), |r| format!("{r:.4}"));
+    if let Some(r) = end.initial_radius {
+        metadata.push(("initialRadius", r.to_string()));
+    }
+    let covered = if done == u64::from(iterations) {
+        String::new()
+    } else {
+        format!(" (iterations {} of {iterations})", state.done)
+    };
     let summary = format!(
-        "{done} iterations x {photons} photons, radius {:.4}, {secs:.2} s, {:.0} photons/s (camera {:.2} s, photons {:.2} s)",
-        out.initial_radius,
-        out.photons as f64 / secs.max(1e-9),
-        out.camera_time.as_secs_f64(),
-        out.photon_time.as_secs_f64()
+        "{done} iterations{covered} x {photons} photons, radius {radius}, {secs:.2} s, {:.0} photons/s",
+        (end.rendered * photons) as f64 / secs.max(1e-9),
     );
-    let rejected = film.rejected_samples();
-    Ok((film.image(0.0), metadata, summary, rejected))
+    let rejected = state.film.rejected_samples();
+    Ok(Some((state.film.image(0.0), metadata, summary, rejected)))
 }
 
 /// Where the images go: `-o` paths, else the scene's Film filename, else `cherenkov.png` + `cherenkov.exr`.

@@ -8,8 +8,9 @@
 //! Each pixel keeps the filter-weighted sum of linear-sRGB samples, the sum of the weights, and a
 //! separate unweighted splat sum (photons, light tracing). Samples are importance-sampled from the
 //! filter (see [`crate::filter`]), so every sample belongs to exactly one pixel and disjoint rows can be
-//! filled in parallel. Sums are f64 and merges add in a fixed order, so a render split over threads or
-//! machines resolves to the same image whatever the scheduling.
+//! filled in parallel. Sums are fixed-point integers ([`PixelSum`]: each sample rounded once to a
+//! multiple of 2^-64, then added exactly), so a render split over threads, processes or machines and
+//! merged in any order resolves to the same bits as one uninterrupted render.
 
 use crate::image::Image;
 use cherenkov_scene::description::FilmDesc;
@@ -67,62 +68,123 @@ impl PixelBounds {
     }
 }
 
-/// The running sums of one pixel.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+/// Binary digits after the point of the fixed-point sums: a sum of `n` holds the value n * 2^-64.
+pub const FIXED_FRACTION_BITS: u32 = 64;
+
+/// Largest magnitude one sample (weight * value), weight or splat may have; larger ones are
+/// rejected like non-finite ones. 2^40 in fixed point is 2^104, so 2^23 such samples (8 million)
+/// still fit an i128 sum.
+pub const MAX_SAMPLE_MAGNITUDE: f64 = (1u64 << 40) as f64;
+
+/// 2^FIXED_FRACTION_BITS as an f64 (exact).
+const FIXED_ONE: f64 = (1u128 << FIXED_FRACTION_BITS) as f64;
+
+/// A value in [-MAX_SAMPLE_MAGNITUDE, MAX_SAMPLE_MAGNITUDE] to fixed point, rounded to nearest.
+#[inline]
+fn to_fixed(v: f64) -> Option<i128> {
+    if v.is_finite() && v.abs() <= MAX_SAMPLE_MAGNITUDE {
+        // Exact: the scale is a power of two and the result stays far inside f64's range.
+        Some((v * FIXED_ONE).round() as i128)
+    } else {
+        None
+    }
+}
+
+/// A fixed-point sum back to f64 (rounded to nearest).
+#[inline]
+pub fn fixed_to_f64(v: i128) -> f64 {
+    v as f64 / FIXED_ONE
+}
+
+/// The running sums of one pixel, in fixed point with [`FIXED_FRACTION_BITS`] fraction bits.
+///
+/// Each sample is rounded once to a multiple of 2^-64 and the sums are integers, so addition is
+/// associative: a render split into any pieces and merged in any order has the very same bits as one
+/// uninterrupted render. Sums add with wrapping arithmetic (still associative), so an intermediate
+/// overflow is harmless as long as the final sum fits, which [`MAX_SAMPLE_MAGNITUDE`] guarantees for
+/// 2^23 samples at the largest magnitude.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct PixelSum {
-    /// Sum of weight * rgb.
-    pub rgb: [f64; 3],
-    /// Sum of weights.
-    pub weight: f64,
-    /// Unweighted splat sum.
-    pub splat: [f64; 3],
+    /// Sum of weight * rgb, in units of 2^-FIXED_FRACTION_BITS.
+    pub rgb: [i128; 3],
+    /// Sum of weights, in units of 2^-FIXED_FRACTION_BITS.
+    pub weight: i128,
+    /// Unweighted splat sum, in units of 2^-FIXED_FRACTION_BITS.
+    pub splat: [i128; 3],
 }
 
 impl PixelSum {
     #[inline]
     fn add_sample(&mut self, rgb: [f32; 3], weight: f32) -> bool {
-        if !(rgb.iter().all(|v| v.is_finite()) && weight.is_finite()) {
-            return false;
-        }
         let w = f64::from(weight);
-        for (sum, v) in self.rgb.iter_mut().zip(rgb) {
-            *sum += w * f64::from(v);
+        // f32 * f32 is exact in f64, so each term is rounded once, by to_fixed.
+        let (Some(r), Some(g), Some(b), Some(wf)) = (
+            to_fixed(w * f64::from(rgb[0])),
+            to_fixed(w * f64::from(rgb[1])),
+            to_fixed(w * f64::from(rgb[2])),
+            to_fixed(w),
+        ) else {
+            return false;
+        };
+        for (sum, v) in self.rgb.iter_mut().zip([r, g, b]) {
+            *sum = sum.wrapping_add(v);
         }
-        self.weight += w;
+        self.weight = self.weight.wrapping_add(wf);
         true
     }
 
     #[inline]
     fn add_splat(&mut self, rgb: [f32; 3]) -> bool {
-        if !rgb.iter().all(|v| v.is_finite()) {
+        let (Some(r), Some(g), Some(b)) = (
+            to_fixed(f64::from(rgb[0])),
+            to_fixed(f64::from(rgb[1])),
+            to_fixed(f64::from(rgb[2])),
+        ) else {
             return false;
-        }
-        for (sum, v) in self.splat.iter_mut().zip(rgb) {
-            *sum += f64::from(v);
+        };
+        for (sum, v) in self.splat.iter_mut().zip([r, g, b]) {
+            *sum = sum.wrapping_add(v);
         }
         true
     }
 
     fn merge(&mut self, o: &PixelSum) {
         for c in 0..3 {
-            self.rgb[c] += o.rgb[c];
-            self.splat[c] += o.splat[c];
+            self.rgb[c] = self.rgb[c].wrapping_add(o.rgb[c]);
+            self.splat[c] = self.splat[c].wrapping_add(o.splat[c]);
         }
-        self.weight += o.weight;
+        self.weight = self.weight.wrapping_add(o.weight);
+    }
+
+    /// The weighted sum of each channel as f64.
+    pub fn rgb_f64(&self) -> [f64; 3] {
+        self.rgb.map(fixed_to_f64)
+    }
+
+    /// The sum of weights as f64.
+    pub fn weight_f64(&self) -> f64 {
+        fixed_to_f64(self.weight)
+    }
+
+    /// The splat sum of each channel as f64.
+    pub fn splat_f64(&self) -> [f64; 3] {
+        self.splat.map(fixed_to_f64)
     }
 
     /// sum / weight + splat * splat_scale, with anything non-finite (or a zero weight) giving 0.
     fn resolve(&self, splat_scale: f64) -> [f32; 3] {
+        let weight = self.weight_f64();
+        let (rgb, splat) = (self.rgb_f64(), self.splat_f64());
         std::array::from_fn(|c| {
-            let mut v = if self.weight != 0.0 {
-                self.rgb[c] / self.weight
+            let mut v = if self.weight != 0 {
+                rgb[c] / weight
             } else {
                 0.0
             };
             if !v.is_finite() {
                 v = 0.0;
             }
-            let s = self.splat[c] * splat_scale;
+            let s = splat[c] * splat_scale;
             if s.is_finite() {
                 v += s;
             }
@@ -457,7 +519,7 @@ mod tests {
         assert_eq!(whole.image(1.0), banded.image(1.0));
         let mut sum = whole.clone();
         sum.try_merge(&banded).unwrap();
-        assert_eq!(sum.sums()[3].weight, 1.0);
+        assert_eq!(sum.sums()[3].weight_f64(), 1.0);
         assert_eq!(sum.image(1.0), whole.image(1.0));
         assert_eq!(sum.rejected_samples(), 2);
         let mut other = Film::new(&desc(7, 5, [0.0, 1.0, 0.0, 1.0]));
@@ -467,7 +529,7 @@ mod tests {
         other.add_sample(2, 1, [5.0; 3], 1.0);
         let mut partial = whole.clone();
         partial.merge(&other);
-        assert_eq!(partial.sums()[2].weight, 1.5);
+        assert_eq!(partial.sums()[2].weight_f64(), 1.5);
         assert_eq!(partial.sums()[3], whole.sums()[3]);
         let rebuilt = Film::from_sums(
             sum.full_resolution(),
@@ -479,6 +541,83 @@ mod tests {
         assert_eq!(rebuilt.image(1.0), sum.image(1.0));
         assert_eq!(rebuilt.rejected_samples(), 2);
         assert!(Film::from_sums((7, 5), sum.bounds(), vec![], 0).is_err());
+    }
+
+    #[test]
+    fn sums_are_exact_whatever_the_split_and_merge_order() {
+        let d = desc(3, 2, [0.0, 1.0, 0.0, 1.0]);
+        // Values spanning many binary orders, whose f64 sum depends on the order of additions.
+        let mut rng = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            let m = (rng >> 40) as f32 / (1u64 << 24) as f32;
+            m * 2f32.powi((rng % 40) as i32 - 20)
+        };
+        let samples: Vec<[f32; 3]> = (0..600).map(|_| [next(), next(), next()]).collect();
+        let fill = |range: std::ops::Range<usize>| {
+            let mut f = Film::new(&d);
+            for (i, s) in samples[range.clone()].iter().enumerate() {
+                let k = range.start + i;
+                f.add_sample((k % 3) as u32, (k / 3 % 2) as u32, *s, 1.0);
+                f.add_splat((k % 3) as u32, 0, *s);
+            }
+            f
+        };
+        let whole = fill(0..600);
+        for cuts in [
+            vec![0, 600],
+            vec![0, 1, 600],
+            vec![0, 200, 400, 600],
+            vec![0, 7, 8, 333, 599, 600],
+        ] {
+            let parts: Vec<Film> = cuts.windows(2).map(|c| fill(c[0]..c[1])).collect();
+            let mut forward = Film::new(&d);
+            for p in &parts {
+                forward.try_merge(p).unwrap();
+            }
+            let mut backward = Film::new(&d);
+            for p in parts.iter().rev() {
+                backward.try_merge(p).unwrap();
+            }
+            assert_eq!(forward.sums(), whole.sums());
+            assert_eq!(backward.sums(), whole.sums());
+        }
+        // The plain f64 sums of the same values do depend on the order: the test has teeth.
+        let f64_sum =
+            |it: &mut dyn Iterator<Item = &[f32; 3]>| it.fold(0.0f64, |a, s| a + f64::from(s[0]));
+        assert_ne!(
+            f64_sum(&mut samples.iter()).to_bits(),
+            f64_sum(&mut samples.iter().rev()).to_bits()
+        );
+    }
+
+    #[test]
+    fn fixed_point_keeps_f32_samples_exactly_and_rejects_huge_ones() {
+        let mut f = Film::new(&desc(2, 1, [0.0, 1.0, 0.0, 1.0]));
+        let v = 1.234_567_8e-3f32;
+        f.add_sample(0, 0, [v, 1e9, 1.0 / 3.0], 0.75);
+        let s = f.sums()[0];
+        assert_eq!(s.rgb_f64()[0], f64::from(v) * 0.75);
+        assert_eq!(s.rgb_f64()[1], 0.75e9);
+        assert_eq!(s.weight_f64(), 0.75);
+        f.add_sample(1, 0, [2e12, 0.0, 0.0], 1.0);
+        f.add_splat(1, 0, [0.0, -3e12, 0.0]);
+        assert_eq!(f.rejected_samples(), 2);
+        assert_eq!(f.sums()[1], PixelSum::default());
+        // Wrapping sums are associative: an intermediate overflow cancels out.
+        let big = PixelSum {
+            weight: i128::MAX,
+            ..PixelSum::default()
+        };
+        let mut a = big;
+        a.merge(&big);
+        a.merge(&PixelSum {
+            weight: -i128::MAX,
+            ..PixelSum::default()
+        });
+        assert_eq!(a.weight, i128::MAX);
     }
 
     #[test]

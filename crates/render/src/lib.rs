@@ -10,6 +10,7 @@ pub mod distribution;
 pub mod envmap;
 pub mod integrator;
 pub mod light;
+pub mod partial;
 pub mod render;
 pub mod sampler;
 pub mod scene;
