@@ -214,7 +214,7 @@ pub(crate) fn integrator(
     IntegratorDesc {
         name: name.into(),
         max_depth,
-        params: p.into_list(),
+        params: p.into_list(w),
         loc,
     }
 }

@@ -129,7 +129,7 @@ pub(crate) fn light(
         }
         "cherenkov" => {
             let list = std::mem::take(p);
-            return Some(LightKind::Cherenkov(list.into_list()));
+            return Some(LightKind::Cherenkov(list.into_list(w)));
         }
         _ => {
             w.push(Warning {
@@ -169,7 +169,7 @@ pub(crate) fn area_light(
                 power: p.float("power", w).map(|v| v as f32),
             })
         }
-        "cherenkov" => Some(AreaLightDesc::Cherenkov(std::mem::take(p).into_list())),
+        "cherenkov" => Some(AreaLightDesc::Cherenkov(std::mem::take(p).into_list(w))),
         _ => {
             w.push(Warning {
                 loc,

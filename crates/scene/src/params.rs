@@ -485,8 +485,20 @@ impl Params {
         }
     }
 
-    /// The whole list, for parts that read their own parameters (all count as used).
-    pub fn into_list(self) -> ParamList {
+    /// The whole list, for parts that read their own parameters (all count as used). A pbrt-v3
+    /// blackbody scale has no place in a raw list, so one other than 1 warns.
+    pub fn into_list(self, w: &mut Vec<Warning>) -> ParamList {
+        for (p, &k) in self.list.iter().zip(&self.bb_scale) {
+            if k != 1.0 {
+                w.push(Warning {
+                    loc: p.loc.clone(),
+                    message: format!(
+                        "the blackbody scale {k} of \"{}\" cannot apply here; 1 is used instead",
+                        p.name
+                    ),
+                });
+            }
+        }
         ParamList(self.list)
     }
 }

@@ -435,7 +435,7 @@ impl Parser {
                 self.scene.media.push(MediumDesc {
                     name: name.clone(),
                     kind,
-                    params: p.into_list(),
+                    params: p.into_list(&mut self.scene.warnings),
                     transform: self.state.ctm[0],
                     loc,
                 });

@@ -416,4 +416,10 @@ fn v3_blackbody_scale_outside_lights_warns() {
         20,
         "blackbody scale 2",
     );
+    warns(
+        "MakeNamedMedium \"m\" \"string type\" \"homogeneous\" \"blackbody Le\" [ 5000 3 ]",
+        1,
+        49,
+        "blackbody scale 3",
+    );
 }
