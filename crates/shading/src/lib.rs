@@ -4,6 +4,8 @@
 //! upsampling, [`spectrum`]), textures are looked up here ([`texture`]), and materials turn a surface hit
 //! into a [`Bsdf`] evaluated at the path's wavelengths ([`material`], [`bxdf`]).
 
+#![warn(missing_docs)]
+
 pub mod bsdf;
 pub mod bxdf;
 pub mod image;

@@ -1,6 +1,12 @@
 //! Float and spectrum textures: constant, imagemap (bilinear, repeat/black/clamp, scale, invert), 2D
 //! checkerboard, scale and mix, all with pbrt's (u, v) mapping `s = su u + du`, `t = sv v + dv`.
 //!
+//! ```text
+//! Texture "wood" "spectrum" "imagemap" "string filename" "textures/wood1.tga" "float uscale" 4
+//! Texture "checks" "spectrum" "checkerboard" "rgb tex1" [0.1 0.1 0.1] "rgb tex2" [0.9 0.9 0.9]
+//! Material "diffuse" "texture reflectance" "wood"
+//! ```
+//!
 //! Image textures keep their RGB texels and turn a looked-up RGB into a spectrum per lookup, through the
 //! coarse Jakob-Hanika table ([`crate::spectrum::rgb2spec::SigmoidTable`]), as an albedo (clamped to
 //! [0, 1]) or, for unbounded parameters, scaled into range first.

@@ -1,6 +1,13 @@
 //! Materials: the scene's material descriptions compiled once, then turned into a [`Bsdf`] per hit at
 //! the path's wavelengths.
 //!
+//! ```text
+//! Material "dielectric" "spectrum eta" "glass-F11"            # dispersive: keeps one wavelength
+//! Material "conductor" "spectrum eta" "metal-Au-eta" "spectrum k" "metal-Au-k" "float roughness" 0.1
+//! Material "coateddiffuse" "rgb reflectance" [0.6 0.2 0.1] "float roughness" 0
+//! Material "plastic" "rgb Kd" [0.5 0.5 0.5] "rgb Ks" [0.2 0.2 0.2] "float roughness" 0.05   # pbrt-v3
+//! ```
+//!
 //! pbrt-v4 materials follow pbrt-v4; pbrt-v3's `plastic`, `substrate`, `uber` and `translucent` are
 //! built from pbrt-v3's own lobes ([`crate::bxdf::lobes`]), `plastic` with pbrt-v3's Fresnel
 //! (`FresnelDielectric(1.5, 1)`, i.e. reflectance for light leaving a 1.5 medium, as pbrt-v3 has it).
