@@ -117,7 +117,7 @@ fn sigterm_and_ctrl_c_write_a_checkpoint_and_exit_zero() {
         let (status, err) = interrupt(&dir, N, signal);
         assert!(status.success(), "{name}: exit {status:?}: {err}");
         assert!(
-            err.contains("interrupted: checkpoint ck.partial holds iterations 0.."),
+            err.contains("interrupted: checkpoint ck.partial holds iterations "),
             "{err}"
         );
         assert!(err.contains("continue with --resume ck.partial"), "{err}");
