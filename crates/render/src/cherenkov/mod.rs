@@ -9,16 +9,18 @@
 //! AttributeEnd
 //! ```
 //! At scene build every emitter traces its particles through the scene's media ([`media`], [`tracks`]);
-//! the tracks then emit photons for SPPM ([`light`]). Parameters: [`params`].
+//! the tracks then emit photons for SPPM ([`light`]). Parameters: [`params`]; `cherenkov info`: [`report`].
 
 pub mod light;
 pub mod media;
 pub mod params;
+pub mod report;
 pub mod tracks;
 
 pub use light::{CherenkovLight, TrackReport};
 pub use media::SceneMedia;
 pub use params::{EmitterParams, Sampling, Subluminal, SurfaceDirection};
+pub use report::track_summary;
 pub use tracks::{Segment, Source, TrackSet};
 
 use cherenkov_core::math::Vec3;
