@@ -36,6 +36,24 @@ fn main() {
         }
         b = crop;
     }
+    if std::env::var_os("COMPARE_BLOCKS").is_some() {
+        // Per-block luminance ratio a/b, one row of blocks per line.
+        let lum = |p: [f32; 3]| 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64;
+        for by in 0..a.height / block {
+            let mut row = String::new();
+            for bx in 0..a.width / block {
+                let (mut sa, mut sb) = (0.0, 0.0);
+                for y in by * block..(by + 1) * block {
+                    for x in bx * block..(bx + 1) * block {
+                        sa += lum(a.pixels[(y * a.width + x) as usize]);
+                        sb += lum(b.pixels[(y * b.width + x) as usize]);
+                    }
+                }
+                row.push_str(&format!(" {:6.3}", sa / sb.max(1e-30)));
+            }
+            println!("{row}");
+        }
+    }
     let e = compare::block_mean_rel_error(&a, &b, block);
     let l = compare::luminance_block_error(&a, &b, block);
     println!("{} vs {} (blocks {block}x{block}):", args[1], args[2]);
