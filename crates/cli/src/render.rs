@@ -569,7 +569,7 @@ fn render_sppm_cmd(
                 Cadence::Iterations(n) => st.done.len() >= last_checkpoint.1 + u64::from(n),
                 Cadence::Time(d) => last_checkpoint.0.elapsed() >= d,
             };
-            if due || st.done.includes(&target) {
+            if due {
                 partial_of(identity, &settings, st).write(path)?;
                 last_checkpoint = (Instant::now(), st.done.len());
             }
@@ -595,9 +595,12 @@ fn render_sppm_cmd(
         &mut on_pause,
     )?;
     bar.finish_and_clear();
+    // The checkpoint ends up holding everything rendered, however the session ended.
+    if let (Some(path), Some(identity)) = (&args.checkpoint, &identity) {
+        partial_of(identity, &settings, &state.pause_state()).write(path)?;
+    }
     if end.stopped {
-        if let (Some(path), Some(identity)) = (&args.checkpoint, &identity) {
-            partial_of(identity, &settings, &state.pause_state()).write(path)?;
+        if let Some(path) = &args.checkpoint {
             eprintln!(
                 "interrupted: checkpoint {} holds iterations {} of {target}; continue with --resume {}",
                 path.display(),

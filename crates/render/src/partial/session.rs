@@ -177,3 +177,156 @@ pub fn render_session(
     }
     Ok(end)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrator::sppm::RadiusUpdate;
+    use std::sync::atomic::AtomicBool;
+
+    fn scene() -> RenderScene {
+        let text = "LookAt 0 0 5  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 40\n\
+                    Film \"rgb\" \"integer xresolution\" 8 \"integer yresolution\" 8\n\
+                    WorldBegin\nLightSource \"point\" \"point3 from\" [0 2 3] \"rgb I\" [5 5 5]\n\
+                    Material \"diffuse\"\nShape \"sphere\" \"float radius\" 1\n\
+                    Shape \"trianglemesh\" \"point3 P\" [-5 -1 -5 5 -1 -5 5 -1 5 -5 -1 5]\n\
+                    \"integer indices\" [0 1 2 0 2 3]\n";
+        let desc = cherenkov_scene::parse_str(text, "<session test>", std::path::Path::new("."))
+            .expect("parses");
+        RenderScene::build(&desc).expect("builds")
+    }
+
+    fn settings() -> SppmSettings {
+        SppmSettings {
+            iterations: 7,
+            photons_per_iteration: 500,
+            radius: Some(0.2),
+            alpha: 2.0 / 3.0,
+            max_depth: 4,
+            seed: 1,
+            radius_update: RadiusUpdate::Global,
+            time_limit: None,
+        }
+    }
+
+    fn fresh(scene: &RenderScene) -> SessionState {
+        SessionState {
+            film: Film::new(&scene.film),
+            done: IterationSet::new(),
+            photons: 0,
+            seconds: 0.0,
+        }
+    }
+
+    #[test]
+    fn pauses_split_the_render_without_changing_it() {
+        let scene = scene();
+        let s = settings();
+        let mut whole = Film::new(&scene.film);
+        render_sppm(&scene, &s, 0..7, &mut whole, &|_| {}, &|| false);
+        assert!(
+            whole.sums().iter().any(|p| p.rgb[0] > 0),
+            "the test scene is lit"
+        );
+        let mut state = fresh(&scene);
+        let mut seen = Vec::new();
+        let pauses = Pauses {
+            every_iterations: Some(3),
+            every: None,
+        };
+        let end = render_session(
+            &scene,
+            &s,
+            &IterationSet::from_ranges([0..2, 3..7]),
+            &mut state,
+            pauses,
+            &|_| {},
+            &|| false,
+            &mut |st| {
+                seen.push(st.done.to_string());
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert_eq!(seen, ["0..2, 3..4", "0..2, 3..7"]);
+        assert_eq!(
+            (end.rendered, end.stopped, end.timed_out),
+            (6, false, false)
+        );
+        assert_eq!(state.photons, 6 * 500);
+        // Iteration 2 is missing; adding it makes the whole render, bit for bit.
+        let mut rest = fresh(&scene);
+        let pauses = Pauses::default();
+        render_session(
+            &scene,
+            &s,
+            &IterationSet::from_range(0..7),
+            &mut rest,
+            pauses,
+            &|_| {},
+            &|| false,
+            &mut |_| Ok(()),
+        )
+        .unwrap();
+        assert_eq!(rest.film.sums(), whole.sums());
+        let mut two = fresh(&scene);
+        two.done = state.done.clone();
+        two.film = state.film.clone();
+        let end = render_session(
+            &scene,
+            &s,
+            &IterationSet::from_range(0..7),
+            &mut two,
+            pauses,
+            &|_| {},
+            &|| false,
+            &mut |_| Ok(()),
+        )
+        .unwrap();
+        assert_eq!(end.rendered, 1);
+        assert_eq!(two.film.sums(), whole.sums());
+    }
+
+    #[test]
+    fn a_stop_request_ends_the_session_after_whole_iterations() {
+        let scene = scene();
+        let stop = AtomicBool::new(false);
+        let mut state = fresh(&scene);
+        let end = render_session(
+            &scene,
+            &settings(),
+            &IterationSet::from_range(0..7),
+            &mut state,
+            Pauses {
+                every_iterations: Some(2),
+                every: None,
+            },
+            &|_| {},
+            &|| stop.load(Ordering::Relaxed),
+            &mut |_| {
+                stop.store(true, Ordering::Relaxed);
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert!(end.stopped);
+        assert_eq!(state.done, IterationSet::from_range(0..2));
+        // An error at a pause ends the session with that error.
+        let mut state = fresh(&scene);
+        let e = render_session(
+            &scene,
+            &settings(),
+            &IterationSet::from_range(0..7),
+            &mut state,
+            Pauses {
+                every_iterations: Some(1),
+                every: None,
+            },
+            &|_| {},
+            &|| false,
+            &mut |_| Err("disk full".to_string()),
+        )
+        .unwrap_err();
+        assert_eq!(e, "disk full");
+    }
+}
