@@ -79,15 +79,29 @@ pub const MAX_SAMPLE_MAGNITUDE: f64 = (1u64 << 40) as f64;
 /// 2^FIXED_FRACTION_BITS as an f64 (exact).
 const FIXED_ONE: f64 = (1u128 << FIXED_FRACTION_BITS) as f64;
 
-/// A value in [-MAX_SAMPLE_MAGNITUDE, MAX_SAMPLE_MAGNITUDE] to fixed point, rounded to nearest.
+/// A value in [-MAX_SAMPLE_MAGNITUDE, MAX_SAMPLE_MAGNITUDE] to fixed point, rounded to nearest (ties
+/// away from zero), i.e. `(v * 2^64).round() as i128`, computed from the bits without the slow
+/// float-to-i128 conversion.
 #[inline]
 fn to_fixed(v: f64) -> Option<i128> {
-    if v.is_finite() && v.abs() <= MAX_SAMPLE_MAGNITUDE {
-        // Exact: the scale is a power of two and the result stays far inside f64's range.
-        Some((v * FIXED_ONE).round() as i128)
-    } else {
-        None
+    // Also false for NaN.
+    if !(v.abs() <= MAX_SAMPLE_MAGNITUDE) {
+        return None;
     }
+    let bits = v.to_bits();
+    let exp = ((bits >> 52) & 0x7ff) as i32;
+    let frac = bits & ((1u64 << 52) - 1);
+    let m = if exp == 0 { frac } else { frac | (1u64 << 52) } as i128;
+    // |v| * 2^64 = m * 2^shift.
+    let shift = exp.max(1) - 1075 + FIXED_FRACTION_BITS as i32;
+    let mag = if shift >= 0 {
+        m << shift
+    } else if shift > -60 {
+        (m + (1i128 << (-shift - 1))) >> -shift
+    } else {
+        0
+    };
+    Some(if bits >> 63 == 1 { -mag } else { mag })
 }
 
 /// A fixed-point sum back to f64 (rounded to nearest).
@@ -591,6 +605,47 @@ mod tests {
             f64_sum(&mut samples.iter()).to_bits(),
             f64_sum(&mut samples.iter().rev()).to_bits()
         );
+    }
+
+    #[test]
+    fn fast_fixed_point_conversion_equals_the_float_rounding() {
+        let reference = |v: f64| (v * FIXED_ONE).round() as i128;
+        let mut x = 0x1234_5678_9abc_def1u64;
+        for i in 0..200_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            // Random bit patterns within the accepted range, plus exact ties and tiny values.
+            let v = match i % 4 {
+                0 => f64::from_bits(x) % MAX_SAMPLE_MAGNITUDE,
+                1 => (x >> 11) as f64 * 2f64.powi(-((x % 140) as i32)) * 0.5,
+                2 => ((x % 1000) as f64 + 0.5) / FIXED_ONE,
+                _ => -f64::from(f32::from_bits(x as u32 & 0x5fff_ffff)),
+            };
+            if v.is_finite() && v.abs() <= MAX_SAMPLE_MAGNITUDE {
+                assert_eq!(to_fixed(v), Some(reference(v)), "{v:e}");
+            } else {
+                assert_eq!(to_fixed(v), None, "{v:e}");
+            }
+        }
+        for v in [
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            5e-324,
+            MAX_SAMPLE_MAGNITUDE,
+            0.5 / FIXED_ONE,
+        ] {
+            assert_eq!(to_fixed(v), Some(reference(v)), "{v:e}");
+        }
+        for v in [
+            f64::NAN,
+            f64::INFINITY,
+            -f64::INFINITY,
+            MAX_SAMPLE_MAGNITUDE * 1.0001,
+        ] {
+            assert_eq!(to_fixed(v), None);
+        }
     }
 
     #[test]
