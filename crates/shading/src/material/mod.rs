@@ -167,6 +167,17 @@ fn spec_input(
             warn(format!("{what} {v} is outside [0, 1]; clamped"));
         }
     }
+    if usage == SpectrumUsage::Unbounded {
+        let negative = match t {
+            SpectrumTex::Value(SpectrumDesc::Rgb(c)) => c.iter().any(|&v| v < 0.0),
+            SpectrumTex::Value(SpectrumDesc::Constant(v)) => *v < 0.0,
+            SpectrumTex::Value(SpectrumDesc::Sampled(p)) => p.iter().any(|&(_, v)| v < 0.0),
+            _ => false,
+        };
+        if negative {
+            warn(format!("{what} has negative values; clamped to 0"));
+        }
+    }
     match TexInput::from_spectrum(t) {
         Ok(i) => i,
         Err(e) => {
