@@ -79,29 +79,21 @@ pub const MAX_SAMPLE_MAGNITUDE: f64 = (1u64 << 40) as f64;
 /// 2^FIXED_FRACTION_BITS as an f64 (exact).
 const FIXED_ONE: f64 = (1u128 << FIXED_FRACTION_BITS) as f64;
 
-/// A value in [-MAX_SAMPLE_MAGNITUDE, MAX_SAMPLE_MAGNITUDE] to fixed point, rounded to nearest (ties
-/// away from zero), i.e. `(v * 2^64).round() as i128`, computed from the bits without the slow
-/// float-to-i128 conversion.
+/// A value in [-MAX_SAMPLE_MAGNITUDE, MAX_SAMPLE_MAGNITUDE] to fixed point: `(v * 2^64).round()`
+/// (nearest, ties away from zero). Computed on the magnitude as floor(|v|) * 2^64 plus the rounded
+/// fraction, both exact in f64 and converted by single machine instructions (a float-to-i128 cast is
+/// a slow library call).
 #[inline]
 fn to_fixed(v: f64) -> Option<i128> {
-    // Also false for NaN.
-    if !(v.abs() <= MAX_SAMPLE_MAGNITUDE) {
+    let a = v.abs();
+    if a.is_nan() || a > MAX_SAMPLE_MAGNITUDE {
         return None;
     }
-    let bits = v.to_bits();
-    let exp = ((bits >> 52) & 0x7ff) as i32;
-    let frac = bits & ((1u64 << 52) - 1);
-    let m = if exp == 0 { frac } else { frac | (1u64 << 52) } as i128;
-    // |v| * 2^64 = m * 2^shift.
-    let shift = exp.max(1) - 1075 + FIXED_FRACTION_BITS as i32;
-    let mag = if shift >= 0 {
-        m << shift
-    } else if shift > -60 {
-        (m + (1i128 << (-shift - 1))) >> -shift
-    } else {
-        0
-    };
-    Some(if bits >> 63 == 1 { -mag } else { mag })
+    let whole = a.floor();
+    // a - floor(a) is exact for a >= 0, and so is its product with 2^64; the result is in [0, 2^64].
+    let frac = ((a - whole) * FIXED_ONE).round();
+    let mag = ((whole as u64 as i128) << FIXED_FRACTION_BITS) + frac as u128 as i128;
+    Some(if v.is_sign_negative() { -mag } else { mag })
 }
 
 /// A fixed-point sum back to f64 (rounded to nearest).
@@ -609,6 +601,7 @@ mod tests {
 
     #[test]
     fn fast_fixed_point_conversion_equals_the_float_rounding() {
+        // The same rounding through the slow float-to-i128 cast.
         let reference = |v: f64| (v * FIXED_ONE).round() as i128;
         let mut x = 0x1234_5678_9abc_def1u64;
         for i in 0..200_000 {
@@ -619,7 +612,7 @@ mod tests {
             let v = match i % 4 {
                 0 => f64::from_bits(x) % MAX_SAMPLE_MAGNITUDE,
                 1 => (x >> 11) as f64 * 2f64.powi(-((x % 140) as i32)) * 0.5,
-                2 => ((x % 1000) as f64 + 0.5) / FIXED_ONE,
+                2 => ((x % 1000) as f64 - 499.5) / FIXED_ONE,
                 _ => -f64::from(f32::from_bits(x as u32 & 0x5fff_ffff)),
             };
             if v.is_finite() && v.abs() <= MAX_SAMPLE_MAGNITUDE {
