@@ -92,3 +92,35 @@ fn merges_of_merges_and_pngs_match_too() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn shards_of_the_cherenkov_beam_scene_merge_bit_identically() {
+    // Particle tracks are sampled when the scene is built: every process must build the same ones.
+    let dir = scratch("beam-shards");
+    let scene = repo_root().join("scenes/cornell-beam.pbrt");
+    let mut flags = vec![scene.display().to_string()];
+    flags.extend(small(5));
+    let render_with = |extra: &[&str]| {
+        let mut args = vec!["render".to_string()];
+        args.extend(flags.iter().cloned());
+        args.extend(extra.iter().map(|s| s.to_string()));
+        let out = run(&dir, &args);
+        assert!(out.status.success(), "{}", stderr(&out));
+    };
+    render_with(&["-o", "whole.partial"]);
+    for k in 0..3 {
+        render_with(&["--shard", &format!("{k}/3"), "-o", &format!("p{k}.partial")]);
+    }
+    let out = merge(
+        &dir,
+        &["p0.partial", "p1.partial", "p2.partial", "-o", "m.partial"],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let whole = sums(&dir.join("whole.partial"));
+    assert!(
+        whole.iter().any(|p| p.rgb[2] > 0),
+        "the beam lights the box"
+    );
+    assert_eq!(sums(&dir.join("m.partial")), whole);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
