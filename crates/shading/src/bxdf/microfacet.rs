@@ -33,10 +33,16 @@ impl TrowbridgeReitz {
     /// A distribution with the given widths (clamped to be non-negative and finite).
     pub fn new(alpha_x: f32, alpha_y: f32) -> TrowbridgeReitz {
         let fix = |a: f32| if a.is_finite() { a.max(0.0) } else { 0.0 };
-        TrowbridgeReitz {
+        let mut d = TrowbridgeReitz {
             alpha_x: fix(alpha_x),
             alpha_y: fix(alpha_y),
+        };
+        if !d.effectively_smooth() {
+            // One axis rough, the other zero: keep the formulas finite (pbrt-v4 does the same).
+            d.alpha_x = d.alpha_x.max(1e-4);
+            d.alpha_y = d.alpha_y.max(1e-4);
         }
+        d
     }
 
     /// Too narrow to sample as a lobe: treat as a perfect specular surface.
@@ -166,6 +172,15 @@ mod tests {
             let m = sum / n as f64;
             assert!((m - 1.0).abs() < 0.03, "alpha {a}: {m}");
         }
+    }
+
+    #[test]
+    fn one_smooth_axis_stays_finite() {
+        let tr = TrowbridgeReitz::new(0.3, 0.0);
+        let w = Vec3::new(0.3, 0.4, 0.866).normalize();
+        assert!(tr.d(w).is_finite() && tr.lambda(w).is_finite());
+        let wm = tr.sample_wm(w, Vec2::new(0.3, 0.7));
+        assert!(wm.is_finite() && tr.pdf(w, wm).is_finite());
     }
 
     #[test]
