@@ -81,7 +81,12 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub checkpoint: Option<PathBuf>,
     /// Checkpoint cadence: a number of iterations (`10`) or a time (`90s`, `15m`, `2h`); default 10m.
-    #[arg(long = "checkpoint-every", value_name = "N|TIME", value_parser = parse_cadence)]
+    #[arg(
+        long = "checkpoint-every",
+        value_name = "N|TIME",
+        value_parser = parse_cadence,
+        requires = "checkpoint"
+    )]
     pub checkpoint_every: Option<Cadence>,
     /// Continue from this checkpoint or partial file (same scene and settings).
     #[arg(long, value_name = "FILE")]
@@ -664,4 +669,37 @@ fn output_paths(args: &Args, scene: &cherenkov_scene::Scene) -> Vec<PathBuf> {
         PathBuf::from("cherenkov.png"),
         PathBuf::from("cherenkov.exr"),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cadences_are_iterations_or_times() {
+        assert_eq!(parse_cadence("25"), Ok(Cadence::Iterations(25)));
+        assert_eq!(
+            parse_cadence("90s"),
+            Ok(Cadence::Time(Duration::from_secs(90)))
+        );
+        assert_eq!(
+            parse_cadence("1.5m"),
+            Ok(Cadence::Time(Duration::from_secs(90)))
+        );
+        assert_eq!(
+            parse_cadence("2h"),
+            Ok(Cadence::Time(Duration::from_secs(7200)))
+        );
+        for bad in ["0", "", "s", "10 days", "-5m", "1e9h", "0s", "3x"] {
+            assert!(parse_cadence(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn partial_outputs_are_told_by_extension() {
+        assert!(is_partial_path(Path::new("a/part-3.partial")));
+        assert!(is_partial_path(Path::new("X.PARTIAL")));
+        assert!(!is_partial_path(Path::new("image.exr")));
+        assert!(!is_partial_path(Path::new("partial")));
+    }
 }
