@@ -1,8 +1,9 @@
 //! Paper mode against the default (yield) mode where the paper's assumptions hold: constant indices and a
-//! particle superluminal everywhere (a beam that starts inside a block of n = 1.1 and ends inside a nested
-//! block of n = 1.8, in the Cornell box of scenes/cornell-beam.pbrt). Both must converge to the same
-//! image; the default mode, which spends photons where the yield is, gets there sooner. Prints the RMS
-//! error against a long default-mode reference after 4, 8, 16 and 32 iterations of each mode, with times.
+//! particle superluminal everywhere. scenes/ring.pbrt with its medium made n = 1.1 and a 20 cm beam whose
+//! second half runs inside a nested block of n = 1.8 (five times the yield per length). Both modes must
+//! converge to the same image; the default mode, which spends photons where the yield is, gets there
+//! sooner. Prints the relative RMS error against a long default-mode reference after 4, 8, 16 and 32
+//! iterations of each mode, with times, and the two modes' long renders against each other.
 //!
 //! `cargo run --release -p cherenkov-render --example cherenkov_modes -- [--width W] [--photons N]`
 
@@ -19,23 +20,22 @@ fn arg(args: &[String], name: &str) -> Option<u64> {
         .and_then(|v| v.parse().ok())
 }
 
+/// A block of n = 1.8 around the second half of the beam, inside ring.pbrt's medium (made n = 1.1).
 const INNER: &str = "AttributeBegin
     Material \"dielectric\" \"float eta\" [ 1.8 ]
     Shape \"trianglemesh\" \"integer indices\" [ 0 1 2 0 2 3 4 6 5 4 7 6 0 4 5 0 5 1 3 2 6 3 6 7 0 3 7 0 7 4 1 5 6 1 6 2 ]
-        \"point3 P\" [ -0.3 0.1 -0.6  0.3 0.1 -0.6  0.3 0.6 -0.6  -0.3 0.6 -0.6  -0.3 0.1 -0.1  0.3 0.1 -0.1  0.3 0.6 -0.1  -0.3 0.6 -0.1 ]
+        \"point3 P\" [ -0.3 -0.3 0.1  0.3 -0.3 0.1  0.3 0.3 0.1  -0.3 0.3 0.1  -0.3 -0.3 0.3  0.3 -0.3 0.3  0.3 0.3 0.3  -0.3 0.3 0.3 ]
 AttributeEnd
 ";
 
 fn scene(sampling: &str, width: u32) -> (cherenkov_scene::Scene, RenderScene) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-beam.pbrt");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/ring.pbrt");
     let text = std::fs::read_to_string(path)
-        .expect("scenes/cornell-beam.pbrt")
+        .expect("scenes/ring.pbrt")
         .replace("\"spectrum eta\" \"water\"", "\"float eta\" [ 1.1 ]")
         .replace(
-            "\"point3 from\" [ 0 0.42 0.99 ] \"point3 to\" [ 0 0.3 -1 ]",
-            &format!(
-                "\"point3 from\" [ 0 0.35 0.4 ] \"point3 to\" [ 0 0.35 -1 ] \"float maxlength\" [ 0.85 ] \"string sampling\" \"{sampling}\""
-            ),
+            "\"float maxlength\" [ 0.01 ]",
+            &format!("\"float maxlength\" [ 0.2 ] \"string sampling\" \"{sampling}\""),
         )
         .replace("WorldBegin", &format!("WorldBegin\n{INNER}"));
     let mut desc = cherenkov_scene::parse_str(&text, "modes.pbrt", Path::new(".")).expect("parses");
@@ -50,8 +50,10 @@ fn settings(iterations: u32, photons: u64, seed: u64) -> SppmSettings {
         iterations,
         photons_per_iteration: photons,
         radius: Some(0.03),
-        alpha: 2.0 / 3.0,
-        max_depth: 6,
+        // A fixed radius: both modes then estimate the same (blurred) image, and the error against a
+        // long reference measures the variance of the emission sampling alone.
+        alpha: 1.0,
+        max_depth: 2,
         seed,
         radius_update: RadiusUpdate::Global,
         time_limit: None,
@@ -81,8 +83,8 @@ fn rms(a: &[[f32; 3]], b: &[[f32; 3]]) -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let width = arg(&args, "--width").unwrap_or(96) as u32;
-    let photons = arg(&args, "--photons").unwrap_or(100_000);
+    let width = arg(&args, "--width").unwrap_or(64) as u32;
+    let photons = arg(&args, "--photons").unwrap_or(50_000);
     let (desc, reference_scene) = scene("yield", width);
     let steps = [4u32, 8, 16, 32];
     let total = *steps.last().unwrap_or(&32);
@@ -121,4 +123,13 @@ fn main() {
             );
         }
     }
+    // The paper mode's own long render against the default mode's.
+    let (_, paper) = scene("paper", width);
+    let mut film = Film::new(&desc.film);
+    render_sppm(&paper, &long, 0..total * 8, &mut film, &|_| {}, &|| false);
+    println!(
+        "paper mode, {} iterations, against the reference: relative RMS {:.4}",
+        total * 8,
+        rms(&pixels(&film), &reference)
+    );
 }

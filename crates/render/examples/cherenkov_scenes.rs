@@ -162,7 +162,7 @@ fn reactor() -> String {
          PixelFilter \"box\"\n\
          Film \"rgb\" \"integer xresolution\" [ 256 ] \"integer yresolution\" [ 256 ] \"string filename\" [ \"reactor.exr\" ]\n\
          Scale -1 1 1\n\
-         LookAt 0.35 -0.9 {eye}  0 0 0.5  0 0 1\n\
+         LookAt 0.35 -0.9 {eye}  -0.1 0.3 0.5  0 0 1\n\
          Camera \"perspective\" \"float fov\" [ 9 ]\n\
          WorldBegin\n\
          MakeNamedMaterial \"wall\" \"string type\" \"diffuse\" \"rgb reflectance\" [ 0.55 0.6 0.62 ]\n\
