@@ -55,7 +55,8 @@ fn p3(p: [f32; 3]) -> [f64; 3] {
 fn illuminant(desc: &SpectrumDesc) -> Result<(Spectrum, f32), String> {
     let s = Spectrum::from_desc(desc, SpectrumUsage::Illuminant)?;
     let norm = match desc {
-        SpectrumDesc::Rgb(_) => 1.0,
+        // RGB (and a bare grey value, an RGB grey illuminant) keep their luminance.
+        SpectrumDesc::Rgb(_) | SpectrumDesc::Constant(_) => 1.0,
         _ => {
             let y = photometric(&s);
             if y > 0.0 {

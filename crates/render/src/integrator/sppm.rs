@@ -119,6 +119,17 @@ struct VisiblePoint {
     depth: u32,
 }
 
+/// What a photon needs to know of a visible point before evaluating its BSDF: compact (32 bytes), so
+/// the candidate loop of the photon pass touches little memory.
+#[derive(Clone, Copy, Debug)]
+struct VisiblePointKey {
+    p: Vec3,
+    /// Squared search radius; 0 where the pixel has no visible point.
+    r2: f32,
+    n_face: Vec3,
+    depth: u32,
+}
+
 /// The iteration's wavelengths.
 pub fn iteration_wavelengths(seed: u64, iteration: u32) -> SampledWavelengths {
     let h = hash_key(&[seed, iteration as u64, 0x5350_504d]);
@@ -380,7 +391,7 @@ fn trace_photons(
     count: u64,
     vps: &[Option<VisiblePoint>],
     grid: &VisiblePointGrid,
-    radius2: &[f32],
+    keys: &[VisiblePointKey],
     deposits: &mut Vec<(u32, SampledSpectrum)>,
     light_sampler: &LightSampler,
 ) {
@@ -431,13 +442,14 @@ fn trace_photons(
                     -hit.ng
                 };
                 for &v in grid.candidates(hit.p) {
-                    let Some(vp) = &vps[v as usize] else { continue };
-                    if (vp.p - hit.p).length_squared() > radius2[v as usize]
-                        || vp.n_face.dot(n_face) <= 0.0
-                        || hits + vp.depth > settings.max_depth + 1
+                    let k = &keys[v as usize];
+                    if (k.p - hit.p).length_squared() > k.r2
+                        || k.n_face.dot(n_face) <= 0.0
+                        || hits + k.depth > settings.max_depth + 1
                     {
                         continue;
                     }
+                    let Some(vp) = &vps[v as usize] else { continue };
                     let f = vp.bsdf.f(vp.wo, wi, TransportMode::Radiance);
                     if !f.is_black() {
                         deposits.push((v, beta * f));
@@ -536,33 +548,41 @@ pub fn render_sppm(
 
         // Camera pass, rows in parallel, collected in pixel order.
         let t0 = Instant::now();
-        let camera: Vec<(SampledSpectrum, Option<VisiblePoint>)> = (0..npix)
+        let (lds, vps): (Vec<SampledSpectrum>, Vec<Option<VisiblePoint>>) = (0..npix)
             .into_par_iter()
             .with_min_len(64)
             .map(|i| {
                 let (x, y) = (b.x0 + (i as u32 % bw), b.y0 + (i as u32 / bw));
                 camera_path(scene, settings, &w, it, x, y)
             })
-            .collect();
-        let (lds, vps): (Vec<SampledSpectrum>, Vec<Option<VisiblePoint>>) =
-            camera.into_iter().unzip();
+            .unzip();
         camera_time += t0.elapsed();
 
         // Grid over the visible points.
         let t1 = Instant::now();
-        let radius2: Vec<f32> = match settings.radius_update {
-            RadiusUpdate::Global => vec![global_r2; npix],
-            RadiusUpdate::Pixel => pixel_state.iter().map(|s| s.r * s.r).collect(),
-        };
-        let points: Vec<Vec3> = vps
+        let keys: Vec<VisiblePointKey> = vps
             .iter()
-            .map(|v| v.as_ref().map_or(Vec3::ZERO, |v| v.p))
+            .enumerate()
+            .map(|(i, v)| match v {
+                Some(v) => VisiblePointKey {
+                    p: v.p,
+                    r2: match settings.radius_update {
+                        RadiusUpdate::Global => global_r2,
+                        RadiusUpdate::Pixel => pixel_state[i].r * pixel_state[i].r,
+                    },
+                    n_face: v.n_face,
+                    depth: v.depth,
+                },
+                None => VisiblePointKey {
+                    p: Vec3::ZERO,
+                    r2: 0.0,
+                    n_face: Vec3::ZERO,
+                    depth: u32::MAX / 2,
+                },
+            })
             .collect();
-        let radii: Vec<f32> = vps
-            .iter()
-            .zip(&radius2)
-            .map(|(v, r2)| if v.is_some() { r2.sqrt() } else { 0.0 })
-            .collect();
+        let points: Vec<Vec3> = keys.iter().map(|k| k.p).collect();
+        let radii: Vec<f32> = keys.iter().map(|k| k.r2.sqrt()).collect();
         let grid = VisiblePointGrid::build(&points, &radii);
         grid_entries = grid_entries.max(grid.entry_count());
 
@@ -588,7 +608,7 @@ pub fn render_sppm(
                         count,
                         &vps,
                         &grid,
-                        &radius2,
+                        &keys,
                         &mut deposits,
                         &photon_lights,
                     );
