@@ -6,7 +6,7 @@
 //! reported (and refused with `--complete`).
 
 use crate::render::is_partial_path;
-use cherenkov_render::partial::{merge_partials, missing_iterations, Partial};
+use cherenkov_render::partial::{missing_iterations, Merger, Partial, PartialView};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -58,11 +58,13 @@ fn merge(args: &Args) -> Result<(), String> {
             return Err(format!("{}: is both an input and an output", o.display()));
         }
     }
-    let mut parts = Vec::with_capacity(args.partials.len());
+    // One file at a time: memory holds the sum and the part being added, whatever the count.
+    let mut merger = Merger::new();
     for path in &args.partials {
-        parts.push((path.display().to_string(), Partial::read(path)?));
+        merger.add(&path.display().to_string(), Partial::read(path)?)?;
     }
-    let merged = merge_partials(&parts)?;
+    let parts = merger.parts();
+    let (merged, film) = merger.finish()?;
     let missing = missing_iterations(&merged);
     if !missing.is_empty() {
         let msg = format!(
@@ -79,14 +81,13 @@ fn merge(args: &Args) -> Result<(), String> {
             merged.iterations.len()
         );
     }
-    let film = merged.film()?;
     let image = film.image(0.0);
     let metadata = [
         ("iterations", merged.iterations.len().to_string()),
         ("iterationSet", merged.iterations.to_string()),
         ("photons", merged.photons.to_string()),
         ("seed", merged.seed.to_string()),
-        ("partials", parts.len().to_string()),
+        ("partials", parts.to_string()),
         (
             "renderer",
             format!("cherenkov {}", env!("CARGO_PKG_VERSION")),
@@ -94,7 +95,11 @@ fn merge(args: &Args) -> Result<(), String> {
     ];
     for o in &args.outputs {
         if is_partial_path(o) {
-            merged.write(o)?;
+            PartialView {
+                sums: film.sums(),
+                ..merged.view()
+            }
+            .write(o)?;
         } else {
             let meta: Vec<(&str, String)> = metadata.iter().map(|(k, v)| (*k, v.clone())).collect();
             cherenkov_film::write_image(o, &image, args.exposure, &meta)?;
@@ -103,7 +108,7 @@ fn merge(args: &Args) -> Result<(), String> {
     if !args.quiet {
         eprintln!(
             "merged {} partials: {}x{} px, iterations {} of {}, {} photons, {:.2} s of rendering; wrote {}",
-            parts.len(),
+            parts,
             image.width,
             image.height,
             merged.iterations,

@@ -11,8 +11,8 @@
 use cherenkov_film::{Film, Image};
 use cherenkov_render::integrator::sppm::{RadiusUpdate, SppmProgress, SppmSettings};
 use cherenkov_render::partial::{
-    render_session, scene_hash, sppm_settings_text, IterationSet, Partial, PauseState, Pauses,
-    RenderIdentity, SessionState, Shard, ShardMode,
+    render_session, scene_hash, sppm_settings_text, IterationSet, Partial, PartialView, PauseState,
+    Pauses, RenderIdentity, SessionState, Shard, ShardMode,
 };
 use cherenkov_render::render::{render_path, PathSettings, Progress};
 use cherenkov_render::scene::RenderScene;
@@ -431,19 +431,23 @@ fn stop_on_signals() -> Result<Arc<AtomicBool>, String> {
 }
 
 /// The partial file of a film holding `done`.
-fn partial_of(identity: &RenderIdentity, settings: &SppmSettings, st: &PauseState) -> Partial {
-    Partial {
-        identity: identity.clone(),
+fn partial_of<'a>(
+    identity: &'a RenderIdentity,
+    settings: &SppmSettings,
+    st: &PauseState<'a>,
+) -> PartialView<'a> {
+    PartialView {
+        identity,
         seed: settings.seed,
         total_iterations: settings.iterations,
         photons_per_iteration: settings.photons_per_iteration.max(1),
         photons: st.photons,
-        iterations: st.done.clone(),
+        iterations: st.done,
         rejected: st.film.rejected_samples(),
         render_seconds: st.seconds,
         full: st.film.full_resolution(),
         bounds: st.film.bounds(),
-        sums: st.film.sums().to_vec(),
+        sums: st.film.sums(),
     }
 }
 
@@ -492,6 +496,9 @@ fn render_sppm_cmd(
     };
     if let (Some(path), Some(identity)) = (&args.resume, &identity) {
         let p = Partial::read(path)?;
+        if !args.quiet {
+            eprintln!("resuming from {}: {}", path.display(), p.summary());
+        }
         if let Some(why) = identity.mismatch(&p.identity) {
             return Err(format!("{}: cannot resume from it: {why}", path.display()));
         }
@@ -503,14 +510,11 @@ fn render_sppm_cmd(
             ));
         }
         state = SessionState {
-            film: p.film()?,
             done: p.iterations.clone(),
             photons: p.photons,
             seconds: p.render_seconds,
+            film: p.into_film()?,
         };
-        if !args.quiet {
-            eprintln!("resuming from {}: {}", path.display(), p.summary());
-        }
     }
 
     let cadence = args.checkpoint.as_ref().map(|_| {

@@ -10,6 +10,7 @@ use super::identity::{hex, sha256, RenderIdentity};
 use super::iterations::IterationSet;
 use cherenkov_film::film::FIXED_FRACTION_BITS;
 use cherenkov_film::{Film, PixelBounds, PixelSum};
+use sha2::{Digest, Sha256};
 use std::io::Write;
 use std::path::Path;
 
@@ -49,25 +50,68 @@ pub struct Partial {
     pub sums: Vec<PixelSum>,
 }
 
-impl Partial {
-    /// The film these sums make.
-    pub fn film(&self) -> Result<Film, String> {
-        Film::from_sums(self.full, self.bounds, self.sums.clone(), self.rejected)
+/// A partial render to write, borrowing its parts (a film's sums need not be copied to be written).
+#[derive(Clone, Copy, Debug)]
+pub struct PartialView<'a> {
+    /// Scene hash and settings text.
+    pub identity: &'a RenderIdentity,
+    /// Seed of the render.
+    pub seed: u64,
+    /// Iterations of the whole render.
+    pub total_iterations: u32,
+    /// Photons per iteration.
+    pub photons_per_iteration: u64,
+    /// Photons traced for the sums.
+    pub photons: u64,
+    /// The iterations the sums cover.
+    pub iterations: &'a IterationSet,
+    /// Samples the film dropped.
+    pub rejected: u64,
+    /// Wall time spent rendering.
+    pub render_seconds: f64,
+    /// Full image resolution.
+    pub full: (u32, u32),
+    /// The pixels held.
+    pub bounds: PixelBounds,
+    /// Per-pixel sums, row by row over `bounds`.
+    pub sums: &'a [PixelSum],
+}
+
+/// Passes bytes on to a writer and hashes them.
+struct HashingWriter<W: Write> {
+    inner: W,
+    hasher: Sha256,
+}
+
+impl<W: Write> Write for HashingWriter<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.hasher.update(&buf[..n]);
+        Ok(n)
     }
 
-    /// Encodes the file's bytes.
-    pub fn encode(&self) -> Vec<u8> {
-        let mut b = Vec::with_capacity(256 + self.sums.len() * PIXEL_BYTES);
-        b.extend_from_slice(&MAGIC);
-        b.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-        b.extend_from_slice(&self.identity.scene_hash);
-        b.extend_from_slice(&self.identity.settings_hash());
-        b.extend_from_slice(&self.seed.to_le_bytes());
-        b.extend_from_slice(&self.total_iterations.to_le_bytes());
-        b.extend_from_slice(&self.photons_per_iteration.to_le_bytes());
-        b.extend_from_slice(&self.photons.to_le_bytes());
-        b.extend_from_slice(&self.rejected.to_le_bytes());
-        b.extend_from_slice(&self.render_seconds.to_le_bytes());
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+impl PartialView<'_> {
+    /// Writes the file's bytes to `w`, streaming (the checksum is computed on the way).
+    pub fn write_to(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        let mut h = HashingWriter {
+            inner: std::io::BufWriter::with_capacity(1 << 16, w),
+            hasher: Sha256::new(),
+        };
+        h.write_all(&MAGIC)?;
+        h.write_all(&FORMAT_VERSION.to_le_bytes())?;
+        h.write_all(&self.identity.scene_hash)?;
+        h.write_all(&self.identity.settings_hash())?;
+        h.write_all(&self.seed.to_le_bytes())?;
+        h.write_all(&self.total_iterations.to_le_bytes())?;
+        h.write_all(&self.photons_per_iteration.to_le_bytes())?;
+        h.write_all(&self.photons.to_le_bytes())?;
+        h.write_all(&self.rejected.to_le_bytes())?;
+        h.write_all(&self.render_seconds.to_le_bytes())?;
         for v in [
             self.full.0,
             self.full.1,
@@ -77,25 +121,87 @@ impl Partial {
             self.bounds.y1,
             FIXED_FRACTION_BITS,
         ] {
-            b.extend_from_slice(&v.to_le_bytes());
+            h.write_all(&v.to_le_bytes())?;
         }
         let text = self.identity.settings.as_bytes();
-        b.extend_from_slice(&(text.len() as u32).to_le_bytes());
-        b.extend_from_slice(text);
+        h.write_all(&(text.len() as u32).to_le_bytes())?;
+        h.write_all(text)?;
         let ranges = self.iterations.ranges();
-        b.extend_from_slice(&(ranges.len() as u32).to_le_bytes());
+        h.write_all(&(ranges.len() as u32).to_le_bytes())?;
         for r in ranges {
-            b.extend_from_slice(&r.start.to_le_bytes());
-            b.extend_from_slice(&r.end.to_le_bytes());
+            h.write_all(&r.start.to_le_bytes())?;
+            h.write_all(&r.end.to_le_bytes())?;
         }
-        b.extend_from_slice(&(self.sums.len() as u64).to_le_bytes());
-        for p in &self.sums {
-            for v in p.rgb.iter().chain([&p.weight]).chain(p.splat.iter()) {
-                b.extend_from_slice(&v.to_le_bytes());
+        h.write_all(&(self.sums.len() as u64).to_le_bytes())?;
+        let mut px = [0u8; PIXEL_BYTES];
+        for p in self.sums {
+            for (k, v) in p
+                .rgb
+                .iter()
+                .chain([&p.weight])
+                .chain(p.splat.iter())
+                .enumerate()
+            {
+                px[16 * k..16 * k + 16].copy_from_slice(&v.to_le_bytes());
             }
+            h.write_all(&px)?;
         }
-        let digest = sha256(&b);
-        b.extend_from_slice(&digest);
+        let digest: [u8; 32] = h.hasher.finalize_reset().into();
+        h.inner.write_all(&digest)?;
+        h.inner.flush()
+    }
+
+    /// Writes the file atomically (temporary file, fsync, rename).
+    pub fn write(&self, path: &Path) -> Result<(), String> {
+        cherenkov_film::output::atomic::write_atomically(path, |f| {
+            self.write_to(f).map_err(|e| e.to_string())
+        })
+    }
+}
+
+impl Partial {
+    /// The film these sums make.
+    pub fn film(&self) -> Result<Film, String> {
+        Film::from_sums(self.full, self.bounds, self.sums.clone(), self.rejected)
+    }
+
+    /// The film these sums make, without copying them.
+    pub fn into_film(self) -> Result<Film, String> {
+        Film::from_sums(self.full, self.bounds, self.sums, self.rejected)
+    }
+
+    /// Everything but the sums (which are left empty).
+    pub fn clone_header(&self) -> Partial {
+        Partial {
+            identity: self.identity.clone(),
+            iterations: self.iterations.clone(),
+            sums: Vec::new(),
+            ..*self
+        }
+    }
+
+    /// This partial as a view, for writing.
+    pub fn view(&self) -> PartialView<'_> {
+        PartialView {
+            identity: &self.identity,
+            seed: self.seed,
+            total_iterations: self.total_iterations,
+            photons_per_iteration: self.photons_per_iteration,
+            photons: self.photons,
+            iterations: &self.iterations,
+            rejected: self.rejected,
+            render_seconds: self.render_seconds,
+            full: self.full,
+            bounds: self.bounds,
+            sums: &self.sums,
+        }
+    }
+
+    /// Encodes the file's bytes.
+    pub fn encode(&self) -> Vec<u8> {
+        let mut b = Vec::with_capacity(256 + self.sums.len() * PIXEL_BYTES);
+        // Writing to a Vec cannot fail.
+        let _ = self.view().write_to(&mut b);
         b
     }
 
@@ -217,10 +323,7 @@ impl Partial {
 
     /// Writes the file atomically (temporary file, fsync, rename).
     pub fn write(&self, path: &Path) -> Result<(), String> {
-        let bytes = self.encode();
-        cherenkov_film::output::atomic::write_atomically(path, |f| {
-            f.write_all(&bytes).map_err(|e| e.to_string())
-        })
+        self.view().write(path)
     }
 
     /// Reads and decodes a file; errors name the file.

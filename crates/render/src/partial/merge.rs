@@ -3,31 +3,50 @@
 
 use super::format::Partial;
 use super::iterations::IterationSet;
+use cherenkov_film::Film;
 
-/// The sum of `parts` (each with a name for messages), or why they cannot be added.
-pub fn merge_partials(parts: &[(String, Partial)]) -> Result<Partial, String> {
-    let Some((first_name, first)) = parts.first() else {
-        return Err("no partial files to merge".to_string());
-    };
-    let mut film = first.film().map_err(|e| format!("{first_name}: {e}"))?;
-    let mut out = first.clone();
-    let mut owner: Vec<(&str, &IterationSet)> = vec![(first_name, &first.iterations)];
-    for (name, p) in &parts[1..] {
-        if let Some(why) = first.identity.mismatch(&p.identity) {
+/// Adds partial renders one at a time (so only one is in memory besides the sum), checking each
+/// against the first.
+#[derive(Debug, Default)]
+pub struct Merger {
+    /// The first part's name and its header with the running sums (`None` before the first part).
+    sum: Option<(String, Partial, Film)>,
+    /// Every part's name and iterations, for overlap messages.
+    owners: Vec<(String, IterationSet)>,
+}
+
+impl Merger {
+    /// An empty merge.
+    pub fn new() -> Merger {
+        Merger::default()
+    }
+
+    /// Adds one part, or says why it does not belong (the merge is unchanged then).
+    pub fn add(&mut self, name: &str, part: Partial) -> Result<(), String> {
+        let Some((first_name, first, film)) = &mut self.sum else {
+            self.owners
+                .push((name.to_string(), part.iterations.clone()));
+            let mut header = part.clone_header();
+            let film = part.into_film().map_err(|e| format!("{name}: {e}"))?;
+            header.rejected = film.rejected_samples();
+            self.sum = Some((name.to_string(), header, film));
+            return Ok(());
+        };
+        if let Some(why) = first.identity.mismatch(&part.identity) {
             return Err(format!("{name} cannot be merged with {first_name}: {why}"));
         }
-        if (p.full, p.bounds) != (first.full, first.bounds)
-            || p.total_iterations != first.total_iterations
-            || p.seed != first.seed
-            || p.photons_per_iteration != first.photons_per_iteration
+        if (part.full, part.bounds) != (first.full, first.bounds)
+            || part.total_iterations != first.total_iterations
+            || part.seed != first.seed
+            || part.photons_per_iteration != first.photons_per_iteration
         {
             return Err(format!(
                 "{name} cannot be merged with {first_name}: its header disagrees (image extent, \
                  iteration count, seed or photons per iteration)"
             ));
         }
-        for (other_name, other) in &owner {
-            let both = other.intersection(&p.iterations);
+        for (other_name, other) in &self.owners {
+            let both = other.intersection(&part.iterations);
             if !both.is_empty() {
                 return Err(format!(
                     "{name} and {other_name} overlap: both hold iterations {both}; \
@@ -35,16 +54,38 @@ pub fn merge_partials(parts: &[(String, Partial)]) -> Result<Partial, String> {
                 ));
             }
         }
-        owner.push((name, &p.iterations));
-        film.try_merge(&p.film().map_err(|e| format!("{name}: {e}"))?)
-            .map_err(|e| format!("{name}: {e}"))?;
-        out.iterations = out.iterations.union(&p.iterations);
-        out.photons += p.photons;
-        out.render_seconds += p.render_seconds;
+        self.owners
+            .push((name.to_string(), part.iterations.clone()));
+        first.iterations = first.iterations.union(&part.iterations);
+        first.photons += part.photons;
+        first.render_seconds += part.render_seconds;
+        let other = part.into_film().map_err(|e| format!("{name}: {e}"))?;
+        film.try_merge(&other).map_err(|e| format!("{name}: {e}"))?;
+        first.rejected = film.rejected_samples();
+        Ok(())
     }
-    out.rejected = film.rejected_samples();
-    out.sums = film.sums().to_vec();
-    Ok(out)
+
+    /// Number of parts added.
+    pub fn parts(&self) -> usize {
+        self.owners.len()
+    }
+
+    /// The merged header (its `sums` left empty) and film, or an error if no part was added.
+    pub fn finish(self) -> Result<(Partial, Film), String> {
+        let (_, header, film) = self.sum.ok_or("no partial files to merge")?;
+        Ok((header, film))
+    }
+}
+
+/// The sum of `parts` (each with a name for messages), or why they cannot be added.
+pub fn merge_partials(parts: &[(String, Partial)]) -> Result<Partial, String> {
+    let mut m = Merger::new();
+    for (name, p) in parts {
+        m.add(name, p.clone())?;
+    }
+    let (mut header, film) = m.finish()?;
+    header.sums = film.sums().to_vec();
+    Ok(header)
 }
 
 /// The iterations of the whole render that `merged` does not cover.
@@ -56,7 +97,7 @@ pub fn missing_iterations(merged: &Partial) -> IterationSet {
 mod tests {
     use super::*;
     use crate::partial::identity::RenderIdentity;
-    use cherenkov_film::{Film, PixelBounds};
+    use cherenkov_film::PixelBounds;
 
     fn part(iterations: IterationSet, value: f32) -> Partial {
         let bounds = PixelBounds {

@@ -13,8 +13,8 @@ pub mod iterations;
 pub mod merge;
 pub mod session;
 
-pub use format::{Partial, FORMAT_VERSION, MAGIC};
+pub use format::{Partial, PartialView, FORMAT_VERSION, MAGIC};
 pub use identity::{scene_hash, sppm_settings_text, RenderIdentity};
 pub use iterations::{IterationSet, Shard, ShardMode};
-pub use merge::{merge_partials, missing_iterations};
+pub use merge::{merge_partials, missing_iterations, Merger};
 pub use session::{render_session, PauseState, Pauses, SessionEnd, SessionState};
