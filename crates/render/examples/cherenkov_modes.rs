@@ -2,13 +2,19 @@
 //! particle superluminal everywhere. scenes/ring.pbrt with its medium made n = 1.1 and a 20 cm beam whose
 //! second half runs inside a nested block of n = 1.8 (five times the yield per length). Both modes must
 //! converge to the same image; the default mode, which spends photons where the yield is, gets there
-//! sooner. Prints the relative RMS error against a long default-mode reference after 4, 8, 16 and 32
-//! iterations of each mode, with times, and the two modes' long renders against each other.
+//! sooner. Prints (1) the relative RMS difference of a default-mode and a paper-mode render from a
+//! default-mode render of another seed (a fixed SPPM radius, so all three estimate the same image) and
+//! (2) the relative standard deviation per photon of each mode's estimate of the emitted power and the
+//! photons and time each needs for a 1 % error.
 //!
 //! `cargo run --release -p cherenkov-render --example cherenkov_modes -- [--width W] [--photons N]`
 
+use cherenkov_core::math::Vec2;
+use cherenkov_core::rng::Pcg32;
+use cherenkov_core::spectrum::SampledWavelengths;
 use cherenkov_film::Film;
 use cherenkov_render::integrator::sppm::{render_sppm, RadiusUpdate, SppmSettings};
+use cherenkov_render::light::Light;
 use cherenkov_render::scene::RenderScene;
 use std::path::Path;
 use std::time::Instant;
@@ -81,55 +87,65 @@ fn rms(a: &[[f32; 3]], b: &[[f32; 3]]) -> f64 {
     (e / n).sqrt() / (m / n).abs().max(1e-30)
 }
 
+/// Emission alone: the relative standard deviation per photon of the estimate of the light's power over
+/// 360-830 nm (a uniform wavelength per photon), and the seconds per photon.
+fn emission_variance(scene: &RenderScene, n: u32) -> (f64, f64, f64) {
+    let Light::Cherenkov(light) = &scene.lights[0] else {
+        return (0.0, 0.0, 0.0);
+    };
+    let mut rng = Pcg32::new(5, 3);
+    let (mut sum, mut sum2) = (0.0f64, 0.0f64);
+    let t = Instant::now();
+    for _ in 0..n {
+        let w = SampledWavelengths::sample_uniform(rng.next_f32(), 360.0, 830.0);
+        let u1 = Vec2::new(rng.next_f32(), rng.next_f32());
+        let u2 = Vec2::new(rng.next_f32(), rng.next_f32());
+        if let Some(le) = light.sample_le(u1, u2, &w) {
+            let x = le.l[0] as f64 / (le.pdf_pos as f64 * le.pdf_dir as f64) / w.pdf[0] as f64;
+            sum += x;
+            sum2 += x * x;
+        }
+    }
+    let secs = t.elapsed().as_secs_f64() / n as f64;
+    let mean = sum / n as f64;
+    let var = (sum2 / n as f64 - mean * mean).max(0.0);
+    (mean, var.sqrt() / mean, secs)
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let width = arg(&args, "--width").unwrap_or(64) as u32;
     let photons = arg(&args, "--photons").unwrap_or(50_000);
-    let (desc, reference_scene) = scene("yield", width);
-    let steps = [4u32, 8, 16, 32];
-    let total = *steps.last().unwrap_or(&32);
-    // Reference: the default mode, 8 times the longest run, another seed.
-    let t = Instant::now();
-    let mut reference = Film::new(&desc.film);
-    let long = settings(total * 8, photons, 99);
-    render_sppm(
-        &reference_scene,
-        &long,
-        0..total * 8,
-        &mut reference,
-        &|_| {},
-        &|| false,
-    );
-    let reference = pixels(&reference);
-    println!(
-        "reference: default mode, {} iterations x {photons} photons, {width}x{width}: {:.1} s",
-        total * 8,
-        t.elapsed().as_secs_f64()
-    );
-    println!("mode     iterations  seconds  relative RMS error");
-    for mode in ["yield", "paper"] {
+    let iterations = arg(&args, "--iterations").unwrap_or(128) as u32;
+    let render = |mode: &str, seed: u64| {
         let (desc, scene) = scene(mode, width);
-        let s = settings(total, photons, 1);
         let mut film = Film::new(&desc.film);
         let t = Instant::now();
-        let mut done = 0;
-        for &k in &steps {
-            render_sppm(&scene, &s, done..k, &mut film, &|_| {}, &|| false);
-            done = k;
-            println!(
-                "{mode:<8} {k:>10}  {:>7.2}  {:.4}",
-                t.elapsed().as_secs_f64(),
-                rms(&pixels(&film), &reference)
-            );
-        }
-    }
-    // The paper mode's own long render against the default mode's.
-    let (_, paper) = scene("paper", width);
-    let mut film = Film::new(&desc.film);
-    render_sppm(&paper, &long, 0..total * 8, &mut film, &|_| {}, &|| false);
+        let s = settings(iterations, photons, seed);
+        render_sppm(&scene, &s, 0..iterations, &mut film, &|_| {}, &|| false);
+        (pixels(&film), t.elapsed().as_secs_f64())
+    };
+    let (reference, t_ref) = render("yield", 99);
+    let (yield2, t_yield) = render("yield", 98);
+    let (paper, t_paper) = render("paper", 98);
     println!(
-        "paper mode, {} iterations, against the reference: relative RMS {:.4}",
-        total * 8,
-        rms(&pixels(&film), &reference)
+        "images, {iterations} iterations x {photons} photons, {width}x{width}, fixed radius: relative RMS against \
+         a default-mode render of another seed: default {:.4} ({t_yield:.1} s), paper {:.4} ({t_paper:.1} s); \
+         reference {t_ref:.1} s",
+        rms(&yield2, &reference),
+        rms(&paper, &reference)
     );
+    let n = 2_000_000;
+    for mode in ["yield", "paper"] {
+        let (_, scene) = scene(mode, width);
+        let (mean, rel_sd, secs) = emission_variance(&scene, n);
+        // Photons (and seconds) for a 1 % relative standard error of the emitted power.
+        let need = (rel_sd / 0.01).powi(2);
+        println!(
+            "emission, {mode:<5}: power {mean:.5e}, relative sd per photon {rel_sd:.4}, {:.1} ns per photon; \
+             1 % error needs {need:.0} photons, {:.3} ms",
+            secs * 1e9,
+            need * secs * 1e3
+        );
+    }
 }
