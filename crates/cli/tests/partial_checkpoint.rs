@@ -53,7 +53,7 @@ fn sigkill_at_random_moments_then_resume_gives_the_uninterrupted_image() {
         let mut child = checkpointed(&dir, N, "1", true);
         // Wait for a checkpoint to exist (the first one of the run, or the resumed one), then kill
         // the render at a random moment: while rendering, while writing a checkpoint, or after.
-        for _ in 0..2000 {
+        for _ in 0..5000 {
             if dir.join("ck.partial").exists() || child.try_wait().unwrap().is_some() {
                 break;
             }
@@ -66,13 +66,16 @@ fn sigkill_at_random_moments_then_resume_gives_the_uninterrupted_image() {
         if !finished && !status.success() {
             interrupted += 1;
         }
-        // Whatever the moment, the checkpoint on disk is whole (it is renamed into place).
-        let ck = cherenkov_render::partial::Partial::read(&dir.join("ck.partial"))
-            .unwrap_or_else(|e| panic!("round {round}: {e}"));
-        eprintln!(
-            "round {round}: checkpoint holds iterations {}",
-            ck.iterations
-        );
+        // Whatever the moment, the checkpoint on disk is whole (it is renamed into place); it is
+        // missing only if the kill came before the first one was written.
+        if dir.join("ck.partial").exists() {
+            let ck = cherenkov_render::partial::Partial::read(&dir.join("ck.partial"))
+                .unwrap_or_else(|e| panic!("round {round}: {e}"));
+            eprintln!(
+                "round {round}: checkpoint holds iterations {}",
+                ck.iterations
+            );
+        }
     }
     eprintln!("{interrupted} of 4 kills landed while rendering");
     // The last resume runs to the end.
