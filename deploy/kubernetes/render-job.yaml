@@ -12,6 +12,12 @@ spec:
   completions: 8
   parallelism: 8
   backoffLimit: 24
+  # Evictions and preemptions (the pod checkpoints and exits 75) do not count against backoffLimit.
+  podFailurePolicy:
+    rules:
+      - action: Ignore
+        onPodConditions:
+          - type: DisruptionTarget
   template:
     metadata:
       labels:
