@@ -14,6 +14,8 @@ pub struct VisiblePointGrid {
     /// `starts[h]..starts[h + 1]` indexes `entries` for bucket h.
     starts: Vec<u32>,
     entries: Vec<u32>,
+    /// Scratch cursor per bucket for the counting sort (kept to reuse its allocation).
+    fill: Vec<u32>,
 }
 
 #[inline]
@@ -28,6 +30,13 @@ impl VisiblePointGrid {
     /// Builds the grid over points `p` with per-point search radius `radius`.
     /// Points whose radius is zero or not finite are left out.
     pub fn build(points: &[Vec3], radius: &[f32]) -> VisiblePointGrid {
+        let mut g = VisiblePointGrid::default();
+        g.rebuild(points, radius);
+        g
+    }
+
+    /// As [`build`](Self::build), reusing this grid's allocations.
+    pub fn rebuild(&mut self, points: &[Vec3], radius: &[f32]) {
         let mut lo = Vec3::splat(f32::INFINITY);
         let mut hi = Vec3::splat(f32::NEG_INFINITY);
         let mut max_r = 0.0f32;
@@ -38,54 +47,51 @@ impl VisiblePointGrid {
                 max_r = max_r.max(r);
             }
         }
+        self.entries.clear();
+        self.starts.clear();
         if !(max_r > 0.0) {
-            return VisiblePointGrid {
-                starts: vec![0, 0],
-                ..Default::default()
-            };
+            self.starts.extend([0, 0]);
+            return;
         }
-        let inv_cell = 1.0 / (2.0 * max_r);
+        self.lo = lo;
+        self.hi = hi;
+        self.inv_cell = 1.0 / (2.0 * max_r);
         let ext = hi - lo;
-        let res = [
-            ((ext.x * inv_cell).ceil() as i32).clamp(1, 1 << 20),
-            ((ext.y * inv_cell).ceil() as i32).clamp(1, 1 << 20),
-            ((ext.z * inv_cell).ceil() as i32).clamp(1, 1 << 20),
+        self.res = [
+            ((ext.x * self.inv_cell).ceil() as i32).clamp(1, 1 << 20),
+            ((ext.y * self.inv_cell).ceil() as i32).clamp(1, 1 << 20),
+            ((ext.z * self.inv_cell).ceil() as i32).clamp(1, 1 << 20),
         ];
         let buckets = points.len().max(1);
-        let mut grid = VisiblePointGrid {
-            lo,
-            hi,
-            inv_cell,
-            res,
-            starts: vec![0; buckets + 1],
-            entries: Vec::new(),
-        };
-        // Pass 1: count entries per bucket; prefix sum; pass 2: fill (counting sort).
-        let mut counts = vec![0u32; buckets];
+        // Pass 1: count entries per bucket (in `starts`); prefix sum; pass 2: fill (counting sort).
+        self.starts.resize(buckets + 1, 0);
+        let mut starts = std::mem::take(&mut self.starts);
         for (p, &r) in points.iter().zip(radius) {
             if r > 0.0 && r.is_finite() {
-                grid.visit_cells(*p, r, |c| counts[hash_cell(c, buckets)] += 1);
+                self.visit_cells(*p, r, |c| starts[hash_cell(c, buckets) + 1] += 1);
             }
         }
-        let mut acc = 0u32;
-        for (h, &c) in counts.iter().enumerate() {
-            grid.starts[h] = acc;
-            acc += c;
+        for h in 0..buckets {
+            starts[h + 1] += starts[h];
         }
-        grid.starts[buckets] = acc;
-        let mut fill: Vec<u32> = grid.starts[..buckets].to_vec();
-        let mut entries = vec![0u32; acc as usize];
+        let total = starts[buckets] as usize;
+        let mut fill = std::mem::take(&mut self.fill);
+        fill.clear();
+        fill.extend_from_slice(&starts[..buckets]);
+        let mut entries = std::mem::take(&mut self.entries);
+        entries.resize(total, 0);
         for (i, (p, &r)) in points.iter().zip(radius).enumerate() {
             if r > 0.0 && r.is_finite() {
-                grid.visit_cells(*p, r, |c| {
+                self.visit_cells(*p, r, |c| {
                     let h = hash_cell(c, buckets);
                     entries[fill[h] as usize] = i as u32;
                     fill[h] += 1;
                 });
             }
         }
-        grid.entries = entries;
-        grid
+        self.starts = starts;
+        self.entries = entries;
+        self.fill = fill;
     }
 
     /// Calls `f` for every cell overlapped by the box around `p` of half-width `r`.

@@ -130,6 +130,14 @@ struct VisiblePointKey {
     depth: u32,
 }
 
+/// The key of a pixel without a visible point: photons never deposit there.
+const NO_VISIBLE_POINT: VisiblePointKey = VisiblePointKey {
+    p: Vec3::ZERO,
+    r2: 0.0,
+    n_face: Vec3::ZERO,
+    depth: u32::MAX / 2,
+};
+
 /// The iteration's wavelengths.
 pub fn iteration_wavelengths(seed: u64, iteration: u32) -> SampledWavelengths {
     let h = hash_key(&[seed, iteration as u64, 0x5350_504d]);
@@ -532,6 +540,18 @@ pub fn render_sppm(
     let mut last_iteration = Duration::ZERO;
     let photons_per = settings.photons_per_iteration.max(1);
 
+    // Buffers reused by every iteration (no per-iteration allocation or page faults).
+    let mut lds = vec![SampledSpectrum::zero(); npix];
+    let mut vps: Vec<Option<VisiblePoint>> = vec![None; npix];
+    let mut keys = vec![NO_VISIBLE_POINT; npix];
+    let mut points = vec![Vec3::ZERO; npix];
+    let mut radii = vec![0.0f32; npix];
+    let mut grid = VisiblePointGrid::default();
+    let mut phi = vec![[0.0f64; N_WAVELENGTHS]; npix];
+    let mut counts = vec![0u32; npix];
+    let mut lists: Vec<Vec<(u32, SampledSpectrum)>> =
+        (0..CHUNKS_PER_WAVE).map(|_| Vec::new()).collect();
+
     for it in range.clone() {
         if should_stop() {
             break;
@@ -548,22 +568,20 @@ pub fn render_sppm(
 
         // Camera pass, rows in parallel, collected in pixel order.
         let t0 = Instant::now();
-        let (lds, vps): (Vec<SampledSpectrum>, Vec<Option<VisiblePoint>>) = (0..npix)
-            .into_par_iter()
+        lds.par_iter_mut()
+            .zip(vps.par_iter_mut())
+            .enumerate()
             .with_min_len(64)
-            .map(|i| {
+            .for_each(|(i, (ld, vp))| {
                 let (x, y) = (b.x0 + (i as u32 % bw), b.y0 + (i as u32 / bw));
-                camera_path(scene, settings, &w, it, x, y)
-            })
-            .unzip();
+                (*ld, *vp) = camera_path(scene, settings, &w, it, x, y);
+            });
         camera_time += t0.elapsed();
 
         // Grid over the visible points.
         let t1 = Instant::now();
-        let keys: Vec<VisiblePointKey> = vps
-            .iter()
-            .enumerate()
-            .map(|(i, v)| match v {
+        for (i, (k, v)) in keys.iter_mut().zip(&vps).enumerate() {
+            *k = match v {
                 Some(v) => VisiblePointKey {
                     p: v.p,
                     r2: match settings.radius_update {
@@ -573,49 +591,41 @@ pub fn render_sppm(
                     n_face: v.n_face,
                     depth: v.depth,
                 },
-                None => VisiblePointKey {
-                    p: Vec3::ZERO,
-                    r2: 0.0,
-                    n_face: Vec3::ZERO,
-                    depth: u32::MAX / 2,
-                },
-            })
-            .collect();
-        let points: Vec<Vec3> = keys.iter().map(|k| k.p).collect();
-        let radii: Vec<f32> = keys.iter().map(|k| k.r2.sqrt()).collect();
-        let grid = VisiblePointGrid::build(&points, &radii);
+                None => NO_VISIBLE_POINT,
+            };
+            points[i] = k.p;
+            radii[i] = k.r2.sqrt();
+        }
+        grid.rebuild(&points, &radii);
         grid_entries = grid_entries.max(grid.entry_count());
 
         // Photon pass: fixed chunks, traced in parallel, reduced in chunk order.
-        let mut phi = vec![[0.0f64; N_WAVELENGTHS]; npix];
-        let mut counts = vec![0u32; npix];
+        phi.fill([0.0; N_WAVELENGTHS]);
+        counts.fill(0);
         let chunks = photons_per.div_ceil(PHOTON_CHUNK);
         let mut c0 = 0u64;
         while c0 < chunks {
             let c1 = (c0 + CHUNKS_PER_WAVE).min(chunks);
-            let lists: Vec<Vec<(u32, SampledSpectrum)>> = (c0..c1)
-                .into_par_iter()
-                .map(|c| {
-                    let first = c * PHOTON_CHUNK;
-                    let count = PHOTON_CHUNK.min(photons_per - first);
-                    let mut deposits = Vec::with_capacity(count as usize * 4);
-                    trace_photons(
-                        scene,
-                        settings,
-                        &w,
-                        it,
-                        first,
-                        count,
-                        &vps,
-                        &grid,
-                        &keys,
-                        &mut deposits,
-                        &photon_lights,
-                    );
-                    deposits
-                })
-                .collect();
-            for list in &lists {
+            let wave = &mut lists[..(c1 - c0) as usize];
+            wave.par_iter_mut().enumerate().for_each(|(k, deposits)| {
+                let first = (c0 + k as u64) * PHOTON_CHUNK;
+                let count = PHOTON_CHUNK.min(photons_per - first);
+                deposits.clear();
+                trace_photons(
+                    scene,
+                    settings,
+                    &w,
+                    it,
+                    first,
+                    count,
+                    &vps,
+                    &grid,
+                    &keys,
+                    deposits,
+                    &photon_lights,
+                );
+            });
+            for list in &lists[..(c1 - c0) as usize] {
                 for (v, f) in list {
                     let acc = &mut phi[*v as usize];
                     for k in 0..N_WAVELENGTHS {
