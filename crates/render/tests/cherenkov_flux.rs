@@ -6,7 +6,7 @@ use cherenkov_core::math::Vec2;
 use cherenkov_core::spectrum::SampledWavelengths;
 use cherenkov_physics::{frank_tamm, Band, Particle, RefractiveIndex};
 use cherenkov_render::cherenkov::CherenkovLight;
-use cherenkov_render::light::Light;
+use cherenkov_render::light::{Light, LightSampler};
 use cherenkov_render::scene::RenderScene;
 use std::f64::consts::PI;
 use std::path::Path;
@@ -168,4 +168,37 @@ fn every_photon_carries_the_spectral_power_and_the_cone_angle() {
         / 4.0;
     assert!(((light.power_at(&w) as f64 - mean) / mean).abs() < 1e-5);
     assert!(!s.lights[0].reachable_by_nee() && s.lights[0].emits_one_wavelength());
+    // Next-event estimation never picks it; photon emission does, by its spectral power.
+    assert_eq!(s.lights[0].power(&s.geometry), 0.0);
+    assert!(s.lights[0].power_at(&s.geometry, &w) > 0.0);
+}
+
+#[test]
+fn photon_emission_chooses_between_cherenkov_and_ordinary_lights_by_power() {
+    let text = "Film \"rgb\" \"integer xresolution\" [ 8 ] \"integer yresolution\" [ 8 ]
+         Camera \"perspective\"
+         WorldBegin
+         LightSource \"point\" \"rgb I\" [ 1 1 1 ] \"point3 from\" [ 0 0.5 0 ]
+         LightSource \"cherenkov\" \"point3 from\" [ -0.9 0 0 ] \"point3 to\" [ 1 0 0 ] \"float rate\" [ 1e19 ]
+         AttributeBegin Material \"dielectric\" \"spectrum eta\" \"water\" {box} AttributeEnd"
+        .replace("{box}", water_box());
+    let desc = cherenkov_scene::parse_str(&text, "mixed.pbrt", Path::new(".")).unwrap();
+    let s = RenderScene::build(&desc).unwrap();
+    assert!(matches!(s.lights[1], Light::Cherenkov(_)));
+    let w = SampledWavelengths::sample_visible(0.4);
+    let (p0, p1) = (
+        s.lights[0].power_at(&s.geometry, &w),
+        s.lights[1].power_at(&s.geometry, &w),
+    );
+    assert!(p0 > 0.0 && p1 > 0.0);
+    let photons = LightSampler::for_wavelengths(&s.lights, &s.geometry, &w);
+    let want = p1 / (p0 + p1);
+    assert!(
+        (photons.pmf(1) - want).abs() < 1e-4 * want.max(1e-3),
+        "{} {want}",
+        photons.pmf(1)
+    );
+    // Next-event estimation only ever picks the point light.
+    assert_eq!(s.light_sampler.pmf(1), 0.0);
+    assert_eq!(s.light_sampler.pmf(0), 1.0);
 }

@@ -142,7 +142,9 @@ impl Light {
         }
     }
 
-    /// Total emitted power (mean over 360-830 nm, arbitrary but consistent units), for light selection.
+    /// Total emitted power (mean over 360-830 nm, arbitrary but consistent units), for light selection
+    /// by next-event estimation: zero for a Cherenkov light, which it cannot reach, so that it never
+    /// spends a sample there (photon emission chooses by [`Light::power_at`]).
     pub fn power(&self, geometry: &Geometry) -> f32 {
         match self {
             Light::Area(l) => l.power(geometry),
@@ -150,7 +152,7 @@ impl Light {
             Light::Spot(l) => l.power(),
             Light::Distant(l) => l.power(),
             Light::Infinite(l) => l.power(),
-            Light::Cherenkov(l) => l.power(),
+            Light::Cherenkov(_) => 0.0,
         }
     }
 
