@@ -160,12 +160,6 @@ impl SceneMedia {
             .unwrap_or(u32::MAX)
     }
 
-    /// Whether `p` lies inside the scene's bounds (slightly enlarged).
-    fn inside_bounds(&self, p: Vec3) -> bool {
-        let e = Vec3::splat(4.0 * self.nudge);
-        p.cmpge(self.lo - e).all() && p.cmple(self.hi + e).all()
-    }
-
     /// The distance along unit `d` from `p` to where it leaves the (enlarged) bounds.
     fn exit_distance(&self, p: Vec3, d: Vec3) -> f32 {
         let e = Vec3::splat(8.0 * self.nudge);
@@ -304,7 +298,7 @@ impl MediumLookup for Tracker<'_> {
                 }
             }
         }
-        if s.ended || !self.media.inside_bounds(p) {
+        if s.ended {
             return None;
         }
         Some(s.stack.last().map_or(AMBIENT, |e| e.1 as usize))
@@ -353,5 +347,77 @@ impl MediumLookup for Tracker<'_> {
 
     fn material(&self, _medium: usize) -> &Material {
         &self.media.stand_in
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cherenkov_physics::{transport, Particle, SplitMix64, TrackEnd, TransportSettings};
+    use std::path::Path;
+
+    const BOX: &str = "Shape \"trianglemesh\" \"integer indices\" [ 0 1 2 0 2 3 4 6 5 4 7 6 0 4 5 0 5 1 3 2 6 3 6 7 0 3 7 0 7 4 1 5 6 1 6 2 ]
+        \"point3 P\" [ -1 -1 -1  1 -1 -1  1 1 -1  -1 1 -1  -1 -1 1  1 -1 1  1 1 1  -1 1 1 ]";
+
+    /// Transports a 2 MeV electron along +x from (x0, 0, 0) through `world` (after a water box):
+    /// (medium, length in scene units) per segment and how the track ended.
+    fn track(world: &str, x0: f64) -> (Vec<(usize, f64)>, TrackEnd) {
+        let text = format!(
+            "WorldBegin AttributeBegin Material \"dielectric\" \"spectrum eta\" \"water\" {BOX} AttributeEnd {world}"
+        );
+        let scene = cherenkov_scene::parse_str(&text, "t.pbrt", Path::new(".")).unwrap();
+        let geometry = Geometry::from_scene(&scene).unwrap();
+        let mut warnings = Vec::new();
+        let media = SceneMedia::new(&scene, &geometry, &mut warnings);
+        assert!(warnings.is_empty());
+        let tracker = Tracker::new(&media, &geometry, 100.0);
+        let mut settings = TransportSettings::straight(1e6);
+        settings.boundary_nudge_cm = media.nudge as f64 * 100.0;
+        let mut segs = Vec::new();
+        let end = transport(
+            &Particle::ELECTRON,
+            [x0 * 100.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            2.0,
+            &tracker,
+            &settings,
+            &mut SplitMix64::new(1),
+            &mut segs,
+        )
+        .unwrap();
+        let out = segs
+            .iter()
+            .map(|s| (s.medium, s.length_cm / 100.0))
+            .collect();
+        (out, end)
+    }
+
+    #[test]
+    fn opaque_surfaces_absorb_and_interfaces_let_through() {
+        let wall = "AttributeBegin Material \"diffuse\" Shape \"trianglemesh\" \"integer indices\" [ 0 1 2 0 2 3 ]
+            \"point3 P\" [ 0.5 -1 -1  0.5 1 -1  0.5 1 1  0.5 -1 1 ] AttributeEnd";
+        let (segs, end) = track(wall, -0.9);
+        assert_eq!(end, TrackEnd::LeftWorld);
+        assert_eq!(segs.len(), 1);
+        assert_eq!(segs[0].0, 1);
+        assert!((segs[0].1 - 1.4).abs() < 1e-4, "{segs:?}");
+        let sheet = wall.replace("Material \"diffuse\"", "Material \"interface\"");
+        let (segs, _) = track(&sheet, -0.9);
+        assert_eq!(segs[0].0, 1, "{segs:?}");
+        assert!((segs[0].1 - 1.9).abs() < 1e-4, "{segs:?}");
+    }
+
+    #[test]
+    fn the_starting_medium_is_found_by_counting_crossings() {
+        // Starting outside the box: vacuum, then water.
+        let (segs, _) = track("", -1.5);
+        assert_eq!(segs[0].0, AMBIENT);
+        assert!((segs[0].1 - 0.5).abs() < 1e-4);
+        assert_eq!(segs[1].0, 1);
+        assert!((segs[1].1 - 2.0).abs() < 1e-4);
+        // Starting inside: water first.
+        let (segs, _) = track("", 0.25);
+        assert_eq!(segs[0].0, 1);
+        assert!((segs[0].1 - 0.75).abs() < 1e-4);
     }
 }

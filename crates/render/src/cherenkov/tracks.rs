@@ -213,3 +213,43 @@ pub fn trace(
     }
     TrackSet::from_segments(out, params.particles)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn seg(medium: u32, length: f32) -> Segment {
+        Segment {
+            start: Vec3::ZERO,
+            dir: Vec3::X,
+            length,
+            medium,
+        }
+    }
+
+    #[test]
+    fn segments_are_grouped_by_medium_with_cumulative_lengths() {
+        let set = TrackSet::from_segments(
+            vec![
+                seg(2, 1.0),
+                seg(1, 2.0),
+                seg(2, 3.0),
+                seg(0, 0.0),
+                seg(1, 4.0),
+            ],
+            2,
+        );
+        assert_eq!(set.segments.len(), 4);
+        assert_eq!(set.total_length, 10.0);
+        assert_eq!(set.media.len(), 2);
+        assert_eq!((set.media[0].0, set.media[0].2), (1, 6.0));
+        assert_eq!((set.media[1].0, set.media[1].1.clone()), (2, 2..4));
+        assert_eq!(set.cumulative, vec![2.0, 6.0, 7.0, 10.0]);
+        // Within medium 2 (segments 2 and 3, lengths 1 and 3, starting at 6).
+        assert_eq!(set.find(2..4, 6.5), 2);
+        assert_eq!(set.find(2..4, 7.5), 3);
+        assert_eq!(set.find(2..4, 10.0), 3);
+        assert_eq!(set.find(0..4, 0.0), 0);
+        assert_eq!(set.before(2), 6.0);
+    }
+}
