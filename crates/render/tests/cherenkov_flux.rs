@@ -202,3 +202,37 @@ fn photon_emission_chooses_between_cherenkov_and_ordinary_lights_by_power() {
     assert_eq!(s.light_sampler.pmf(1), 0.0);
     assert_eq!(s.light_sampler.pmf(0), 1.0);
 }
+
+#[test]
+fn paper_and_default_photons_agree_where_the_papers_assumptions_hold() {
+    // One constant index, superluminal along the whole track: the paper's estimator and ours coincide.
+    let build = |sampling: &str| {
+        let text = format!(
+            "Film \"rgb\" \"integer xresolution\" [ 8 ] \"integer yresolution\" [ 8 ]
+             Camera \"perspective\"
+             WorldBegin
+             LightSource \"cherenkov\" \"point3 from\" [ -0.5 0 0 ] \"point3 to\" [ 1 0 0 ]
+                 \"float maxlength\" [ 1 ] \"string sampling\" \"{sampling}\"
+             AttributeBegin Material \"dielectric\" \"float eta\" [ 1.33 ] {} AttributeEnd",
+            water_box()
+        );
+        let desc = cherenkov_scene::parse_str(&text, "paper.pbrt", Path::new(".")).unwrap();
+        RenderScene::build(&desc).unwrap()
+    };
+    let (ours, paper) = (build("yield"), build("paper"));
+    for u in [0.05f32, 0.5, 0.95] {
+        let w = SampledWavelengths::sample_visible(u);
+        for k in 0..16 {
+            let u1 = Vec2::new((k as f32 + 0.5) / 16.0, 0.5);
+            let u2 = Vec2::new(0.25, 0.75);
+            let a = cherenkov(&ours).sample_le(u1, u2, &w).unwrap();
+            let b = cherenkov(&paper).sample_le(u1, u2, &w).unwrap();
+            let (wa, wb) = (
+                a.l[0] / (a.pdf_pos * a.pdf_dir),
+                b.l[0] / (b.pdf_pos * b.pdf_dir),
+            );
+            assert!(((wa - wb) / wa).abs() < 1e-4, "{wa} {wb}");
+            assert!((a.ray.d - b.ray.d).length() < 1e-5);
+        }
+    }
+}
