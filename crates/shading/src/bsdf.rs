@@ -138,6 +138,20 @@ impl Bsdf {
         geom_reflect == shading_reflect
     }
 
+    /// For a purely Lambertian BSDF: its value r / pi and the shading normal, so a caller that evaluates
+    /// it for many directions (an SPPM visible point) can skip the general path. `None` otherwise.
+    pub fn lambertian(&self) -> Option<(SampledSpectrum, Vec3)> {
+        match &self.bxdf {
+            Bxdf::Diffuse(b) => Some((b.r * cherenkov_core::math::INV_PI, self.frame.n)),
+            _ => None,
+        }
+    }
+
+    /// The geometric normal this BSDF guards light leaks with.
+    pub fn geometric_normal(&self) -> Vec3 {
+        self.ng
+    }
+
     /// BSDF value for world-space `wo`, `wi` (both pointing away); no cosine; 0 for delta lobes.
     pub fn f(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> SampledSpectrum {
         let (wo_l, wi_l) = (self.to_local(wo), self.to_local(wi));

@@ -119,8 +119,9 @@ struct VisiblePoint {
     depth: u32,
 }
 
-/// What a photon needs to know of a visible point before evaluating its BSDF: compact (32 bytes), so
-/// the candidate loop of the photon pass touches little memory.
+/// What a photon needs to know of a visible point before evaluating its BSDF: compact (64 bytes), so
+/// the candidate loop of the photon pass touches little memory. Most visible points are Lambertian,
+/// and for them the key holds the BSDF's value too, so the full visible point is never touched.
 #[derive(Clone, Copy, Debug)]
 struct VisiblePointKey {
     p: Vec3,
@@ -128,6 +129,11 @@ struct VisiblePointKey {
     r2: f32,
     n_face: Vec3,
     depth: u32,
+    /// Shading normal turned to the camera's side (Lambertian points only).
+    ns_face: Vec3,
+    /// The BSDF is Lambertian with value `f`.
+    lambertian: bool,
+    f: SampledSpectrum,
 }
 
 /// The key of a pixel without a visible point: photons never deposit there.
@@ -136,6 +142,9 @@ const NO_VISIBLE_POINT: VisiblePointKey = VisiblePointKey {
     r2: 0.0,
     n_face: Vec3::ZERO,
     depth: u32::MAX / 2,
+    ns_face: Vec3::ZERO,
+    lambertian: false,
+    f: SampledSpectrum::zero(),
 };
 
 /// The iteration's wavelengths.
@@ -457,8 +466,18 @@ fn trace_photons(
                     {
                         continue;
                     }
-                    let Some(vp) = &vps[v as usize] else { continue };
-                    let f = vp.bsdf.f(vp.wo, wi, TransportMode::Radiance);
+                    let f = if k.lambertian {
+                        // What Bsdf::f does for a Lambertian lobe: both directions on the camera's side
+                        // of the shading and the geometric normal.
+                        if wi.dot(k.ns_face) > 0.0 && wi.dot(k.n_face) > 0.0 {
+                            k.f
+                        } else {
+                            SampledSpectrum::zero()
+                        }
+                    } else {
+                        let Some(vp) = &vps[v as usize] else { continue };
+                        vp.bsdf.f(vp.wo, wi, TransportMode::Radiance)
+                    };
                     if !f.is_black() {
                         deposits.push((v, beta * f));
                     }
@@ -582,15 +601,27 @@ pub fn render_sppm(
         let t1 = Instant::now();
         for (i, (k, v)) in keys.iter_mut().zip(&vps).enumerate() {
             *k = match v {
-                Some(v) => VisiblePointKey {
-                    p: v.p,
-                    r2: match settings.radius_update {
-                        RadiusUpdate::Global => global_r2,
-                        RadiusUpdate::Pixel => pixel_state[i].r * pixel_state[i].r,
-                    },
-                    n_face: v.n_face,
-                    depth: v.depth,
-                },
+                Some(v) => {
+                    let lambert = v.bsdf.lambertian();
+                    let (f, ns) = lambert.unwrap_or((SampledSpectrum::zero(), Vec3::ZERO));
+                    // Lambertian only if the shading normal's and the geometric normal's sides agree
+                    // for wo (otherwise the general path decides).
+                    let ns_face = if ns.dot(v.wo) >= 0.0 { ns } else { -ns };
+                    let lambertian =
+                        lambert.is_some() && v.bsdf.geometric_normal().dot(v.wo) != 0.0;
+                    VisiblePointKey {
+                        p: v.p,
+                        r2: match settings.radius_update {
+                            RadiusUpdate::Global => global_r2,
+                            RadiusUpdate::Pixel => pixel_state[i].r * pixel_state[i].r,
+                        },
+                        n_face: v.n_face,
+                        depth: v.depth,
+                        ns_face,
+                        lambertian,
+                        f,
+                    }
+                }
                 None => NO_VISIBLE_POINT,
             };
             points[i] = k.p;
