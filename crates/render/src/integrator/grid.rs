@@ -31,19 +31,21 @@ impl VisiblePointGrid {
     /// Points whose radius is zero or not finite are left out.
     pub fn build(points: &[Vec3], radius: &[f32]) -> VisiblePointGrid {
         let mut g = VisiblePointGrid::default();
-        g.rebuild(points, radius);
+        g.rebuild(points.len(), |i| (points[i], radius[i]));
         g
     }
 
-    /// As [`build`](Self::build), reusing this grid's allocations.
-    pub fn rebuild(&mut self, points: &[Vec3], radius: &[f32]) {
+    /// As [`build`](Self::build) over `n` points given by `point(i) = (position, radius)`, reusing this
+    /// grid's allocations.
+    pub fn rebuild(&mut self, n: usize, point: impl Fn(usize) -> (Vec3, f32)) {
+        let items = || (0..n).map(&point);
         let mut lo = Vec3::splat(f32::INFINITY);
         let mut hi = Vec3::splat(f32::NEG_INFINITY);
         let mut max_r = 0.0f32;
-        for (p, &r) in points.iter().zip(radius) {
+        for (p, r) in items() {
             if r > 0.0 && r.is_finite() {
-                lo = lo.min(*p - Vec3::splat(r));
-                hi = hi.max(*p + Vec3::splat(r));
+                lo = lo.min(p - Vec3::splat(r));
+                hi = hi.max(p + Vec3::splat(r));
                 max_r = max_r.max(r);
             }
         }
@@ -62,13 +64,13 @@ impl VisiblePointGrid {
             ((ext.y * self.inv_cell).ceil() as i32).clamp(1, 1 << 20),
             ((ext.z * self.inv_cell).ceil() as i32).clamp(1, 1 << 20),
         ];
-        let buckets = points.len().max(1);
+        let buckets = n.max(1);
         // Pass 1: count entries per bucket (in `starts`); prefix sum; pass 2: fill (counting sort).
         self.starts.resize(buckets + 1, 0);
         let mut starts = std::mem::take(&mut self.starts);
-        for (p, &r) in points.iter().zip(radius) {
+        for (p, r) in items() {
             if r > 0.0 && r.is_finite() {
-                self.visit_cells(*p, r, |c| starts[hash_cell(c, buckets) + 1] += 1);
+                self.visit_cells(p, r, |c| starts[hash_cell(c, buckets) + 1] += 1);
             }
         }
         for h in 0..buckets {
@@ -80,9 +82,9 @@ impl VisiblePointGrid {
         fill.extend_from_slice(&starts[..buckets]);
         let mut entries = std::mem::take(&mut self.entries);
         entries.resize(total, 0);
-        for (i, (p, &r)) in points.iter().zip(radius).enumerate() {
+        for (i, (p, r)) in items().enumerate() {
             if r > 0.0 && r.is_finite() {
-                self.visit_cells(*p, r, |c| {
+                self.visit_cells(p, r, |c| {
                     let h = hash_cell(c, buckets);
                     entries[fill[h] as usize] = i as u32;
                     fill[h] += 1;

@@ -563,11 +563,17 @@ pub fn render_sppm(
     let mut lds = vec![SampledSpectrum::zero(); npix];
     let mut vps: Vec<Option<VisiblePoint>> = vec![None; npix];
     let mut keys = vec![NO_VISIBLE_POINT; npix];
-    let mut points = vec![Vec3::ZERO; npix];
-    let mut radii = vec![0.0f32; npix];
     let mut grid = VisiblePointGrid::default();
     let mut phi = vec![[0.0f64; N_WAVELENGTHS]; npix];
-    let mut counts = vec![0u32; npix];
+    // Photon counts per pixel are only needed by pbrt-v3's per-pixel radius update.
+    let mut counts = vec![
+        0u32;
+        if settings.radius_update == RadiusUpdate::Pixel {
+            npix
+        } else {
+            0
+        }
+    ];
     let mut lists: Vec<Vec<(u32, SampledSpectrum)>> =
         (0..CHUNKS_PER_WAVE).map(|_| Vec::new()).collect();
 
@@ -624,10 +630,8 @@ pub fn render_sppm(
                 }
                 None => NO_VISIBLE_POINT,
             };
-            points[i] = k.p;
-            radii[i] = k.r2.sqrt();
         }
-        grid.rebuild(&points, &radii);
+        grid.rebuild(npix, |i| (keys[i].p, keys[i].r2.sqrt()));
         grid_entries = grid_entries.max(grid.entry_count());
 
         // Photon pass: fixed chunks, traced in parallel, reduced in chunk order.
@@ -662,7 +666,9 @@ pub fn render_sppm(
                     for k in 0..N_WAVELENGTHS {
                         acc[k] += f[k] as f64;
                     }
-                    counts[*v as usize] += 1;
+                    if let Some(c) = counts.get_mut(*v as usize) {
+                        *c += 1;
+                    }
                 }
             }
             c0 = c1;
