@@ -7,7 +7,6 @@
 pub mod cherenkov;
 pub mod color;
 pub mod distribution;
-pub mod envmap;
 pub mod integrator;
 pub mod light;
 pub mod partial;

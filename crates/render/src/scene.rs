@@ -239,8 +239,10 @@ impl RenderScene {
                                     light.loc
                                 ));
                             }
-                            let img = crate::envmap::load(path).map_err(err)?;
-                            let map = crate::light::EnvironmentMap::new(img.0, img.1, img.2);
+                            let img = cherenkov_shading::load_image(path).map_err(err)?;
+                            let map = crate::light::EnvironmentMap::new(
+                                img.width, img.height, img.pixels,
+                            );
                             let mut k = *scale;
                             if let Some(SpectrumDesc::Rgb(rgb)) = radiance {
                                 // pbrt-v3 multiplies the map by L.
