@@ -264,6 +264,84 @@ impl InfiniteLight {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cherenkov_core::rng::Pcg32;
+    use cherenkov_core::sampling::sample_uniform_sphere;
+
+    fn test_map() -> InfiniteLight {
+        // A sky with a bright patch, rotated so the map's pole is not the world's.
+        let (w, h) = (32u32, 16u32);
+        let texels = (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                let v = if (10..14).contains(&x) && (3..6).contains(&y) {
+                    50.0
+                } else {
+                    0.2 + (x as f32 * 0.37).sin().abs()
+                };
+                [v, 0.5 * v, 0.25 * v]
+            })
+            .collect();
+        let rot = Mat3::from_rotation_x(1.1) * Mat3::from_rotation_z(0.4);
+        InfiniteLight::image(EnvironmentMap::new(w, h, texels), 1.0, rot)
+    }
+
+    #[test]
+    fn image_light_pdf_integrates_to_one_and_matches_its_samples() {
+        let light = test_map();
+        let mut rng = Pcg32::new(11, 3);
+        let n = 400_000;
+        let mut integral = 0.0f64;
+        for _ in 0..n {
+            let d = sample_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            integral += light.pdf_li(d) as f64 / UNIFORM_SPHERE_PDF as f64;
+        }
+        integral /= n as f64;
+        assert!(
+            (integral - 1.0).abs() < 0.01,
+            "pdf integrates to {integral}"
+        );
+        let ctx = LightContext {
+            p: Vec3::ZERO,
+            ng: Vec3::Z,
+        };
+        let w = SampledWavelengths::sample_uniform(0.5, 360.0, 830.0);
+        for _ in 0..2000 {
+            let u = Vec2::new(rng.next_f32(), rng.next_f32());
+            let Some(s) = light.sample_li(&ctx, u, &w) else {
+                continue;
+            };
+            let p = light.pdf_li(s.wi);
+            assert!(
+                (s.pdf - p).abs() <= 2e-3 * p.max(1e-3),
+                "sampled pdf {} vs pdf_li {p}",
+                s.pdf
+            );
+        }
+    }
+
+    #[test]
+    fn image_light_radiance_estimate_is_unbiased() {
+        // E[L / pdf] over sample_li equals the integral of L over the sphere (uniform estimate).
+        let light = test_map();
+        let w = SampledWavelengths::sample_uniform(0.3, 360.0, 830.0);
+        let ctx = LightContext {
+            p: Vec3::ZERO,
+            ng: Vec3::Z,
+        };
+        let mut rng = Pcg32::new(5, 8);
+        let n = 200_000;
+        let (mut importance, mut uniform) = (0.0f64, 0.0f64);
+        for _ in 0..n {
+            let u = Vec2::new(rng.next_f32(), rng.next_f32());
+            if let Some(s) = light.sample_li(&ctx, u, &w) {
+                importance += (s.l[0] / s.pdf) as f64;
+            }
+            let d = sample_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            uniform += (light.le(d, &w)[0] / UNIFORM_SPHERE_PDF) as f64;
+        }
+        let (a, b) = (importance / n as f64, uniform / n as f64);
+        assert!((a / b - 1.0).abs() < 0.03, "importance {a} vs uniform {b}");
+    }
 
     #[test]
     fn uv_mapping_round_trips() {
