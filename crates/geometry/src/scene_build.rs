@@ -37,6 +37,7 @@ impl Geometry {
         let world_prims = ctx.next_prim as u32;
 
         let mut protos = Vec::with_capacity(scene.objects.len());
+        ctx.in_prototype = true;
         for obj in &scene.objects {
             let mut b = SetBuilder::default();
             for sd in &obj.shapes {
@@ -118,6 +119,8 @@ struct BuildCtx {
     shapes: Vec<ShapeRec>,
     next_prim: u64,
     warnings: Vec<String>,
+    /// Shapes being added belong to an object prototype (alpha is not applied there).
+    in_prototype: bool,
 }
 
 impl BuildCtx {
@@ -125,12 +128,10 @@ impl BuildCtx {
     fn add_shape(&mut self, set: &mut SetBuilder, sd: &ShapeDesc) -> Result<(), GeometryError> {
         match &sd.alpha {
             Some(FloatTex::Value(a)) if *a <= 0.0 => return Ok(()),
-            Some(FloatTex::Value(a)) if *a < 1.0 => self.warnings.push(format!(
-                "{}: partial alpha {a} is not supported; the shape is opaque",
-                sd.loc
-            )),
-            Some(FloatTex::Texture(_)) => self.warnings.push(format!(
-                "{}: textured alpha is not supported; the shape is opaque",
+            // Partial and textured alpha of world shapes is applied by the renderer's ray queries
+            // (it evaluates textures); here such shapes are ordinary primitives.
+            Some(_) if self.in_prototype => self.warnings.push(format!(
+                "{}: alpha on a shape inside an object prototype is not supported; the shape is opaque",
                 sd.loc
             )),
             _ => {}

@@ -256,13 +256,9 @@ fn shape_ids_alpha_and_warnings() {
     assert_eq!(g.shape_primitives(1), 0..1);
     assert_eq!(g.shape_primitives(2), 1..2);
     assert_eq!(g.shape_primitives(99), 0..0);
-    assert_eq!(g.warnings().len(), 1);
-    assert!(
-        g.warnings()[0].contains("test.pbrt:1:1"),
-        "{}",
-        g.warnings()[0]
-    );
-    // The textured-alpha sphere is opaque; the hidden one is gone.
+    // Textured alpha of world shapes is the renderer's to apply: no warning here.
+    assert!(g.warnings().is_empty(), "{:?}", g.warnings());
+    // The textured-alpha sphere is an ordinary primitive to the geometry; the hidden one is gone.
     let h = g.intersect(&down(0.0, 0.0)).unwrap();
     assert_eq!(h.prim, 0);
     assert!((h.p.z - 6.0).abs() < 1e-5);

@@ -11,10 +11,15 @@ use crate::color::photometric;
 use crate::light::{
     AreaLight, DistantLight, InfiniteLight, Light, LightSampler, PointLight, SpotLight,
 };
+use cherenkov_core::interaction::NONE;
 use cherenkov_core::math::{Frame, Mat3, Vec3, PI};
+use cherenkov_core::ray::{offset_origin, Ray};
+use cherenkov_core::rng::hash_key;
+use cherenkov_core::SurfaceHit;
 use cherenkov_film::{Camera, Filter};
 use cherenkov_geometry::Geometry;
-use cherenkov_scene::{AreaLightDesc, LightKind, Scene, SpectrumDesc, Transform};
+use cherenkov_scene::{AreaLightDesc, FloatTex, LightKind, Scene, SpectrumDesc, Transform};
+use cherenkov_shading::texture::TexInput;
 use cherenkov_shading::{Materials, Spectrum, SpectrumUsage};
 
 /// Everything the integrators need, built once per render.
@@ -41,6 +46,77 @@ pub struct RenderScene {
     pub scene_radius: f32,
     /// Approximations and unsupported features met while building.
     pub warnings: Vec<String>,
+    /// Alpha cut-outs: per world primitive, an index into `alpha_inputs` (or `NONE`); empty when no
+    /// shape has alpha.
+    prim_alpha: Vec<u32>,
+    alpha_inputs: Vec<TexInput>,
+}
+
+/// A fixed per-point random number in [0, 1) for stochastic alpha: the same surface point always lets
+/// the same fraction of rays through, whichever ray asks (so shadows and camera rays agree).
+#[inline]
+fn alpha_hash(p: Vec3) -> f32 {
+    let h = hash_key(&[
+        p.x.to_bits() as u64,
+        p.y.to_bits() as u64,
+        p.z.to_bits() as u64,
+    ]);
+    (h >> 40) as f32 / (1u64 << 24) as f32
+}
+
+impl RenderScene {
+    /// Closest surface along `ray` that is not cut out by its shape's alpha (pbrt's stochastic alpha
+    /// test: a point with alpha a stops the ray with probability a).
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<SurfaceHit> {
+        if self.prim_alpha.is_empty() {
+            return self.geometry.intersect(ray);
+        }
+        let mut r = *ray;
+        for _ in 0..64 {
+            let hit = self.geometry.intersect(&r)?;
+            if !self.cut_out(&hit) {
+                return Some(hit);
+            }
+            // Continue past the cut-out point along the same line.
+            let o = offset_origin(hit.p, hit.ng, r.d);
+            let travelled = (o - r.o).dot(r.d) / r.d.length_squared();
+            r = Ray {
+                o,
+                d: r.d,
+                t_max: r.t_max - travelled,
+            };
+            if !(r.t_max > 0.0) {
+                return None;
+            }
+        }
+        None
+    }
+
+    /// True if something that is not cut out blocks `ray` within its extent.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        if self.prim_alpha.is_empty() {
+            return self.geometry.occluded(ray);
+        }
+        self.intersect(ray).is_some()
+    }
+
+    /// True if the hit point is cut away by its shape's alpha.
+    #[inline]
+    fn cut_out(&self, hit: &SurfaceHit) -> bool {
+        let Some(&a) = self.prim_alpha.get(hit.prim as usize) else {
+            return false;
+        };
+        if a == NONE {
+            return false;
+        }
+        let alpha = self
+            .materials
+            .textures()
+            .eval_float(&self.alpha_inputs[a as usize], hit.uv);
+        alpha <= 0.0 || (alpha < 1.0 && alpha_hash(hit.p) >= alpha)
+    }
 }
 
 fn v3(p: [f64; 3]) -> Vec3 {
@@ -67,6 +143,35 @@ fn illuminant(desc: &SpectrumDesc) -> Result<(Spectrum, f32), String> {
         }
     };
     Ok((s, norm))
+}
+
+/// Per world primitive, the alpha input of its shape (partial or textured alpha only).
+fn alpha_table(scene: &Scene, geometry: &Geometry) -> (Vec<u32>, Vec<TexInput>) {
+    let mut inputs = Vec::new();
+    let mut table = Vec::new();
+    for (i, shape) in scene.shapes.iter().enumerate() {
+        let needs = match &shape.alpha {
+            Some(FloatTex::Value(a)) => *a > 0.0 && *a < 1.0,
+            Some(FloatTex::Texture(_)) => true,
+            None => false,
+        };
+        if !needs {
+            continue;
+        }
+        if table.is_empty() {
+            table = vec![NONE; geometry.primitive_count()];
+        }
+        let id = inputs.len() as u32;
+        inputs.push(TexInput::from_float(
+            shape.alpha.as_ref().expect("checked above"),
+        ));
+        for prim in geometry.shape_primitives(i) {
+            if let Some(slot) = table.get_mut(prim as usize) {
+                *slot = id;
+            }
+        }
+    }
+    (table, inputs)
 }
 
 fn rotation(t: &Transform) -> Mat3 {
@@ -278,6 +383,7 @@ impl RenderScene {
             .map(|(i, _)| i)
             .collect();
         let light_sampler = LightSampler::new(&lights, &geometry);
+        let (prim_alpha, alpha_inputs) = alpha_table(scene, &geometry);
         let camera = Camera::from_scene(&scene.camera, &scene.film)?;
         let filter = Filter::from_desc(&scene.filter);
         Ok(RenderScene {
@@ -292,6 +398,8 @@ impl RenderScene {
             scene_center,
             scene_radius,
             warnings,
+            prim_alpha,
+            alpha_inputs,
         })
     }
 }

@@ -47,7 +47,7 @@ pub fn li(
 
     loop {
         stats.rays += 1;
-        let Some(hit) = scene.geometry.intersect(&ray) else {
+        let Some(hit) = scene.intersect(&ray) else {
             for &i in &scene.infinite_lights {
                 let light = &scene.lights[i];
                 let le = light.le_escaped(ray.d, w);
@@ -116,7 +116,7 @@ pub fn li(
                     if !f.is_black() {
                         stats.shadow_rays += 1;
                         let shadow = spawn_ray_to(hit.p, hit.ng, ls.p_light);
-                        if !scene.geometry.occluded(&shadow) {
+                        if !scene.occluded(&shadow) {
                             let weight = if ls.delta {
                                 1.0
                             } else {

@@ -167,7 +167,7 @@ pub fn auto_radius(scene: &RenderScene) -> f32 {
             let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
             let r0 = scene.camera.generate_ray(c, Vec2::splat(0.5));
             let r1 = scene.camera.generate_ray(c + Vec2::X, Vec2::splat(0.5));
-            if let Some(hit) = scene.geometry.intersect(&r0) {
+            if let Some(hit) = scene.intersect(&r0) {
                 let angle =
                     r0.d.normalize()
                         .dot(r1.d.normalize())
@@ -237,11 +237,7 @@ fn direct_light(
         if light.reachable_by_nee() {
             if let Some(ls) = light.sample_li(&scene.geometry, &ctx, u_l2, w) {
                 let f = bsdf.f(wo, ls.wi, TransportMode::Radiance) * ls.wi.dot(hit.ns).abs();
-                if !f.is_black()
-                    && !scene
-                        .geometry
-                        .occluded(&spawn_ray_to(hit.p, hit.ng, ls.p_light))
-                {
+                if !f.is_black() && !scene.occluded(&spawn_ray_to(hit.p, hit.ng, ls.p_light)) {
                     let weight = if ls.delta {
                         1.0
                     } else {
@@ -264,7 +260,7 @@ fn direct_light(
                 bs.pdf
             };
             let ray = spawn_ray(hit.p, hit.ng, bs.wi);
-            match scene.geometry.intersect(&ray) {
+            match scene.intersect(&ray) {
                 Some(lh) if lh.light != NONE => {
                     if let Light::Area(area) = &scene.lights[lh.light as usize] {
                         let le = area.l(lh.ng, -bs.wi, w);
@@ -329,7 +325,7 @@ fn camera_path(
     let mut specular = true;
     let mut crossings = 0;
     loop {
-        let Some(hit) = scene.geometry.intersect(&ray) else {
+        let Some(hit) = scene.intersect(&ray) else {
             // Only reached through specular chains (a visible point ends the path), so no MIS.
             for &i in &scene.infinite_lights {
                 ld += beta * scene.lights[i].le_escaped(ray.d, w);
@@ -441,7 +437,7 @@ fn trace_photons(
             keep_hero_wavelength(&mut beta);
         }
         let mut crossings = 0;
-        while let Some(hit) = scene.geometry.intersect(&ray) {
+        while let Some(hit) = scene.intersect(&ray) {
             if hit.material == NONE || scene.materials.is_interface(hit.material) {
                 crossings += 1;
                 if crossings > 256 {
