@@ -79,3 +79,18 @@ fn sppm_matches_the_path_tracer_on_the_cornell_box() {
     );
     assert!(e < 0.05, "SPPM vs path: {e}");
 }
+
+#[test]
+fn sppm_with_pbrt_v3_per_pixel_radius_matches_the_path_tracer() {
+    let scene = cornell("cornell-path-256.pbrt");
+    let p = path(&scene, 128, 5, 11);
+    let mut s = sppm_settings(32, 40_000, 0.04, 5, 13);
+    s.radius_update = cherenkov_render::integrator::sppm::RadiusUpdate::Pixel;
+    let img = sppm(&scene, &s);
+    let e = cherenkov_film::compare::luminance_block_error(&img, &p, 4);
+    eprintln!(
+        "cornell 64x64: SPPM (per-pixel radius) 32x40k vs path 128 spp: {:.3} %",
+        e * 100.0
+    );
+    assert!(e < 0.05, "SPPM (pixel radius) vs path: {e}");
+}

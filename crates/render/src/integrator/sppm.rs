@@ -570,6 +570,7 @@ pub fn render_sppm(
             0
         }
     ];
+    let mut rgb = vec![[0.0f32; 3]; npix];
     let mut lists: Vec<Vec<(u32, SampledSpectrum)>> =
         (0..CHUNKS_PER_WAVE).map(|_| Vec::new()).collect();
 
@@ -674,8 +675,7 @@ pub fn render_sppm(
 
         // This iteration's estimate per pixel.
         let inv_area_photons = 1.0 / (photons_per as f64 * PI as f64);
-        for i in 0..npix {
-            let (x, y) = (b.x0 + (i as u32 % bw), b.y0 + (i as u32 / bw));
+        let indirect_of = |i: usize| {
             let mut indirect = SampledSpectrum::zero();
             if let Some(vp) = &vps[i] {
                 for k in 0..N_WAVELENGTHS {
@@ -683,30 +683,40 @@ pub fn render_sppm(
                 }
                 indirect *= vp.beta;
             }
-            match settings.radius_update {
-                RadiusUpdate::Global => {
-                    let l = lds[i] + indirect * (inv_area_photons / global_r2 as f64) as f32;
-                    film.add_sample(x, y, crate::color::to_linear_srgb(l, &w), 1.0);
+            indirect
+        };
+        if settings.radius_update == RadiusUpdate::Global {
+            // Colour conversion in parallel; the film receives the samples in pixel order.
+            let scale = (inv_area_photons / global_r2 as f64) as f32;
+            rgb.par_iter_mut()
+                .enumerate()
+                .with_min_len(256)
+                .for_each(|(i, out)| {
+                    *out = crate::color::to_linear_srgb(lds[i] + indirect_of(i) * scale, &w);
+                });
+            for (i, c) in rgb.iter().enumerate() {
+                let (x, y) = (b.x0 + (i as u32 % bw), b.y0 + (i as u32 / bw));
+                film.add_sample(x, y, *c, 1.0);
+            }
+        }
+        if settings.radius_update == RadiusUpdate::Pixel {
+            // pbrt-v3's update: shrink each pixel's radius by its photon count, rescale its flux sum.
+            for (i, s) in pixel_state.iter_mut().enumerate() {
+                let ld = crate::color::to_linear_srgb(lds[i], &w);
+                let tau_i = crate::color::to_linear_srgb(indirect_of(i), &w);
+                for (acc, v) in s.ld.iter_mut().zip(ld) {
+                    *acc += v as f64;
                 }
-                RadiusUpdate::Pixel => {
-                    let s = &mut pixel_state[i];
-                    let ld = crate::color::to_linear_srgb(lds[i], &w);
-                    let tau_i = crate::color::to_linear_srgb(indirect, &w);
-                    for (acc, v) in s.ld.iter_mut().zip(ld) {
-                        *acc += v as f64;
+                let m = counts[i] as f64;
+                if m > 0.0 {
+                    let n_new = s.n + settings.alpha * m;
+                    let r_new = s.r * ((n_new / (s.n + m)).sqrt() as f32);
+                    let shrink = (r_new as f64 * r_new as f64) / (s.r as f64 * s.r as f64);
+                    for (acc, v) in s.tau.iter_mut().zip(tau_i) {
+                        *acc = (*acc + v as f64) * shrink;
                     }
-                    let m = counts[i] as f64;
-                    if m > 0.0 {
-                        let gamma = settings.alpha;
-                        let n_new = s.n + gamma * m;
-                        let r_new = s.r * ((n_new / (s.n + m)).sqrt() as f32);
-                        let shrink = (r_new as f64 * r_new as f64) / (s.r as f64 * s.r as f64);
-                        for (acc, v) in s.tau.iter_mut().zip(tau_i) {
-                            *acc = (*acc + v as f64) * shrink;
-                        }
-                        s.n = n_new;
-                        s.r = r_new;
-                    }
+                    s.n = n_new;
+                    s.r = r_new;
                 }
             }
         }
