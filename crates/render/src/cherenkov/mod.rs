@@ -15,6 +15,7 @@ pub mod light;
 pub mod media;
 pub mod params;
 pub mod report;
+pub mod track_file;
 pub mod tracks;
 
 pub use light::{CherenkovLight, TrackReport};

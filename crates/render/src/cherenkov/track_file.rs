@@ -1,0 +1,483 @@
+//! Particle tracks from a file: the steps another simulator took (a Geant4 stepping action, say), read
+//! from CSV or JSON Lines and turned into the physics crate's [`TrackSegment`]s, the type the scene's own
+//! tracker produces (docs/track-files.md).
+//!
+//! ```text
+//! # track,particle,x,y,z,energy,time
+//! 1,e-,0,0,0,2.0,0
+//! 1,e-,0,0,0.25,1.55,0.0087
+//! 1,e-,0.01,0,0.48,1.07,0.0166
+//! ```
+//! One row per step point: the track id, the particle, the position in scene units, the kinetic energy
+//! there in MeV and the time in ns. Consecutive rows with the same id are one track; a track of N rows
+//! is N - 1 straight steps, the energy falling from one row's value to the next. A change of id starts a
+//! new track (ids may repeat later, as Geant4's do from one event to the next). The JSON Lines form has
+//! one object per line with the keys `track`, `particle`, `x`, `y`, `z`, `energy`, `time`.
+//!
+//! Steps are cut where they cross a boundary between the scene's media, exactly as the tracker cuts its
+//! own, with energy and time interpolated linearly along the step; a step that reaches an opaque
+//! surface or leaves the scene ends its track there.
+
+use cherenkov_physics::constants::SPEED_OF_LIGHT_CM_PER_NS;
+use cherenkov_physics::vector::{add_scaled, length, normalize, scale, Vec3};
+use cherenkov_physics::{MediumLookup, Particle, TrackSegment};
+use std::fmt::Write as _;
+
+/// The column names of a track file, in CSV order.
+pub const COLUMNS: [&str; 7] = ["track", "particle", "x", "y", "z", "energy", "time"];
+
+/// One row of a track file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackStep {
+    /// The track id the row belongs to.
+    pub track: i64,
+    /// The particle.
+    pub particle: Particle,
+    /// Position, scene units.
+    pub position: Vec3,
+    /// Kinetic energy at this point, MeV.
+    pub kinetic_energy_mev: f64,
+    /// Time, ns.
+    pub time_ns: f64,
+    /// The 1-based line of the file the row came from.
+    pub line: usize,
+}
+
+/// A bad track file: the line and what is wrong with it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TrackFileError {
+    /// 1-based line number (0 for the file as a whole).
+    pub line: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl std::fmt::Display for TrackFileError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "line {}: {}", self.line, self.message)
+    }
+}
+
+impl std::error::Error for TrackFileError {}
+
+/// One track read from a file, cut into segments in the lookup's media (lengths in cm).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FileTrack {
+    /// The id the file gave it.
+    pub id: i64,
+    /// Its particle.
+    pub particle: Particle,
+    /// Its segments.
+    pub segments: Vec<TrackSegment>,
+}
+
+/// The file formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TrackFormat {
+    /// Comma-separated values, an optional header row, `#` comments.
+    Csv,
+    /// One JSON object per line.
+    JsonLines,
+}
+
+impl TrackFormat {
+    /// The format a file name implies: `.jsonl`, `.ndjson` and `.json` are JSON Lines, anything else CSV.
+    pub fn of_path(path: &std::path::Path) -> TrackFormat {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some(e) if ["jsonl", "ndjson", "json"].contains(&e.to_ascii_lowercase().as_str()) => {
+                TrackFormat::JsonLines
+            }
+            _ => TrackFormat::Csv,
+        }
+    }
+}
+
+fn err(line: usize, message: impl Into<String>) -> TrackFileError {
+    TrackFileError {
+        line,
+        message: message.into(),
+    }
+}
+
+/// Parses the text of a track file.
+pub fn parse(text: &str, format: TrackFormat) -> Result<Vec<TrackStep>, TrackFileError> {
+    let mut steps = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = i + 1;
+        let row = raw.trim();
+        if row.is_empty() || row.starts_with('#') {
+            continue;
+        }
+        let fields = match format {
+            TrackFormat::Csv => {
+                let f: Vec<&str> = row.split(',').map(str::trim).collect();
+                if steps.is_empty() && f.first() == Some(&"track") {
+                    if f != COLUMNS {
+                        return Err(err(
+                            line,
+                            format!("the header must be {}", COLUMNS.join(",")),
+                        ));
+                    }
+                    continue;
+                }
+                if f.len() != COLUMNS.len() {
+                    return Err(err(
+                        line,
+                        format!("expected {} fields, found {}", COLUMNS.len(), f.len()),
+                    ));
+                }
+                f.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+            }
+            TrackFormat::JsonLines => json_fields(row).map_err(|m| err(line, m))?,
+        };
+        steps.push(step(&fields, line)?);
+    }
+    Ok(steps)
+}
+
+/// Reads a track file, its format from its name.
+pub fn read(path: &std::path::Path) -> Result<Vec<TrackStep>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    parse(&text, TrackFormat::of_path(path)).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// A row from its seven fields in [`COLUMNS`] order.
+fn step(f: &[String], line: usize) -> Result<TrackStep, TrackFileError> {
+    let track: i64 = f[0]
+        .parse()
+        .map_err(|_| err(line, format!("track id '{}' is not an integer", f[0])))?;
+    let particle =
+        Particle::named(&f[1]).ok_or_else(|| err(line, format!("unknown particle '{}'", f[1])))?;
+    let num = |k: usize| -> Result<f64, TrackFileError> {
+        match f[k].parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(err(
+                line,
+                format!("{} '{}' is not a finite number", COLUMNS[k], f[k]),
+            )),
+        }
+    };
+    let position = [num(2)?, num(3)?, num(4)?];
+    let kinetic_energy_mev = num(5)?;
+    if kinetic_energy_mev < 0.0 {
+        return Err(err(
+            line,
+            format!("energy {kinetic_energy_mev} MeV is negative"),
+        ));
+    }
+    Ok(TrackStep {
+        track,
+        particle,
+        position,
+        kinetic_energy_mev,
+        time_ns: num(6)?,
+        line,
+    })
+}
+
+/// The values of the seven keys of one flat JSON object, as text in [`COLUMNS`] order.
+fn json_fields(row: &str) -> Result<Vec<String>, String> {
+    let mut out: Vec<Option<String>> = vec![None; COLUMNS.len()];
+    let mut rest = row
+        .strip_prefix('{')
+        .and_then(|r| r.strip_suffix('}'))
+        .ok_or("expected one JSON object {...}")?
+        .trim();
+    while !rest.is_empty() {
+        let (key, r) = json_string(rest)?;
+        let r = r
+            .trim_start()
+            .strip_prefix(':')
+            .ok_or("expected ':'")?
+            .trim_start();
+        let (value, r) = if r.starts_with('"') {
+            json_string(r)?
+        } else {
+            let end = r.find(',').unwrap_or(r.len());
+            (r[..end].trim().to_string(), &r[end..])
+        };
+        match COLUMNS.iter().position(|c| *c == key) {
+            Some(k) if out[k].is_some() => return Err(format!("key \"{key}\" given twice")),
+            Some(k) => out[k] = Some(value),
+            None => return Err(format!("unknown key \"{key}\"")),
+        }
+        rest = r.trim_start();
+        if let Some(r) = rest.strip_prefix(',') {
+            rest = r.trim_start();
+            if rest.is_empty() {
+                return Err("trailing ','".into());
+            }
+        } else if !rest.is_empty() {
+            return Err("expected ',' between members".into());
+        }
+    }
+    out.into_iter()
+        .zip(COLUMNS)
+        .map(|(v, c)| v.ok_or_else(|| format!("missing key \"{c}\"")))
+        .collect()
+}
+
+/// A JSON string at the start of `s` (simple escapes only) and the text after it.
+fn json_string(s: &str) -> Result<(String, &str), String> {
+    let body = s.strip_prefix('"').ok_or("expected a string")?;
+    let mut out = String::new();
+    let mut chars = body.char_indices();
+    while let Some((i, c)) = chars.next() {
+        match c {
+            '"' => return Ok((out, &body[i + 1..])),
+            '\\' => match chars.next() {
+                Some((_, e @ ('"' | '\\' | '/'))) => out.push(e),
+                _ => return Err("unsupported escape in a string".into()),
+            },
+            c => out.push(c),
+        }
+    }
+    Err("unterminated string".into())
+}
+
+/// Turns rows into tracks through the media of `lookup` (whose lengths are cm; rows are in scene units
+/// of `cm_per_unit` cm), cutting steps at boundaries `nudge_cm` beyond which the next medium is looked
+/// up. `reset` is called before each track (a stateful lookup forgets the previous one). A track whose
+/// particle changes between rows is an error naming the row.
+pub fn tracks_from_steps<L: MediumLookup>(
+    steps: &[TrackStep],
+    lookup: &L,
+    mut reset: impl FnMut(&L),
+    cm_per_unit: f64,
+    nudge_cm: f64,
+) -> Result<Vec<FileTrack>, TrackFileError> {
+    let mut tracks = Vec::new();
+    let mut i = 0;
+    while i < steps.len() {
+        let first = &steps[i];
+        let mut j = i + 1;
+        while j < steps.len() && steps[j].track == first.track {
+            if steps[j].particle != first.particle {
+                return Err(err(
+                    steps[j].line,
+                    format!("track {} changes particle", first.track),
+                ));
+            }
+            j += 1;
+        }
+        reset(lookup);
+        let mut segments = Vec::new();
+        for w in steps[i..j].windows(2) {
+            if !cut_step(&w[0], &w[1], lookup, cm_per_unit, nudge_cm, &mut segments) {
+                break;
+            }
+        }
+        tracks.push(FileTrack {
+            id: first.track,
+            particle: first.particle,
+            segments,
+        });
+        i = j;
+    }
+    Ok(tracks)
+}
+
+/// Cuts the step from row `a` to row `b` at the boundaries of `lookup`, appending segments; false when
+/// the track ends inside it.
+fn cut_step(
+    a: &TrackStep,
+    b: &TrackStep,
+    lookup: &impl MediumLookup,
+    cm_per_unit: f64,
+    nudge_cm: f64,
+    out: &mut Vec<TrackSegment>,
+) -> bool {
+    let start = scale(a.position, cm_per_unit);
+    let delta = [0, 1, 2].map(|k| (b.position[k] - a.position[k]) * cm_per_unit);
+    let total = length(delta);
+    let Some(dir) = normalize(delta) else {
+        return true;
+    };
+    if !(total > 0.0 && total.is_finite()) {
+        return true;
+    }
+    let energy_at = |s: f64| {
+        let f = (s / total).clamp(0.0, 1.0);
+        a.kinetic_energy_mev + f * (b.kinetic_energy_mev - a.kinetic_energy_mev)
+    };
+    let mut done = 0.0;
+    while total - done > nudge_cm.max(total * 1e-12) {
+        let p = add_scaled(start, dir, done);
+        let Some(medium) = lookup.medium_at(add_scaled(p, dir, nudge_cm)) else {
+            return false;
+        };
+        let to_boundary = nudge_cm
+            + lookup
+                .distance_to_boundary_cm(add_scaled(p, dir, nudge_cm), dir)
+                .max(0.0);
+        // A boundary within a nudge of the step's end is the end itself.
+        let piece = if to_boundary >= total - done - nudge_cm {
+            total - done
+        } else {
+            to_boundary
+        };
+        let (t0, t1) = (energy_at(done), energy_at(done + piece));
+        out.push(TrackSegment {
+            start_cm: p,
+            direction: dir,
+            length_cm: piece,
+            medium,
+            beta_start: a.particle.beta_at(t0),
+            beta_end: a.particle.beta_at(t1),
+            kinetic_energy_start_mev: t0,
+            kinetic_energy_end_mev: t1,
+            time_start_ns: a.time_ns + (b.time_ns - a.time_ns) * (done / total),
+        });
+        done += piece;
+    }
+    true
+}
+
+/// The time at the end of `s`, by the trapezoid rule in 1/beta (as the transport keeps time).
+fn end_time_ns(s: &TrackSegment) -> f64 {
+    let inv_beta = 0.5 * (1.0 / s.beta_start.max(1e-6) + 1.0 / s.beta_end.max(1e-6));
+    s.time_start_ns + s.length_cm * inv_beta / SPEED_OF_LIGHT_CM_PER_NS
+}
+
+/// The rows of `tracks` (segment lengths in cm) in scene units of `cm_per_unit` cm: each segment's
+/// start, then the end of the last. A custom particle has no name a reader accepts and is an error.
+pub fn rows(tracks: &[FileTrack], cm_per_unit: f64) -> Result<Vec<TrackStep>, String> {
+    let mut out = Vec::new();
+    for t in tracks {
+        if Particle::named(t.particle.name()).is_none() {
+            return Err(format!(
+                "track {}: a custom particle cannot be written",
+                t.id
+            ));
+        }
+        let mut row = |p: Vec3, e: f64, time: f64| {
+            out.push(TrackStep {
+                track: t.id,
+                particle: t.particle,
+                position: scale(p, 1.0 / cm_per_unit),
+                kinetic_energy_mev: e,
+                time_ns: time,
+                line: 0,
+            })
+        };
+        for s in &t.segments {
+            row(s.start_cm, s.kinetic_energy_start_mev, s.time_start_ns);
+        }
+        if let Some(s) = t.segments.last() {
+            row(s.end_cm(), s.kinetic_energy_end_mev, end_time_ns(s));
+        }
+    }
+    Ok(out)
+}
+
+/// The text of a track file holding `steps` (numbers written so that they read back exactly).
+pub fn write(steps: &[TrackStep], format: TrackFormat) -> String {
+    let mut out = String::new();
+    if format == TrackFormat::Csv {
+        out.push_str(&COLUMNS.join(","));
+        out.push('\n');
+    }
+    for s in steps {
+        let [x, y, z] = s.position;
+        let name = s.particle.name();
+        let (id, e, t) = (s.track, s.kinetic_energy_mev, s.time_ns);
+        // Writing to a String cannot fail.
+        let _ = match format {
+            TrackFormat::Csv => writeln!(out, "{id},{name},{x:?},{y:?},{z:?},{e:?},{t:?}"),
+            TrackFormat::JsonLines => writeln!(
+                out,
+                "{{\"track\":{id},\"particle\":\"{name}\",\"x\":{x:?},\"y\":{y:?},\"z\":{z:?},\"energy\":{e:?},\"time\":{t:?}}}"
+            ),
+        };
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_and_json_lines_read_the_same_rows() {
+        let csv = "# a comment\ntrack,particle,x,y,z,energy,time\n1,e-,0,0,0,2,0\n\n1,e-,0,0,1,1.5,0.04\n";
+        let jsonl = "{\"track\":1,\"particle\":\"e-\",\"x\":0,\"y\":0,\"z\":0,\"energy\":2,\"time\":0}\n\
+                     { \"time\": 0.04, \"energy\": 1.5, \"z\": 1, \"y\": 0, \"x\": 0, \"particle\": \"electron\", \"track\": 1 }\n";
+        let a = parse(csv, TrackFormat::Csv).unwrap();
+        let b = parse(jsonl, TrackFormat::JsonLines).unwrap();
+        assert_eq!(a.len(), 2);
+        assert_eq!((a[0].line, a[1].line), (3, 5));
+        for (p, q) in a.iter().zip(&b) {
+            assert_eq!(
+                (
+                    p.track,
+                    p.particle,
+                    p.position,
+                    p.kinetic_energy_mev,
+                    p.time_ns
+                ),
+                (
+                    q.track,
+                    q.particle,
+                    q.position,
+                    q.kinetic_energy_mev,
+                    q.time_ns
+                )
+            );
+        }
+    }
+
+    #[test]
+    fn bad_rows_name_their_line() {
+        let cases = [
+            (
+                "1,e-,0,0,0,2,0\n1,e-,0,0,x,1,0\n",
+                TrackFormat::Csv,
+                2,
+                "z 'x'",
+            ),
+            ("1,e-,0,0,0,2\n", TrackFormat::Csv, 1, "expected 7 fields"),
+            (
+                "\n\n1,tachyon,0,0,0,2,0\n",
+                TrackFormat::Csv,
+                3,
+                "unknown particle",
+            ),
+            ("1,e-,0,0,0,-2,0\n", TrackFormat::Csv, 1, "negative"),
+            ("1.5,e-,0,0,0,2,0\n", TrackFormat::Csv, 1, "not an integer"),
+            ("1,e-,0,0,0,inf,0\n", TrackFormat::Csv, 1, "finite"),
+            ("track,x\n", TrackFormat::Csv, 1, "header"),
+            (
+                "{\"track\":1}\n",
+                TrackFormat::JsonLines,
+                1,
+                "missing key \"particle\"",
+            ),
+            ("[1,2]\n", TrackFormat::JsonLines, 1, "JSON object"),
+            (
+                "{\"track\":1,\"track\":2}\n",
+                TrackFormat::JsonLines,
+                1,
+                "twice",
+            ),
+            ("{\"colour\":1}\n", TrackFormat::JsonLines, 1, "unknown key"),
+            ("{\"track\":1,}\n", TrackFormat::JsonLines, 1, "trailing"),
+            ("{\"track:1}\n", TrackFormat::JsonLines, 1, "unterminated"),
+        ];
+        for (text, format, line, what) in cases {
+            let e = parse(text, format).unwrap_err();
+            assert_eq!(e.line, line, "{text}");
+            assert!(e.to_string().contains(what), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn format_follows_the_extension() {
+        use std::path::Path;
+        assert_eq!(
+            TrackFormat::of_path(Path::new("a.JSONL")),
+            TrackFormat::JsonLines
+        );
+        assert_eq!(TrackFormat::of_path(Path::new("a.csv")), TrackFormat::Csv);
+        assert_eq!(TrackFormat::of_path(Path::new("a")), TrackFormat::Csv);
+    }
+}

@@ -1,0 +1,159 @@
+//! Track files: steps a random walk took, written as CSV and as JSON Lines, read back to the same
+//! segments, media and boundary cuts included; a malformed file is refused with its line.
+
+use cherenkov_physics::rng::SplitMix64;
+use cherenkov_physics::vector::Vec3;
+use cherenkov_physics::{
+    transport, Material, MediumLookup, Particle, TrackSegment, TransportSettings,
+};
+use cherenkov_render::cherenkov::track_file::{self, FileTrack, TrackFormat};
+
+/// Water for z < 10 cm, glass up to z = 20 cm, nothing beyond.
+struct Slabs {
+    materials: [Material; 2],
+}
+
+impl MediumLookup for Slabs {
+    fn medium_at(&self, p: Vec3) -> Option<usize> {
+        match p[2] {
+            z if z < 10.0 => Some(0),
+            z if z < 20.0 => Some(1),
+            _ => None,
+        }
+    }
+    fn distance_to_boundary_cm(&self, p: Vec3, d: Vec3) -> f64 {
+        [10.0, 20.0]
+            .iter()
+            .map(|&z| (z - p[2]) / d[2])
+            .filter(|&s| s > 0.0)
+            .fold(f64::INFINITY, f64::min)
+    }
+    fn material(&self, m: usize) -> &Material {
+        &self.materials[m]
+    }
+}
+
+fn slabs() -> Slabs {
+    Slabs {
+        materials: [
+            Material::named("water").unwrap(),
+            Material::named("glass-BK7").unwrap(),
+        ],
+    }
+}
+
+/// Three random-walk electron tracks from just before the water-glass boundary.
+fn walked() -> Vec<FileTrack> {
+    let world = slabs();
+    let mut rng = SplitMix64::new(7);
+    let settings = TransportSettings::random_walk(0.05);
+    (0..3)
+        .map(|k| {
+            let mut segments = Vec::new();
+            transport(
+                &Particle::ELECTRON,
+                [0.0, 0.0, 9.5],
+                [0.1 * k as f64, 0.0, 1.0],
+                3.0,
+                &world,
+                &settings,
+                &mut rng,
+                &mut segments,
+            )
+            .unwrap();
+            FileTrack {
+                id: k + 1,
+                particle: Particle::ELECTRON,
+                segments,
+            }
+        })
+        .collect()
+}
+
+fn close(a: &TrackSegment, b: &TrackSegment) -> bool {
+    let near = |x: f64, y: f64| (x - y).abs() <= 1e-9 * (1.0 + x.abs().max(y.abs()));
+    (0..3).all(|k| near(a.start_cm[k], b.start_cm[k]) && near(a.direction[k], b.direction[k]))
+        && near(a.length_cm, b.length_cm)
+        && a.medium == b.medium
+        && near(a.beta_start, b.beta_start)
+        && near(a.beta_end, b.beta_end)
+        && near(a.kinetic_energy_start_mev, b.kinetic_energy_start_mev)
+        && near(a.kinetic_energy_end_mev, b.kinetic_energy_end_mev)
+        && near(a.time_start_ns, b.time_start_ns)
+}
+
+#[test]
+fn written_tracks_read_back_to_the_same_segments() {
+    let tracks = walked();
+    assert!(tracks.iter().all(|t| t.segments.len() > 5));
+    assert!(tracks
+        .iter()
+        .any(|t| t.segments.iter().any(|s| s.medium == 1)));
+    // Scene units of 2 cm, so positions are scaled on the way out and back.
+    let cm_per_unit = 2.0;
+    let rows = track_file::rows(&tracks, cm_per_unit).unwrap();
+    let world = slabs();
+    for format in [TrackFormat::Csv, TrackFormat::JsonLines] {
+        let text = track_file::write(&rows, format);
+        let back = track_file::parse(&text, format).unwrap();
+        let read = track_file::tracks_from_steps(&back, &world, |_| {}, cm_per_unit, 1e-7).unwrap();
+        assert_eq!(read.len(), tracks.len());
+        for (a, b) in tracks.iter().zip(&read) {
+            assert_eq!((a.id, a.particle), (b.id, b.particle));
+            assert_eq!(a.segments.len(), b.segments.len(), "{format:?}");
+            for (s, r) in a.segments.iter().zip(&b.segments) {
+                assert!(close(s, r), "{format:?}\n{s:?}\n{r:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn steps_are_cut_at_boundaries_and_end_where_the_world_does() {
+    // One straight step from z = 5 to z = 25 (scene units of 1 cm), losing 2 MeV uniformly.
+    let text = "1,electron,0,0,5,3,0\n1,electron,0,0,25,1,1\n2,muon,0,0,0,100,0\n";
+    let steps = track_file::parse(text, TrackFormat::Csv).unwrap();
+    let tracks = track_file::tracks_from_steps(&steps, &slabs(), |_| {}, 1.0, 1e-7).unwrap();
+    assert_eq!(tracks.len(), 2);
+    let s = &tracks[0].segments;
+    assert_eq!(s.len(), 2, "{s:?}");
+    assert_eq!((s[0].medium, s[1].medium), (0, 1));
+    assert!((s[0].length_cm - 5.0).abs() < 1e-9 && (s[1].length_cm - 10.0).abs() < 1e-9);
+    assert!((s[0].kinetic_energy_end_mev - 2.5).abs() < 1e-9);
+    assert!((s[1].kinetic_energy_end_mev - 1.5).abs() < 1e-9);
+    assert!((s[1].time_start_ns - 0.25).abs() < 1e-12);
+    assert!(s[0].beta_end < s[0].beta_start);
+    // A track of one row has no steps.
+    assert!(tracks[1].segments.is_empty());
+}
+
+#[test]
+fn a_malformed_file_is_refused_with_its_line() {
+    let dir = std::env::temp_dir().join(format!("cherenkov-track-file-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("bad.csv");
+    std::fs::write(
+        &csv,
+        "track,particle,x,y,z,energy,time\n1,e-,0,0,0,2,0\n1,e-,0,0,1,two,0.1\n",
+    )
+    .unwrap();
+    let e = track_file::read(&csv).unwrap_err();
+    assert!(e.contains("line 3") && e.contains("energy 'two'"), "{e}");
+    let jsonl = dir.join("bad.jsonl");
+    std::fs::write(
+        &jsonl,
+        "{\"track\":1,\"particle\":\"e-\",\"x\":0,\"y\":0,\"z\":0,\"energy\":2}\n",
+    )
+    .unwrap();
+    let e = track_file::read(&jsonl).unwrap_err();
+    assert!(
+        e.contains("line 1") && e.contains("missing key \"time\""),
+        "{e}"
+    );
+    let mixed = "1,e-,0,0,0,2,0\n1,proton,0,0,1,2,0\n";
+    let steps = track_file::parse(mixed, TrackFormat::Csv).unwrap();
+    let e = track_file::tracks_from_steps(&steps, &slabs(), |_| {}, 1.0, 1e-7).unwrap_err();
+    assert_eq!(e.line, 2);
+    assert!(track_file::read(&dir.join("missing.csv")).is_err());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
