@@ -15,6 +15,7 @@ pub mod light;
 pub mod media;
 pub mod params;
 pub mod report;
+pub mod slowing;
 pub mod track_file;
 pub mod tracks;
 

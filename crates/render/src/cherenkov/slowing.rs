@@ -1,0 +1,308 @@
+//! Emission along tracks whose particles slow down (random-walk transport, tracks from files): beta
+//! changes along every segment, so the yield and the cone angle change along it.
+//!
+//! ```text
+//! LightSource "cherenkov" "string particle" "electron" "float energy" [ 2 ] "string transport" "randomwalk"
+//! ```
+//! On a segment from beta_0 to beta_1 the photons of wavelength lambda are emitted with a density along
+//! it that runs linearly between the Frank-Tamm yields d2N/(dx dlambda) at its two ends, as Geant4's
+//! `G4Cerenkov` does; where beta crosses the threshold 1/n(lambda) inside the segment the density runs
+//! linearly down to zero at the crossing (beta taken linear along the segment) and is zero beyond it, so
+//! no photon leaves from below threshold. The cone angle is that of the local beta at the emission point,
+//! cos theta = 1/(beta n(lambda)).
+//!
+//! Sampling a photon of wavelength lambda: a segment in proportion to its band photons (the mean of the
+//! band yields at its ends times its length, a table built once and independent of lambda), a point from
+//! the linear density at lambda, a direction on the local cone. The photon carries the segment's photons
+//! per nm at lambda divided by the probability of the segment, so the estimate of the emitted light is
+//! unbiased at every wavelength.
+
+use cherenkov_core::math::{Frame, Vec2, Vec3, PI};
+use cherenkov_physics::{frank_tamm, Band, RefractiveIndex, TrackSegment};
+
+/// A segment of a slowing track in scene units, with beta at both ends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlowSegment {
+    /// Start point.
+    pub start: Vec3,
+    /// Unit direction.
+    pub dir: Vec3,
+    /// Length, scene units.
+    pub length: f32,
+    /// Medium index (into the light's indices).
+    pub medium: u32,
+    /// beta at the start.
+    pub beta_start: f64,
+    /// beta at the end.
+    pub beta_end: f64,
+}
+
+/// Where along a segment light of one wavelength leaves and how much: the density runs linearly from
+/// `yield_from` at fraction `from` to `yield_to` at fraction `to` (photons per cm per nm) and is zero
+/// outside.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Emission {
+    /// Start of the emitting part, as a fraction of the segment.
+    pub from: f64,
+    /// End of the emitting part.
+    pub to: f64,
+    /// d2N/(dx dlambda) at `from`, photons per cm per nm.
+    pub yield_from: f64,
+    /// d2N/(dx dlambda) at `to`.
+    pub yield_to: f64,
+}
+
+/// One emitted photon: where, which way, and its weight.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlowPhoton {
+    /// Emission point, scene units.
+    pub origin: Vec3,
+    /// Unit direction.
+    pub direction: Vec3,
+    /// cos of the angle to the particle's direction.
+    pub cos_theta: f32,
+    /// beta at the emission point.
+    pub beta: f64,
+    /// Photons per nm of all tracks that this sample stands for (the segment's photons per nm at the
+    /// wavelength over the probability of choosing it).
+    pub photons_per_nm: f64,
+}
+
+/// The emitting part of a segment from `beta_start` to `beta_end` in index `n` at `wavelength_nm`, or
+/// `None` if it is below threshold throughout.
+pub fn emission(
+    charge_e: f64,
+    beta_start: f64,
+    beta_end: f64,
+    n: f64,
+    wavelength_nm: f64,
+) -> Option<Emission> {
+    let threshold = 1.0 / n;
+    let ft = |b: f64| frank_tamm::photons_per_cm_per_nm_at_n(charge_e, b, n, wavelength_nm);
+    let (above_start, above_end) = (beta_start > threshold, beta_end > threshold);
+    let crossing = || ((beta_start - threshold) / (beta_start - beta_end)).clamp(0.0, 1.0);
+    let e = match (above_start, above_end) {
+        (true, true) => Emission {
+            from: 0.0,
+            to: 1.0,
+            yield_from: ft(beta_start),
+            yield_to: ft(beta_end),
+        },
+        (true, false) => Emission {
+            from: 0.0,
+            to: crossing(),
+            yield_from: ft(beta_start),
+            yield_to: 0.0,
+        },
+        (false, true) => Emission {
+            from: crossing(),
+            to: 1.0,
+            yield_from: 0.0,
+            yield_to: ft(beta_end),
+        },
+        (false, false) => return None,
+    };
+    (e.to > e.from && e.yield_from + e.yield_to > 0.0).then_some(e)
+}
+
+impl Emission {
+    /// Photons per nm along a segment `length_cm` long.
+    pub fn photons_per_nm(&self, length_cm: f64) -> f64 {
+        0.5 * (self.yield_from + self.yield_to) * (self.to - self.from) * length_cm
+    }
+
+    /// A fraction of the segment drawn from the linear density, from `xi` in [0, 1).
+    pub fn sample(&self, xi: f64) -> f64 {
+        let (t, _) = TrackSegment::sample_fraction(self.yield_from, self.yield_to, xi);
+        self.from + t * (self.to - self.from)
+    }
+}
+
+/// The slowing tracks of one light, with the table that picks a segment.
+#[derive(Clone, Debug, Default)]
+pub struct SlowingTracks {
+    /// The segments.
+    pub segments: Vec<SlowSegment>,
+    /// `cumulative[i]`: band photons of segments 0..=i.
+    cumulative: Vec<f64>,
+    /// Refractive index per medium.
+    indices: Vec<RefractiveIndex>,
+    /// Charge of the particle, elementary charges.
+    charge_e: f64,
+    /// cm per scene unit.
+    cm_per_unit: f64,
+    /// Tracks these segments came from.
+    pub tracks: u32,
+    /// Total length, scene units.
+    pub total_length: f64,
+}
+
+impl SlowingTracks {
+    /// The tracks made of `segments` (lengths in cm, media indexing `indices`) of `tracks` particles of
+    /// charge `charge_e`, in scene units of `cm_per_unit` cm. Segments in unknown media, of no length or
+    /// below threshold throughout the visible band are dropped.
+    pub fn new(
+        segments: &[TrackSegment],
+        tracks: u32,
+        indices: &[RefractiveIndex],
+        charge_e: f64,
+        cm_per_unit: f64,
+    ) -> SlowingTracks {
+        let band = Band::VISIBLE;
+        let inv = 1.0 / cm_per_unit;
+        let mut out = SlowingTracks {
+            indices: indices.to_vec(),
+            charge_e,
+            cm_per_unit,
+            tracks,
+            ..SlowingTracks::default()
+        };
+        let mut sum = 0.0;
+        for s in segments {
+            let Some(index) = indices.get(s.medium) else {
+                continue;
+            };
+            let photons = s.mean_photons(
+                frank_tamm::photons_per_cm(charge_e, s.beta_start, index, band),
+                frank_tamm::photons_per_cm(charge_e, s.beta_end, index, band),
+            );
+            let length = (s.length_cm * inv) as f32;
+            out.total_length += length as f64;
+            // A segment crossing threshold has one end above it, so a positive band yield.
+            if !(photons > 0.0 && photons.is_finite() && length > 0.0) {
+                continue;
+            }
+            sum += photons;
+            out.cumulative.push(sum);
+            let v = |p: [f64; 3], k: f64| {
+                Vec3::new((p[0] * k) as f32, (p[1] * k) as f32, (p[2] * k) as f32)
+            };
+            out.segments.push(SlowSegment {
+                start: v(s.start_cm, inv),
+                dir: v(s.direction, 1.0).normalize_or_zero(),
+                length,
+                medium: s.medium as u32,
+                beta_start: s.beta_start,
+                beta_end: s.beta_end,
+            });
+        }
+        out
+    }
+
+    /// The emitting part of segment `s` at `wavelength_nm`.
+    #[inline]
+    fn emission_of(&self, s: &SlowSegment, wavelength_nm: f64) -> Option<Emission> {
+        let n = self.indices[s.medium as usize].n(wavelength_nm);
+        emission(self.charge_e, s.beta_start, s.beta_end, n, wavelength_nm)
+    }
+
+    /// Photons per nm at `wavelength_nm` emitted by all tracks together.
+    pub fn photons_per_nm(&self, wavelength_nm: f64) -> f64 {
+        self.segments
+            .iter()
+            .filter_map(|s| {
+                self.emission_of(s, wavelength_nm)
+                    .map(|e| e.photons_per_nm(s.length as f64 * self.cm_per_unit))
+            })
+            .sum()
+    }
+
+    /// Photons over the visible band emitted by all tracks together (the segment table's total).
+    pub fn band_photons(&self) -> f64 {
+        self.cumulative.last().copied().unwrap_or(0.0)
+    }
+
+    /// Emits a photon of `wavelength_nm` from the uniform numbers `u1`, `u2`; `None` where the chosen
+    /// segment emits nothing at this wavelength (the estimate is zero there).
+    #[inline]
+    pub fn sample(&self, wavelength_nm: f64, u1: Vec2, u2: Vec2) -> Option<SlowPhoton> {
+        let total = self.band_photons();
+        if !(total > 0.0) {
+            return None;
+        }
+        let target = u1.x as f64 * total;
+        let i = self
+            .cumulative
+            .partition_point(|&c| c <= target)
+            .min(self.cumulative.len() - 1);
+        let before = if i == 0 { 0.0 } else { self.cumulative[i - 1] };
+        let probability = (self.cumulative[i] - before) / total;
+        let s = &self.segments[i];
+        let e = self.emission_of(s, wavelength_nm)?;
+        let f = e.sample(u1.y as f64);
+        let beta = s.beta_start + f * (s.beta_end - s.beta_start);
+        let n = self.indices[s.medium as usize].n(wavelength_nm);
+        let cos = (1.0 / (beta * n)).min(1.0) as f32;
+        let sin = (1.0 - cos * cos).max(0.0).sqrt();
+        let phi = 2.0 * PI * u2.x;
+        let direction =
+            Frame::from_normal(s.dir).from_local(Vec3::new(sin * phi.cos(), sin * phi.sin(), cos));
+        Some(SlowPhoton {
+            origin: s.start + s.dir * (f as f32 * s.length),
+            direction,
+            cos_theta: cos,
+            beta,
+            photons_per_nm: e.photons_per_nm(s.length as f64 * self.cm_per_unit) / probability,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn emission_stops_at_threshold() {
+        let n = 1.33;
+        let threshold = 1.0 / n;
+        assert!(emission(-1.0, 0.7, 0.6, n, 400.0).is_none());
+        let e = emission(-1.0, 0.9, 0.7, n, 400.0).unwrap();
+        let crossing = (0.9 - threshold) / 0.2;
+        assert!((e.to - crossing).abs() < 1e-12 && e.from == 0.0 && e.yield_to == 0.0);
+        for xi in [0.0, 0.3, 0.999] {
+            let f = e.sample(xi);
+            assert!(f <= e.to && 0.9 + f * (0.7 - 0.9) >= threshold - 1e-12);
+        }
+        let rising = emission(-1.0, 0.7, 0.9, n, 400.0).unwrap();
+        assert!((rising.from - (threshold - 0.7) / 0.2).abs() < 1e-12);
+        let both = emission(-1.0, 0.99, 0.9, n, 400.0).unwrap();
+        let mean = 0.5 * (both.yield_from + both.yield_to);
+        assert!((both.photons_per_nm(2.0) - 2.0 * mean).abs() < 1e-12);
+    }
+
+    #[test]
+    fn photon_weights_average_to_the_spectral_yield() {
+        let index = RefractiveIndex::named("water").unwrap();
+        let seg = |z: f64, b0: f64, b1: f64| TrackSegment {
+            start_cm: [0.0, 0.0, z],
+            direction: [0.0, 0.0, 1.0],
+            length_cm: 0.1,
+            medium: 0,
+            beta_start: b0,
+            beta_end: b1,
+            kinetic_energy_start_mev: 0.0,
+            kinetic_energy_end_mev: 0.0,
+            time_start_ns: 0.0,
+        };
+        let segs = [
+            seg(0.0, 0.98, 0.95),
+            seg(0.1, 0.95, 0.8),
+            seg(0.2, 0.8, 0.7),
+        ];
+        let t = SlowingTracks::new(&segs, 1, &[index], -1.0, 1.0);
+        assert_eq!(t.segments.len(), 3);
+        for lambda in [380.0, 550.0, 800.0] {
+            let want = t.photons_per_nm(lambda);
+            let k = 4096;
+            let mean: f64 = (0..k)
+                .filter_map(|i| {
+                    let u = Vec2::new((i as f32 + 0.5) / k as f32, 0.37);
+                    t.sample(lambda, u, Vec2::new(0.1, 0.0))
+                })
+                .map(|p| p.photons_per_nm)
+                .sum::<f64>()
+                / k as f64;
+            assert!((mean - want).abs() < 1e-3 * want, "{lambda}: {mean} {want}");
+        }
+    }
+}

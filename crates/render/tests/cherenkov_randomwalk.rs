@@ -1,0 +1,172 @@
+//! Slowing electrons in water: random-walk tracks are as long as the CSDA range, emit the photons the
+//! physics crate counts for slowing to threshold, and their light narrows its cone as beta falls and
+//! stops at threshold.
+
+use cherenkov_core::math::Vec2;
+use cherenkov_physics::csda::{lowest_kinetic_energy_mev, photons_to_threshold, range_cm};
+use cherenkov_physics::rng::SplitMix64;
+use cherenkov_physics::vector::Vec3;
+use cherenkov_physics::{
+    transport, Band, Material, Medium, MediumLookup, Particle, RefractiveIndex, TrackSegment,
+    TransportSettings,
+};
+use cherenkov_render::cherenkov::slowing::SlowingTracks;
+
+/// Water everywhere.
+struct Water(Material);
+
+impl MediumLookup for Water {
+    fn medium_at(&self, _: Vec3) -> Option<usize> {
+        Some(0)
+    }
+    fn distance_to_boundary_cm(&self, _: Vec3, _: Vec3) -> f64 {
+        f64::INFINITY
+    }
+    fn material(&self, _: usize) -> &Material {
+        &self.0
+    }
+}
+
+/// `count` electron tracks of `energy_mev` from the origin along +z, with or without scattering.
+fn walk(energy_mev: f64, count: u64, scatter: bool) -> Vec<Vec<TrackSegment>> {
+    let water = Water(Material::named("water").unwrap());
+    let mut settings =
+        TransportSettings::random_walk(lowest_kinetic_energy_mev(&Particle::ELECTRON));
+    settings.scatter = scatter;
+    let mut rng = SplitMix64::new(11);
+    (0..count)
+        .map(|_| {
+            let mut segs = Vec::new();
+            transport(
+                &Particle::ELECTRON,
+                [0.0; 3],
+                [0.0, 0.0, 1.0],
+                energy_mev,
+                &water,
+                &settings,
+                &mut rng,
+                &mut segs,
+            )
+            .unwrap();
+            segs
+        })
+        .collect()
+}
+
+#[test]
+fn mean_track_length_is_the_csda_range() {
+    let water = Material::named("water").unwrap();
+    for energy in [1.0, 2.0] {
+        let tracks = walk(energy, 100, true);
+        let mean = tracks
+            .iter()
+            .map(|t| t.iter().map(|s| s.length_cm).sum::<f64>())
+            .sum::<f64>()
+            / tracks.len() as f64;
+        let range = range_cm(&water, &Particle::ELECTRON, energy);
+        eprintln!("{energy} MeV: mean length {mean:.4} cm, CSDA range {range:.4} cm");
+        assert!(
+            (mean / range - 1.0).abs() < 0.05,
+            "{energy} MeV: {mean} cm vs {range} cm"
+        );
+        // Scattering bends the tracks: the mean depth reached is well short of the path length.
+        let depth = tracks
+            .iter()
+            .map(|t| t.last().map_or(0.0, |s| s.end_cm()[2]))
+            .sum::<f64>()
+            / tracks.len() as f64;
+        assert!(depth < 0.8 * mean, "{energy} MeV: depth {depth} of {mean}");
+    }
+}
+
+#[test]
+fn photons_per_track_are_those_to_threshold() {
+    let medium = Medium::named("water").unwrap();
+    let index = RefractiveIndex::named("water").unwrap();
+    let band = Band::VISIBLE;
+    for energy in [1.0, 2.0] {
+        let tracks = walk(energy, 20, true);
+        let segs: Vec<TrackSegment> = tracks.concat();
+        let light = SlowingTracks::new(
+            &segs,
+            tracks.len() as u32,
+            std::slice::from_ref(&index),
+            -1.0,
+            1.0,
+        );
+        // Midpoint rule over the band in 1 nm steps.
+        let steps = (band.to_nm - band.from_nm) as usize;
+        let per_track = (0..steps)
+            .map(|i| light.photons_per_nm(band.from_nm + i as f64 + 0.5))
+            .sum::<f64>()
+            / tracks.len() as f64;
+        let want = photons_to_threshold(&medium, &Particle::ELECTRON, energy, band);
+        eprintln!("{energy} MeV: {per_track:.2} photons per track, {want:.2} to threshold");
+        assert!(
+            (per_track / want - 1.0).abs() < 0.02,
+            "{energy} MeV: {per_track} vs {want}"
+        );
+        assert!((light.band_photons() / tracks.len() as f64 / want - 1.0).abs() < 0.05);
+    }
+}
+
+#[test]
+fn cone_narrows_as_beta_falls_and_stops_at_threshold() {
+    let index = RefractiveIndex::named("water").unwrap();
+    let lambda = 450.0;
+    let n = index.n(lambda);
+    let track = walk(2.0, 1, false).concat();
+    // Where beta crosses 1/n: the end of the emitting part.
+    let crossing = track
+        .iter()
+        .find(|s| s.beta_end * n <= 1.0)
+        .map(|s| {
+            let f = (s.beta_start - 1.0 / n) / (s.beta_start - s.beta_end);
+            s.start_cm[2] + f * s.length_cm
+        })
+        .unwrap();
+    let light = SlowingTracks::new(&track, 1, &[index], -1.0, 1.0);
+    let k = 20_000;
+    let mut photons = Vec::new();
+    let mut rng = SplitMix64::new(5);
+    use cherenkov_physics::UniformSource;
+    for _ in 0..k {
+        let u1 = Vec2::new(rng.uniform() as f32, rng.uniform() as f32);
+        let u2 = Vec2::new(rng.uniform() as f32, rng.uniform() as f32);
+        if let Some(p) = light.sample(lambda, u1, u2) {
+            photons.push(p);
+        }
+    }
+    assert!(photons.len() > k * 9 / 10);
+    for p in &photons {
+        assert!(p.beta * n >= 1.0 - 1e-9, "beta {} below threshold", p.beta);
+        assert!(
+            p.origin.z as f64 <= crossing + 1e-4,
+            "{} past {crossing}",
+            p.origin.z
+        );
+    }
+    // The angle to the track (along +z) from the directions alone, in five bins of depth.
+    let bins = 5;
+    let mut sum = vec![0.0f64; bins];
+    let mut count = vec![0usize; bins];
+    for p in &photons {
+        let b = ((p.origin.z as f64 / crossing) * bins as f64) as usize;
+        let b = b.min(bins - 1);
+        sum[b] += (p.direction.z.clamp(-1.0, 1.0) as f64).acos().to_degrees();
+        count[b] += 1;
+    }
+    let mean: Vec<f64> = sum
+        .iter()
+        .zip(&count)
+        .map(|(s, &c)| s / c.max(1) as f64)
+        .collect();
+    assert!(count.iter().all(|&c| c > 100), "{count:?}");
+    eprintln!("mean angle by depth bin, degrees: {mean:.2?}");
+    assert!(mean.windows(2).all(|w| w[1] < w[0]), "{mean:?}");
+    let max_angle = (1.0 / (track[0].beta_start * n)).acos().to_degrees();
+    assert!(
+        mean[0] <= max_angle + 1e-3 && mean[bins - 1] < 0.8 * mean[0],
+        "{mean:?}"
+    );
+}
