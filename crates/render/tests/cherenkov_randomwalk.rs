@@ -86,14 +86,11 @@ fn photons_per_track_are_those_to_threshold() {
     let band = Band::VISIBLE;
     for energy in [1.0, 2.0] {
         let tracks = walk(energy, 20, true);
-        let segs: Vec<TrackSegment> = tracks.concat();
-        let light = SlowingTracks::new(
-            &segs,
-            tracks.len() as u32,
-            std::slice::from_ref(&index),
-            -1.0,
-            1.0,
-        );
+        let mut light = SlowingTracks::new(std::slice::from_ref(&index), 1.0);
+        for t in &tracks {
+            light.push_track(t, -1.0);
+        }
+        assert_eq!(light.tracks, 20);
         // Midpoint rule over the band in 1 nm steps.
         let steps = (band.to_nm - band.from_nm) as usize;
         let per_track = (0..steps)
@@ -125,7 +122,8 @@ fn cone_narrows_as_beta_falls_and_stops_at_threshold() {
             s.start_cm[2] + f * s.length_cm
         })
         .unwrap();
-    let light = SlowingTracks::new(&track, 1, &[index], -1.0, 1.0);
+    let mut light = SlowingTracks::new(&[index], 1.0);
+    light.push_track(&track, -1.0);
     let k = 20_000;
     let mut photons = Vec::new();
     let mut rng = SplitMix64::new(5);

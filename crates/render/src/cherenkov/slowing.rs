@@ -31,6 +31,8 @@ pub struct SlowSegment {
     pub length: f32,
     /// Medium index (into the light's indices).
     pub medium: u32,
+    /// Charge of the particle, elementary charges.
+    pub charge_e: f64,
     /// beta at the start.
     pub beta_start: f64,
     /// beta at the end.
@@ -127,8 +129,6 @@ pub struct SlowingTracks {
     cumulative: Vec<f64>,
     /// Refractive index per medium.
     indices: Vec<RefractiveIndex>,
-    /// Charge of the particle, elementary charges.
-    charge_e: f64,
     /// cm per scene unit.
     cm_per_unit: f64,
     /// Tracks these segments came from.
@@ -138,28 +138,25 @@ pub struct SlowingTracks {
 }
 
 impl SlowingTracks {
-    /// The tracks made of `segments` (lengths in cm, media indexing `indices`) of `tracks` particles of
-    /// charge `charge_e`, in scene units of `cm_per_unit` cm. Segments in unknown media, of no length or
-    /// below threshold throughout the visible band are dropped.
-    pub fn new(
-        segments: &[TrackSegment],
-        tracks: u32,
-        indices: &[RefractiveIndex],
-        charge_e: f64,
-        cm_per_unit: f64,
-    ) -> SlowingTracks {
-        let band = Band::VISIBLE;
-        let inv = 1.0 / cm_per_unit;
-        let mut out = SlowingTracks {
+    /// No tracks yet, in media of `indices` and scene units of `cm_per_unit` cm.
+    pub fn new(indices: &[RefractiveIndex], cm_per_unit: f64) -> SlowingTracks {
+        SlowingTracks {
             indices: indices.to_vec(),
-            charge_e,
             cm_per_unit,
-            tracks,
             ..SlowingTracks::default()
-        };
-        let mut sum = 0.0;
+        }
+    }
+
+    /// Adds the track of a particle of charge `charge_e` made of `segments` (lengths in cm, media
+    /// indexing the light's indices). Segments in unknown media, of no length or below threshold
+    /// throughout the visible band are dropped.
+    pub fn push_track(&mut self, segments: &[TrackSegment], charge_e: f64) {
+        let band = Band::VISIBLE;
+        let inv = 1.0 / self.cm_per_unit;
+        self.tracks += 1;
+        let mut sum = self.band_photons();
         for s in segments {
-            let Some(index) = indices.get(s.medium) else {
+            let Some(index) = self.indices.get(s.medium) else {
                 continue;
             };
             let photons = s.mean_photons(
@@ -167,33 +164,41 @@ impl SlowingTracks {
                 frank_tamm::photons_per_cm(charge_e, s.beta_end, index, band),
             );
             let length = (s.length_cm * inv) as f32;
-            out.total_length += length as f64;
+            if !(length > 0.0 && length.is_finite()) {
+                continue;
+            }
+            self.total_length += length as f64;
             // A segment crossing threshold has one end above it, so a positive band yield.
-            if !(photons > 0.0 && photons.is_finite() && length > 0.0) {
+            if !(photons > 0.0 && photons.is_finite()) {
                 continue;
             }
             sum += photons;
-            out.cumulative.push(sum);
+            self.cumulative.push(sum);
             let v = |p: [f64; 3], k: f64| {
                 Vec3::new((p[0] * k) as f32, (p[1] * k) as f32, (p[2] * k) as f32)
             };
-            out.segments.push(SlowSegment {
+            self.segments.push(SlowSegment {
                 start: v(s.start_cm, inv),
                 dir: v(s.direction, 1.0).normalize_or_zero(),
                 length,
                 medium: s.medium as u32,
+                charge_e,
                 beta_start: s.beta_start,
                 beta_end: s.beta_end,
             });
         }
-        out
+    }
+
+    /// Whether any segment emits.
+    pub fn is_empty(&self) -> bool {
+        self.segments.is_empty()
     }
 
     /// The emitting part of segment `s` at `wavelength_nm`.
     #[inline]
     fn emission_of(&self, s: &SlowSegment, wavelength_nm: f64) -> Option<Emission> {
         let n = self.indices[s.medium as usize].n(wavelength_nm);
-        emission(self.charge_e, s.beta_start, s.beta_end, n, wavelength_nm)
+        emission(s.charge_e, s.beta_start, s.beta_end, n, wavelength_nm)
     }
 
     /// Photons per nm at `wavelength_nm` emitted by all tracks together.
@@ -289,7 +294,8 @@ mod tests {
             seg(0.1, 0.95, 0.8),
             seg(0.2, 0.8, 0.7),
         ];
-        let t = SlowingTracks::new(&segs, 1, &[index], -1.0, 1.0);
+        let mut t = SlowingTracks::new(&[index], 1.0);
+        t.push_track(&segs, -1.0);
         assert_eq!(t.segments.len(), 3);
         for lambda in [380.0, 550.0, 800.0] {
             let want = t.photons_per_nm(lambda);
