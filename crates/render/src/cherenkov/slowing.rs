@@ -17,8 +17,11 @@
 //! per nm at lambda divided by the probability of the segment, so the estimate of the emitted light is
 //! unbiased at every wavelength.
 
+use super::tracks::Segment;
 use cherenkov_core::math::{Frame, Vec2, Vec3, PI};
-use cherenkov_physics::{frank_tamm, Band, RefractiveIndex, TrackSegment};
+use cherenkov_physics::{
+    frank_tamm, Band, Particle, RefractiveIndex, TrackSegment, TransportSettings,
+};
 
 /// A segment of a slowing track in scene units, with beta at both ends.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,6 +71,39 @@ pub struct SlowPhoton {
     /// Photons per nm of all tracks that this sample stands for (the segment's photons per nm at the
     /// wavelength over the probability of choosing it).
     pub photons_per_nm: f64,
+}
+
+/// Random-walk settings for `particle` in a scene whose media have `indices`: Geant4's step limits, the
+/// walk ending at the threshold of the largest index over 360-830 nm (below it no medium emits), tracks
+/// at most `max_length_cm` long, boundaries looked up `nudge_cm` beyond.
+pub fn walk_settings(
+    particle: &Particle,
+    indices: &[RefractiveIndex],
+    max_length_cm: f64,
+    nudge_cm: f64,
+) -> TransportSettings {
+    let band = Band::VISIBLE;
+    let n_max = indices
+        .iter()
+        .map(|i| i.max_n_in(band.from_nm, band.to_nm))
+        .fold(1.0, f64::max);
+    let mut settings = TransportSettings::random_walk(particle.threshold_kinetic_energy_mev(n_max));
+    settings.max_length_cm = max_length_cm;
+    settings.boundary_nudge_cm = nudge_cm;
+    settings
+}
+
+/// A segment of the physics crate (cm) as a scene segment (scene units of `cm_per_unit` cm).
+pub fn scene_segment(s: &TrackSegment, cm_per_unit: f64) -> Segment {
+    let inv = 1.0 / cm_per_unit;
+    let v =
+        |p: [f64; 3], k: f64| Vec3::new((p[0] * k) as f32, (p[1] * k) as f32, (p[2] * k) as f32);
+    Segment {
+        start: v(s.start_cm, inv),
+        dir: v(s.direction, 1.0),
+        length: (s.length_cm * inv) as f32,
+        medium: s.medium as u32,
+    }
 }
 
 /// The emitting part of a segment from `beta_start` to `beta_end` in index `n` at `wavelength_nm`, or
@@ -174,14 +210,12 @@ impl SlowingTracks {
             }
             sum += photons;
             self.cumulative.push(sum);
-            let v = |p: [f64; 3], k: f64| {
-                Vec3::new((p[0] * k) as f32, (p[1] * k) as f32, (p[2] * k) as f32)
-            };
+            let scene = scene_segment(s, self.cm_per_unit);
             self.segments.push(SlowSegment {
-                start: v(s.start_cm, inv),
-                dir: v(s.direction, 1.0).normalize_or_zero(),
+                start: scene.start,
+                dir: scene.dir.normalize_or_zero(),
                 length,
-                medium: s.medium as u32,
+                medium: scene.medium,
                 charge_e,
                 beta_start: s.beta_start,
                 beta_end: s.beta_end,
@@ -255,6 +289,32 @@ impl SlowingTracks {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn walks_end_at_the_highest_threshold() {
+        let water = RefractiveIndex::named("water").unwrap();
+        let glass = RefractiveIndex::named("glass-BK7").unwrap();
+        let e = Particle::ELECTRON;
+        let only_water = walk_settings(
+            &e,
+            &[RefractiveIndex::constant(1.0), water.clone()],
+            5.0,
+            1e-6,
+        );
+        let n = water.max_n_in(360.0, 830.0);
+        assert_eq!(
+            only_water.cutoff_kinetic_energy_mev,
+            e.threshold_kinetic_energy_mev(n)
+        );
+        assert_eq!(
+            (only_water.max_length_cm, only_water.boundary_nudge_cm),
+            (5.0, 1e-6)
+        );
+        let both = walk_settings(&e, &[water, glass], 5.0, 1e-6);
+        assert!(both.cutoff_kinetic_energy_mev < only_water.cutoff_kinetic_energy_mev);
+        let vacuum = walk_settings(&e, &[RefractiveIndex::constant(1.0)], 5.0, 1e-6);
+        assert_eq!(vacuum.cutoff_kinetic_energy_mev, f64::INFINITY);
+    }
 
     #[test]
     fn emission_stops_at_threshold() {

@@ -18,6 +18,10 @@
 //! own, with energy and time interpolated linearly along the step; a step that reaches an opaque
 //! surface or leaves the scene ends its track there.
 
+use super::media::{SceneMedia, Tracker};
+use super::slowing::{scene_segment, SlowingTracks};
+use super::tracks::TrackSet;
+use cherenkov_geometry::Geometry;
 use cherenkov_physics::constants::SPEED_OF_LIGHT_CM_PER_NS;
 use cherenkov_physics::vector::{add_scaled, length, normalize, scale, Vec3};
 use cherenkov_physics::{MediumLookup, Particle, TrackSegment};
@@ -139,6 +143,36 @@ pub fn parse(text: &str, format: TrackFormat) -> Result<Vec<TrackStep>, TrackFil
 pub fn read(path: &std::path::Path) -> Result<Vec<TrackStep>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     parse(&text, TrackFormat::of_path(path)).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The tracks of the file at `path`, its positions mapped to the world by `transform`, cut into the
+/// scene's media (lengths of `cm_per_unit` cm per scene unit): as scene segments and as emitting
+/// slowing tracks, one per track of the file.
+pub fn load(
+    path: &std::path::Path,
+    transform: &cherenkov_scene::Transform,
+    media: &SceneMedia,
+    geometry: &Geometry,
+    cm_per_unit: f64,
+) -> Result<(TrackSet, SlowingTracks), String> {
+    let mut steps = read(path)?;
+    for s in &mut steps {
+        s.position = transform.point(s.position);
+    }
+    let tracker = Tracker::new(media, geometry, cm_per_unit);
+    let nudge_cm = media.nudge as f64 * cm_per_unit;
+    let tracks = tracks_from_steps(&steps, &tracker, Tracker::reset, cm_per_unit, nudge_cm)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut slowing = SlowingTracks::new(&media.indices, cm_per_unit);
+    let mut segments = Vec::new();
+    for t in &tracks {
+        slowing.push_track(&t.segments, t.particle.charge_e);
+        segments.extend(t.segments.iter().map(|s| scene_segment(s, cm_per_unit)));
+    }
+    Ok((
+        TrackSet::from_segments(segments, tracks.len() as u32),
+        slowing,
+    ))
 }
 
 /// A row from its seven fields in [`COLUMNS`] order.
