@@ -26,12 +26,33 @@ pub fn run(args: Args) -> ExitCode {
                 "{}",
                 summary(&args.scene.display().to_string(), &scene, args.max_warnings)
             );
+            print!("{}", particle_tracks(&scene));
             ExitCode::SUCCESS
         }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// The particle tracks of the scene's Cherenkov lights (count, lengths, photons per second, angles),
+/// traced as a render would; empty when the scene has no Cherenkov light.
+fn particle_tracks(s: &Scene) -> String {
+    let beams = s
+        .lights
+        .iter()
+        .any(|l| matches!(l.kind, LightKind::Cherenkov(_)));
+    let surfaces = s
+        .shapes
+        .iter()
+        .any(|x| matches!(x.area_light, Some(AreaLightDesc::Cherenkov(_))));
+    if !(beams || surfaces) {
+        return String::new();
+    }
+    match cherenkov_render::scene::RenderScene::build(s) {
+        Ok(r) => cherenkov_render::cherenkov::track_summary(&r.lights, 8),
+        Err(e) => format!("particle tracks: not traced: {e}\n"),
     }
 }
 
