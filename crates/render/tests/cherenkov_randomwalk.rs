@@ -168,3 +168,109 @@ fn cone_narrows_as_beta_falls_and_stops_at_threshold() {
         "{mean:?}"
     );
 }
+
+/// A water box of +-1 scene units of 10 cm with one randomwalk beam of `energy` MeV electrons along +x.
+fn scene(energy: f64, extra: &str) -> cherenkov_render::scene::RenderScene {
+    let text = format!(
+        "Film \"rgb\" \"integer xresolution\" [ 8 ] \"integer yresolution\" [ 8 ]
+         Camera \"perspective\"
+         WorldBegin
+         LightSource \"cherenkov\" \"float energy\" [ {energy} ] \"point3 from\" [ 0 0 0 ]
+             \"point3 to\" [ 1 0 0 ] \"integer particles\" [ 40 ] \"float rate\" [ 1e9 ]
+             \"float metersperunit\" [ 0.1 ] \"string transport\" \"randomwalk\" {extra}
+         AttributeBegin Material \"dielectric\" \"spectrum eta\" \"water\"
+         Shape \"trianglemesh\" \"integer indices\" [ 0 1 2 0 2 3 4 6 5 4 7 6 0 4 5 0 5 1 3 2 6 3 6 7 0 3 7 0 7 4 1 5 6 1 6 2 ]
+         \"point3 P\" [ -1 -1 -1  1 -1 -1  1 1 -1  -1 1 -1  -1 -1 1  1 -1 1  1 1 1  -1 1 1 ]
+         AttributeEnd"
+    );
+    let desc = cherenkov_scene::parse_str(&text, "walk.pbrt", std::path::Path::new(".")).unwrap();
+    assert!(desc.warnings.is_empty(), "{:?}", desc.warnings);
+    cherenkov_render::scene::RenderScene::build(&desc).unwrap()
+}
+
+#[test]
+fn randomwalk_lights_emit_the_photons_of_slowing_electrons() {
+    use cherenkov_core::spectrum::SampledWavelengths;
+    use cherenkov_render::light::Light;
+    let medium = Medium::named("water").unwrap();
+    let water = Material::named("water").unwrap();
+    for energy in [1.0, 2.0] {
+        let s = scene(energy, "");
+        let Light::Cherenkov(light) = &s.lights[0] else {
+            panic!("a Cherenkov light");
+        };
+        let report = light.report();
+        let band = Band::VISIBLE;
+        let want = photons_to_threshold(&medium, &Particle::ELECTRON, energy, band);
+        let steps = 470;
+        let per_track = (0..steps)
+            .map(|i| light.spectral_photon_rate(band.from_nm + i as f64 + 0.5))
+            .sum::<f64>()
+            / 1e9;
+        assert!(
+            (per_track / want - 1.0).abs() < 0.02,
+            "{energy}: {per_track} {want}"
+        );
+        assert!((report.photons_per_s / 1e9 / want - 1.0).abs() < 0.05);
+        // The walk ends at threshold: the path is the CSDA range less the range left below it.
+        let threshold = Particle::ELECTRON.threshold_kinetic_energy_mev(
+            RefractiveIndex::named("water")
+                .unwrap()
+                .max_n_in(band.from_nm, band.to_nm),
+        );
+        let range = range_cm(&water, &Particle::ELECTRON, energy)
+            - range_cm(&water, &Particle::ELECTRON, threshold);
+        let mean_cm = report.total_length_m * 100.0 / report.tracks as f64;
+        eprintln!(
+            "scene, {energy} MeV: {per_track:.2} photons per track ({want:.2} to threshold), \
+             path {mean_cm:.4} cm ({range:.4} cm)"
+        );
+        assert!(
+            (mean_cm / range - 1.0).abs() < 0.05,
+            "{energy}: {mean_cm} {range}"
+        );
+        // Photons leave from the tracks with finite positive power.
+        let w = SampledWavelengths::sample_visible(0.4);
+        for i in 0..64 {
+            let u = Vec2::new((i as f32 + 0.5) / 64.0, 0.5);
+            if let Some(p) = light.sample_le(u, Vec2::new(0.3, 0.0), &w) {
+                assert!(p.l[0] > 0.0 && p.l[0].is_finite() && p.ray.o.length() < 0.2);
+            }
+        }
+    }
+}
+
+#[test]
+fn randomwalk_is_no_longer_a_warning_and_paper_sampling_is() {
+    let text = "WorldBegin\nLightSource \"cherenkov\" \"string transport\" \"randomwalk\" \"string sampling\" \"paper\"\n";
+    let desc = cherenkov_scene::parse_str(text, "w.pbrt", std::path::Path::new(".")).unwrap();
+    let cherenkov_scene::LightKind::Cherenkov(p) = &desc.lights[0].kind else {
+        panic!("a Cherenkov light");
+    };
+    let mut warnings = Vec::new();
+    let e = cherenkov_render::cherenkov::EmitterParams::parse(p, false, &mut warnings).unwrap();
+    assert_eq!(
+        e.transport,
+        cherenkov_render::cherenkov::params::Transport::RandomWalk
+    );
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("paper sampling assumes straight tracks"));
+}
+
+#[test]
+fn the_shipped_shower_scene_builds_without_warnings() {
+    use cherenkov_render::light::Light;
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/water-shower.pbrt");
+    let desc = cherenkov_scene::parse_file(&path).unwrap();
+    let scene = cherenkov_render::scene::RenderScene::build(&desc).unwrap();
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    let Light::Cherenkov(light) = &scene.lights[0] else {
+        panic!("a Cherenkov light");
+    };
+    let report = light.report();
+    assert_eq!(report.tracks, 400);
+    // 2 MeV electrons walked to threshold: about 0.92 cm of water each.
+    let mean_cm = report.total_length_m * 100.0 / 400.0;
+    assert!((mean_cm - 0.917).abs() < 0.05, "{mean_cm}");
+}

@@ -157,3 +157,59 @@ fn a_malformed_file_is_refused_with_its_line() {
     assert!(track_file::read(&dir.join("missing.csv")).is_err());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+fn root() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+#[test]
+fn the_shipped_track_file_scene_renders_its_tracks() {
+    use cherenkov_render::light::Light;
+    let path = root().join("scenes/track-file.pbrt");
+    let desc = cherenkov_scene::parse_file(&path).unwrap();
+    let scene = cherenkov_render::scene::RenderScene::build(&desc).unwrap();
+    let Light::Cherenkov(light) = &scene.lights[0] else {
+        panic!("a Cherenkov light");
+    };
+    let report = light.report();
+    let rows = track_file::read(&root().join("scenes/tracks/muon-deltas.csv")).unwrap();
+    let mut ids: Vec<i64> = rows.iter().map(|r| r.track).collect();
+    ids.dedup();
+    assert_eq!(report.tracks as usize, ids.len());
+    assert!(report.media.iter().any(|m| m.0 == "water" && m.1 > 0.05));
+    assert!(light.spectral_photon_rate(450.0) > 0.0);
+}
+
+#[test]
+fn a_scene_naming_a_bad_track_file_is_refused_with_its_line() {
+    let dir = std::env::temp_dir().join(format!("cherenkov-track-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("t.csv"), "1,e-,0,0,0,2,0\n1,e-,0,0,1,2\n").unwrap();
+    let scene = dir.join("s.pbrt");
+    std::fs::write(
+        &scene,
+        "WorldBegin\nLightSource \"cherenkov\" \"string tracks\" \"t.csv\"\n",
+    )
+    .unwrap();
+    let desc = cherenkov_scene::parse_file(&scene).unwrap();
+    let Err(e) = cherenkov_render::scene::RenderScene::build(&desc) else {
+        panic!("a bad track file is an error");
+    };
+    assert!(e.contains("t.csv") && e.contains("line 2"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn beam_parameters_beside_a_track_file_are_warnings() {
+    let text = "WorldBegin\nLightSource \"cherenkov\" \"string tracks\" \"t.csv\" \"float energy\" [ 3 ]\n";
+    let desc = cherenkov_scene::parse_str(text, "w.pbrt", std::path::Path::new("/scenes")).unwrap();
+    let cherenkov_scene::LightKind::Cherenkov(p) = &desc.lights[0].kind else {
+        panic!("a Cherenkov light");
+    };
+    let mut warnings = Vec::new();
+    let e = cherenkov_render::cherenkov::EmitterParams::parse(p, false, &mut warnings).unwrap();
+    assert_eq!(e.tracks.as_deref(), Some(std::path::Path::new("t.csv")));
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("\"energy\" is not used with a track file"));
+    assert!(cherenkov_render::cherenkov::EmitterParams::parse(p, true, &mut warnings).is_err());
+}

@@ -20,6 +20,7 @@
 
 use super::media::SceneMedia;
 use super::params::{EmitterParams, Sampling, Subluminal};
+use super::slowing::SlowingTracks;
 use super::tracks::TrackSet;
 use cherenkov_core::math::{Frame, Vec2, Vec3, INV_2PI, INV_4PI, PI};
 use cherenkov_core::ray::Ray;
@@ -62,6 +63,8 @@ struct Inner {
     cm_per_unit: f64,
     /// Mean spectral power over 360-830 nm, W/nm (scaled).
     mean_power: f32,
+    /// Tracks whose particles slow down (random walk, track files): they emit instead of `media`.
+    slowing: Option<SlowingTracks>,
 }
 
 /// A light made of particle tracks; cheap to clone (the tracks are shared).
@@ -98,6 +101,16 @@ pub struct TrackReport {
 impl CherenkovLight {
     /// The light of `tracks` traced with `params` through `media`.
     pub fn new(params: &EmitterParams, tracks: TrackSet, media: &SceneMedia) -> CherenkovLight {
+        Self::with_slowing(params, tracks, None, media)
+    }
+
+    /// The light of `tracks`, emitted by `slowing` where the particles slow down (slowing.rs).
+    pub fn with_slowing(
+        params: &EmitterParams,
+        tracks: TrackSet,
+        slowing: Option<SlowingTracks>,
+        media: &SceneMedia,
+    ) -> CherenkovLight {
         let track_media = tracks
             .media
             .iter()
@@ -122,6 +135,7 @@ impl CherenkovLight {
             power_factor: params.scale / (mpu * mpu),
             cm_per_unit: mpu * 100.0,
             mean_power: 0.0,
+            slowing,
         };
         let steps = 94;
         let mean = (0..steps)
@@ -167,14 +181,19 @@ impl CherenkovLight {
         let mut superluminal = 0.0;
         let mut photons = 0.0;
         let mut angles: Option<(f64, f64)> = None;
+        if let Some(slow) = &s.slowing {
+            photons = slow.band_photons();
+        }
         for m in &s.media {
             let n_max = m.index.max_n_in(band.from_nm, band.to_nm);
             if s.beta * n_max > 1.0 {
                 superluminal += m.length;
             }
-            photons += frank_tamm::photons_per_cm(s.charge_e, s.beta, &m.index, band)
-                * m.length
-                * s.cm_per_unit;
+            if s.slowing.is_none() {
+                photons += frank_tamm::photons_per_cm(s.charge_e, s.beta, &m.index, band)
+                    * m.length
+                    * s.cm_per_unit;
+            }
             for i in 0..=94 {
                 let l = band.from_nm + 5.0 * i as f64;
                 if let Some(a) = frank_tamm::angle_rad(s.beta, m.index.n(l)) {
@@ -207,6 +226,19 @@ impl CherenkovLight {
     pub fn sample_le(&self, u1: Vec2, u2: Vec2, w: &SampledWavelengths) -> Option<LightLeSample> {
         let s = &self.inner;
         let lambda = w.lambda[0] as f64;
+        if let Some(slow) = &s.slowing {
+            let p = slow.sample(lambda, u1, u2)?;
+            let value = p.photons_per_nm * s.rate_per_track * HC_EV_NM / lambda * JOULE_PER_EV;
+            let mut l = SampledSpectrum::zero();
+            l[0] = (value * s.power_factor) as f32;
+            return (l[0] > 0.0 && l[0].is_finite()).then(|| LightLeSample {
+                ray: Ray::new(p.origin, p.direction),
+                l,
+                n: Vec3::ZERO,
+                pdf_pos: 1.0,
+                pdf_dir: 1.0,
+            });
+        }
         let (seg, value, pdf_pos, pdf_dir, cone) = match s.sampling {
             Sampling::Yield => {
                 let total: f64 = s
@@ -320,6 +352,9 @@ impl Inner {
     }
 
     fn spectral_photon_rate(&self, lambda: f64) -> f64 {
+        if let Some(slow) = &self.slowing {
+            return slow.photons_per_nm(lambda) * self.rate_per_track;
+        }
         let per_track: f64 = self
             .media
             .iter()

@@ -10,6 +10,8 @@
 //! ```
 //! At scene build every emitter traces its particles through the scene's media ([`media`], [`tracks`]);
 //! the tracks then emit photons for SPPM ([`light`]). Parameters: [`params`]; `cherenkov info`: [`report`].
+//! Particles that slow down (`"string transport" "randomwalk"`) and tracks read from a file
+//! (`"string tracks"`, [`track_file`]) emit along steps whose beta falls ([`slowing`]).
 
 pub mod light;
 pub mod media;
@@ -50,8 +52,13 @@ pub fn beam_light(
     if axis == Vec3::ZERO || !axis.is_finite() {
         return Err("cherenkov beam with from == to".to_string());
     }
-    let tracks = tracks::trace(&p, &Source::Beam { from, axis }, media, geometry, key);
-    Ok(CherenkovLight::new(&p, tracks, media))
+    if let Some(path) = &p.tracks {
+        let cm_per_unit = p.meters_per_unit * 100.0;
+        let (set, slowing) = track_file::load(path, transform, media, geometry, cm_per_unit)?;
+        return Ok(CherenkovLight::with_slowing(&p, set, Some(slowing), media));
+    }
+    let (set, slowing) = tracks::trace(&p, &Source::Beam { from, axis }, media, geometry, key);
+    Ok(CherenkovLight::with_slowing(&p, set, slowing, media))
 }
 
 /// The light of `AreaLightSource "cherenkov"` on the primitives `prims` of one shape.
@@ -65,6 +72,6 @@ pub fn surface_light(
 ) -> Result<CherenkovLight, String> {
     let p = EmitterParams::parse(params, true, warnings)?;
     let source = Source::Surface { prims, geometry };
-    let tracks = tracks::trace(&p, &source, media, geometry, key);
-    Ok(CherenkovLight::new(&p, tracks, media))
+    let (set, slowing) = tracks::trace(&p, &source, media, geometry, key);
+    Ok(CherenkovLight::with_slowing(&p, set, slowing, media))
 }

@@ -31,6 +31,15 @@ pub enum Subluminal {
     Isotropic,
 }
 
+/// How particles move through the scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Transport {
+    /// Constant beta on straight lines (the paper).
+    Straight,
+    /// The physics crate's random walk: continuous energy loss and Highland scattering.
+    RandomWalk,
+}
+
 /// Directions of particles leaving a surface.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SurfaceDirection {
@@ -71,6 +80,11 @@ pub struct EmitterParams {
     pub seed: u64,
     /// Directions of surface emitters.
     pub direction: SurfaceDirection,
+    /// How the particles move.
+    pub transport: Transport,
+    /// A track file to render instead of tracing particles (docs/track-files.md), resolved against the
+    /// directory of the scene file that names it.
+    pub tracks: Option<std::path::PathBuf>,
 }
 
 const KNOWN: &[&str] = &[
@@ -85,6 +99,7 @@ const KNOWN: &[&str] = &[
     "particles",
     "rate",
     "transport",
+    "tracks",
     "maxlength",
     "metersperunit",
     "subluminal",
@@ -212,19 +227,32 @@ impl EmitterParams {
                 ))
             }
         };
-        match p.string("transport").unwrap_or("straight") {
-            "straight" => {}
-            "randomwalk" => warnings.push(format!(
-                "{}: random-walk transport is not rendered yet; tracks are straight",
-                at(p, "transport")
-            )),
+        let transport = match p.string("transport").unwrap_or("straight") {
+            "straight" => Transport::Straight,
+            "randomwalk" => Transport::RandomWalk,
             other => {
                 return Err(format!(
                     "{}: unknown transport '{other}' (expected straight or randomwalk)",
                     at(p, "transport")
                 ))
             }
-        }
+        };
+        let tracks = match p.get("tracks") {
+            None => None,
+            Some(_) if surface => {
+                return Err(format!(
+                    "{}: a track file belongs to LightSource \"cherenkov\", not to an area light",
+                    at(p, "tracks")
+                ))
+            }
+            Some(q) => {
+                let name = p.string("tracks").ok_or_else(|| {
+                    format!("{}: \"tracks\" must be a file name", at(p, "tracks"))
+                })?;
+                let dir = std::path::Path::new(&*q.loc.file).parent();
+                Some(dir.map_or_else(|| name.into(), |d| d.join(name)))
+            }
+        };
         let sampling = match p.string("sampling").unwrap_or("yield") {
             "yield" => Sampling::Yield,
             "paper" => Sampling::Paper,
@@ -271,6 +299,49 @@ impl EmitterParams {
             Some(s) => return Err(format!("{} must be >= 0, got {s}", at(p, "scale"))),
         };
         let seed = p.int("seed").unwrap_or(0) as u64;
+        if tracks.is_some() {
+            let beam = [
+                "particle",
+                "mass",
+                "charge",
+                "energy",
+                "beta",
+                "from",
+                "to",
+                "spread",
+                "particles",
+                "transport",
+                "seed",
+            ];
+            for q in p.0.iter().filter(|q| beam.contains(&q.name.as_str())) {
+                warnings.push(format!(
+                    "{}: cherenkov light: \"{}\" is not used with a track file",
+                    q.loc, q.name
+                ));
+            }
+        }
+        let slowing = transport == Transport::RandomWalk || tracks.is_some();
+        let sampling = if slowing && sampling == Sampling::Paper {
+            warnings.push(format!(
+                "{}: paper sampling assumes straight tracks; slowing tracks use yield sampling",
+                at(p, "sampling")
+            ));
+            Sampling::Yield
+        } else {
+            sampling
+        };
+        let subluminal = if slowing && subluminal == Subluminal::Isotropic {
+            // Isotropic light only comes by itself with paper sampling, already warned about.
+            if p.get("subluminal").is_some() {
+                warnings.push(format!(
+                    "{}: slowing tracks emit nothing below threshold",
+                    at(p, "subluminal")
+                ));
+            }
+            Subluminal::None
+        } else {
+            subluminal
+        };
         Ok(EmitterParams {
             particle,
             kinetic_energy_mev,
@@ -286,6 +357,8 @@ impl EmitterParams {
             scale,
             seed,
             direction,
+            transport,
+            tracks,
         })
     }
 

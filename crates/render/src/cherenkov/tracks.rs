@@ -6,7 +6,8 @@
 //! photon picks its segment by one binary search, with no allocation.
 
 use super::media::{SceneMedia, Tracker};
-use super::params::{EmitterParams, SurfaceDirection};
+use super::params::{EmitterParams, SurfaceDirection, Transport};
+use super::slowing::{walk_settings, SlowingTracks};
 use cherenkov_core::math::{Frame, Vec2, Vec3};
 use cherenkov_core::ray::offset_origin;
 use cherenkov_core::rng::Pcg32;
@@ -115,17 +116,27 @@ fn uniform2(rng: &mut Pcg32) -> Vec2 {
     Vec2::new(rng.next_f32(), rng.next_f32())
 }
 
-/// Traces the particles of one emitter; `key` distinguishes emitters in the random streams.
+/// Traces the particles of one emitter; `key` distinguishes emitters in the random streams. Random-walk
+/// transport also gives the slowing tracks that emit.
 pub fn trace(
     params: &EmitterParams,
     source: &Source,
     media: &SceneMedia,
     geometry: &Geometry,
     key: u64,
-) -> TrackSet {
+) -> (TrackSet, Option<SlowingTracks>) {
     let cm_per_unit = params.meters_per_unit * 100.0;
-    let mut settings = TransportSettings::straight(params.max_length * cm_per_unit);
-    settings.boundary_nudge_cm = media.nudge as f64 * cm_per_unit;
+    let max_length_cm = params.max_length * cm_per_unit;
+    let nudge_cm = media.nudge as f64 * cm_per_unit;
+    let mut slowing = (params.transport == Transport::RandomWalk)
+        .then(|| SlowingTracks::new(&media.indices, cm_per_unit));
+    let settings = if slowing.is_some() {
+        walk_settings(&params.particle, &media.indices, max_length_cm, nudge_cm)
+    } else {
+        let mut s = TransportSettings::straight(max_length_cm);
+        s.boundary_nudge_cm = nudge_cm;
+        s
+    };
     let tracker = Tracker::new(media, geometry, cm_per_unit);
     // Area-weighted choice of the primitive a surface particle leaves from.
     let areas: Vec<f64> = match source {
@@ -193,6 +204,9 @@ pub fn trace(
         {
             continue;
         }
+        if let Some(slow) = slowing.as_mut() {
+            slow.push_track(&segs, params.particle.charge_e);
+        }
         for s in &segs {
             let inv = 1.0 / cm_per_unit;
             out.push(Segment {
@@ -211,7 +225,7 @@ pub fn trace(
             });
         }
     }
-    TrackSet::from_segments(out, params.particles)
+    (TrackSet::from_segments(out, params.particles), slowing)
 }
 
 #[cfg(test)]
