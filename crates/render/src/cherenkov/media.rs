@@ -51,7 +51,10 @@ pub struct SceneMedia {
     hi: Vec3,
     /// Distance beyond a boundary at which the next medium is looked up, scene units.
     pub nudge: f32,
-    stand_in: Material,
+    /// Energy-loss properties per medium (random-walk transport): the physics crate's material of a
+    /// named medium; air for the ambient medium; water for a dielectric given only by a number or a
+    /// table (the stand-in, reported as a warning when such a scene uses random walks).
+    materials: Vec<Material>,
 }
 
 /// A refractive index from a dielectric's `eta`.
@@ -95,6 +98,8 @@ impl SceneMedia {
     pub fn new(scene: &Scene, geometry: &Geometry, warnings: &mut Vec<String>) -> SceneMedia {
         let mut indices = vec![RefractiveIndex::constant(1.0)];
         let mut names = vec!["vacuum".to_string()];
+        let water = Material::named("water").unwrap_or_else(unreachable_material);
+        let mut materials = vec![Material::named("air").unwrap_or_else(|| water.clone())];
         let roles = scene
             .materials
             .iter()
@@ -102,6 +107,7 @@ impl SceneMedia {
                 MaterialKind::Dielectric { eta, .. } => match index_of(eta) {
                     Ok((ri, name)) => {
                         indices.push(ri);
+                        materials.push(Material::named(&name).unwrap_or_else(|| water.clone()));
                         names.push(name);
                         Role::Dielectric(indices.len() as u32 - 1)
                     }
@@ -139,7 +145,7 @@ impl SceneMedia {
             lo,
             hi,
             nudge: (extent * 2e-5).max(1e-6),
-            stand_in: Material::named("water").unwrap_or_else(unreachable_material),
+            materials,
         }
     }
 
@@ -345,8 +351,8 @@ impl MediumLookup for Tracker<'_> {
         t_cm
     }
 
-    fn material(&self, _medium: usize) -> &Material {
-        &self.media.stand_in
+    fn material(&self, medium: usize) -> &Material {
+        &self.media.materials[medium.min(self.media.materials.len() - 1)]
     }
 }
 
