@@ -66,6 +66,15 @@ impl PixelBounds {
     pub fn contains(&self, x: u32, y: u32) -> bool {
         x >= self.x0 && x < self.x1 && y >= self.y0 && y < self.y1
     }
+
+    /// Row-major index of absolute pixel (x, y) within these bounds, if inside.
+    #[inline]
+    pub fn index_of(&self, x: u32, y: u32) -> Option<usize> {
+        if !self.contains(x, y) {
+            return None;
+        }
+        Some((y - self.y0) as usize * self.width() as usize + (x - self.x0) as usize)
+    }
 }
 
 /// Binary digits after the point of the fixed-point sums: a sum of `n` holds the value n * 2^-64.
@@ -249,11 +258,7 @@ impl Film {
 
     #[inline]
     fn index(&self, x: u32, y: u32) -> Option<usize> {
-        if !self.bounds.contains(x, y) {
-            return None;
-        }
-        let w = self.bounds.width() as usize;
-        Some((y - self.bounds.y0) as usize * w + (x - self.bounds.x0) as usize)
+        self.bounds.index_of(x, y)
     }
 
     /// Adds a filter-weighted sample to pixel (x, y) (absolute coordinates). Samples with a
@@ -402,11 +407,7 @@ impl FilmRows<'_> {
 
     #[inline]
     fn index(&self, x: u32, y: u32) -> Option<usize> {
-        if !self.bounds.contains(x, y) {
-            return None;
-        }
-        let w = self.bounds.width() as usize;
-        Some((y - self.bounds.y0) as usize * w + (x - self.bounds.x0) as usize)
+        self.bounds.index_of(x, y)
     }
 
     /// As [`Film::add_sample`]; pixels outside this band are ignored.
