@@ -265,21 +265,27 @@ impl Film {
     /// non-finite value or weight are dropped and counted; pixels outside the bounds are ignored.
     #[inline]
     pub fn add_sample(&mut self, x: u32, y: u32, rgb: [f32; 3], weight: f32) {
-        if let Some(i) = self.index(x, y) {
-            if !self.pixels[i].add_sample(rgb, weight) {
-                self.rejected[(y - self.bounds.y0) as usize] += 1;
-            }
-        }
+        add_to(
+            self.bounds,
+            &mut self.pixels,
+            &mut self.rejected,
+            x,
+            y,
+            |p| p.add_sample(rgb, weight),
+        );
     }
 
     /// Adds an unweighted splat to pixel (x, y); non-finite splats are dropped and counted.
     #[inline]
     pub fn add_splat(&mut self, x: u32, y: u32, rgb: [f32; 3]) {
-        if let Some(i) = self.index(x, y) {
-            if !self.pixels[i].add_splat(rgb) {
-                self.rejected[(y - self.bounds.y0) as usize] += 1;
-            }
-        }
+        add_to(
+            self.bounds,
+            &mut self.pixels,
+            &mut self.rejected,
+            x,
+            y,
+            |p| p.add_splat(rgb),
+        );
     }
 
     /// Adds another film's sums pixel by pixel, in a fixed order (so merging is deterministic). Films
@@ -391,6 +397,24 @@ impl Film {
     }
 }
 
+/// Applies `add` to pixel (x, y) of `pixels` (laid out over `bounds`); a refused value (non-finite)
+/// is counted in its row's `rejected`. Pixels outside `bounds` are ignored.
+#[inline]
+fn add_to(
+    bounds: PixelBounds,
+    pixels: &mut [PixelSum],
+    rejected: &mut [u64],
+    x: u32,
+    y: u32,
+    add: impl FnOnce(&mut PixelSum) -> bool,
+) {
+    if let Some(i) = bounds.index_of(x, y) {
+        if !add(&mut pixels[i]) {
+            rejected[(y - bounds.y0) as usize] += 1;
+        }
+    }
+}
+
 /// A band of whole rows of a [`Film`], borrowed mutably so bands can be filled on different threads.
 #[derive(Debug)]
 pub struct FilmRows<'a> {
@@ -405,29 +429,20 @@ impl FilmRows<'_> {
         self.bounds
     }
 
-    #[inline]
-    fn index(&self, x: u32, y: u32) -> Option<usize> {
-        self.bounds.index_of(x, y)
-    }
-
     /// As [`Film::add_sample`]; pixels outside this band are ignored.
     #[inline]
     pub fn add_sample(&mut self, x: u32, y: u32, rgb: [f32; 3], weight: f32) {
-        if let Some(i) = self.index(x, y) {
-            if !self.pixels[i].add_sample(rgb, weight) {
-                self.rejected[(y - self.bounds.y0) as usize] += 1;
-            }
-        }
+        add_to(self.bounds, self.pixels, self.rejected, x, y, |p| {
+            p.add_sample(rgb, weight)
+        });
     }
 
     /// As [`Film::add_splat`]; pixels outside this band are ignored.
     #[inline]
     pub fn add_splat(&mut self, x: u32, y: u32, rgb: [f32; 3]) {
-        if let Some(i) = self.index(x, y) {
-            if !self.pixels[i].add_splat(rgb) {
-                self.rejected[(y - self.bounds.y0) as usize] += 1;
-            }
-        }
+        add_to(self.bounds, self.pixels, self.rejected, x, y, |p| {
+            p.add_splat(rgb)
+        });
     }
 }
 

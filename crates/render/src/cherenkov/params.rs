@@ -116,6 +116,22 @@ fn at(p: &ParamList, name: &str) -> String {
     )
 }
 
+/// A string parameter that must be one of `options` (the first is the default when it is absent).
+fn choice<T: Copy>(p: &ParamList, name: &str, options: &[(&str, T)]) -> Result<T, String> {
+    let value = p.string(name).unwrap_or(options[0].0);
+    match options.iter().find(|(k, _)| *k == value) {
+        Some((_, v)) => Ok(*v),
+        None => {
+            let expected: Vec<&str> = options.iter().map(|(k, _)| *k).collect();
+            Err(format!(
+                "{}: unknown {name} '{value}' (expected {})",
+                at(p, name),
+                expected.join(" or ")
+            ))
+        }
+    }
+}
+
 fn positive(p: &ParamList, name: &str, default: f64) -> Result<f64, String> {
     match p.float(name) {
         None => Ok(default),
@@ -227,16 +243,14 @@ impl EmitterParams {
                 ))
             }
         };
-        let transport = match p.string("transport").unwrap_or("straight") {
-            "straight" => Transport::Straight,
-            "randomwalk" => Transport::RandomWalk,
-            other => {
-                return Err(format!(
-                    "{}: unknown transport '{other}' (expected straight or randomwalk)",
-                    at(p, "transport")
-                ))
-            }
-        };
+        let transport = choice(
+            p,
+            "transport",
+            &[
+                ("straight", Transport::Straight),
+                ("randomwalk", Transport::RandomWalk),
+            ],
+        )?;
         let tracks = match p.get("tracks") {
             None => None,
             Some(_) if surface => {
@@ -253,16 +267,11 @@ impl EmitterParams {
                 Some(dir.map_or_else(|| name.into(), |d| d.join(name)))
             }
         };
-        let sampling = match p.string("sampling").unwrap_or("yield") {
-            "yield" => Sampling::Yield,
-            "paper" => Sampling::Paper,
-            other => {
-                return Err(format!(
-                    "{}: unknown sampling '{other}' (expected yield or paper)",
-                    at(p, "sampling")
-                ))
-            }
-        };
+        let sampling = choice(
+            p,
+            "sampling",
+            &[("yield", Sampling::Yield), ("paper", Sampling::Paper)],
+        )?;
         let subluminal = match p.string("subluminal") {
             None if sampling == Sampling::Paper => Subluminal::Isotropic,
             None | Some("none") => Subluminal::None,
@@ -283,16 +292,14 @@ impl EmitterParams {
         } else {
             subluminal
         };
-        let direction = match p.string("direction").unwrap_or("cosine") {
-            "cosine" => SurfaceDirection::Cosine,
-            "uniform" => SurfaceDirection::Uniform,
-            other => {
-                return Err(format!(
-                    "{}: unknown direction '{other}' (expected cosine or uniform)",
-                    at(p, "direction")
-                ))
-            }
-        };
+        let direction = choice(
+            p,
+            "direction",
+            &[
+                ("cosine", SurfaceDirection::Cosine),
+                ("uniform", SurfaceDirection::Uniform),
+            ],
+        )?;
         let scale = match p.float("scale") {
             None => 1.0,
             Some(s) if s >= 0.0 && s.is_finite() => s,
