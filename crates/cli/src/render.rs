@@ -253,7 +253,11 @@ fn render(args: &Args) -> Result<(), String> {
 
     let built = RenderScene::build(&scene)?;
     if !args.quiet {
-        for w in &built.warnings {
+        for w in built
+            .warnings
+            .iter()
+            .chain(&built.integrator_warnings(integrator))
+        {
             eprintln!("warning: {w}");
         }
     }

@@ -50,7 +50,13 @@ pub struct RenderScene {
     /// shape has alpha.
     prim_alpha: Vec<u32>,
     alpha_inputs: Vec<TexInput>,
+    /// Some shape is only a boundary between media (`interface`, pbrt-v3's `Material ""`): rays pass
+    /// through it, shadow rays included.
+    has_interfaces: bool,
 }
+
+/// Interfaces a ray passes before it is given up (a bound against degenerate geometry).
+pub const MAX_INTERFACE_CROSSINGS: u32 = 256;
 
 /// A fixed per-point random number in [0, 1) for stochastic alpha: the same surface point always lets
 /// the same fraction of rays through, whichever ray asks (so shadows and camera rays agree).
@@ -93,13 +99,59 @@ impl RenderScene {
         None
     }
 
-    /// True if something that is not cut out blocks `ray` within its extent.
+    /// True if something that is not cut out and not an interface blocks `ray` within its extent:
+    /// shadow rays pass interfaces as camera and photon rays do.
     #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
+        if self.has_interfaces {
+            return self.intersect_surface(ray).is_some();
+        }
         if self.prim_alpha.is_empty() {
             return self.geometry.occluded(ray);
         }
         self.intersect(ray).is_some()
+    }
+
+    /// Closest hit along `ray` that scatters: interfaces (surfaces that only bound media) are passed
+    /// along the same line, at most [`MAX_INTERFACE_CROSSINGS`] of them.
+    #[inline]
+    pub fn intersect_surface(&self, ray: &Ray) -> Option<SurfaceHit> {
+        let mut r = *ray;
+        for _ in 0..=MAX_INTERFACE_CROSSINGS {
+            let hit = self.intersect(&r)?;
+            if !self.has_interfaces || !self.materials.is_interface(hit.material) {
+                return Some(hit);
+            }
+            let o = offset_origin(hit.p, hit.ng, r.d);
+            let travelled = (o - r.o).dot(r.d) / r.d.length_squared();
+            r = Ray {
+                o,
+                d: r.d,
+                t_max: r.t_max - travelled,
+            };
+            if !(r.t_max > 0.0) {
+                return None;
+            }
+        }
+        None
+    }
+
+    /// What an integrator leaves out of this scene, as warnings: the path tracer does not render
+    /// Cherenkov lights (they are reached only by photons).
+    pub fn integrator_warnings(&self, integrator: &str) -> Vec<String> {
+        let cherenkov = self
+            .lights
+            .iter()
+            .filter(|l| matches!(l, Light::Cherenkov(_)))
+            .count();
+        if integrator == "path" && cherenkov > 0 {
+            vec![format!(
+                "the path tracer does not render Cherenkov lights yet: {cherenkov} Cherenkov \
+                 light(s) of this scene stay black; render it with --integrator sppm"
+            )]
+        } else {
+            Vec::new()
+        }
     }
 
     /// True if the hit point is cut away by its shape's alpha.
@@ -384,6 +436,18 @@ impl RenderScene {
             .collect();
         let light_sampler = LightSampler::new(&lights, &geometry);
         let (prim_alpha, alpha_inputs) = alpha_table(scene, &geometry);
+        let has_interfaces = scene
+            .shapes
+            .iter()
+            .chain(scene.objects.iter().flat_map(|o| o.shapes.iter()))
+            .any(|s| materials.is_interface(s.material));
+        for m in &scene.media {
+            warnings.push(format!(
+                "{}: MakeNamedMedium \"{}\" (\"{}\"): participating media are not rendered yet; \
+                 light crosses it as if it were vacuum",
+                m.loc, m.name, m.kind
+            ));
+        }
         let camera = Camera::from_scene(&scene.camera, &scene.film)?;
         let filter = Filter::from_desc(&scene.filter);
         Ok(RenderScene {
@@ -400,6 +464,7 @@ impl RenderScene {
             warnings,
             prim_alpha,
             alpha_inputs,
+            has_interfaces,
         })
     }
 }

@@ -77,6 +77,16 @@ impl SampledSpectrum {
     pub fn exp_neg(self) -> Self {
         self.map(|v| (-v).exp())
     }
+    /// Undoes [`SampledWavelengths::rotated`]: values carried at wavelengths rotated by `k` slots, put
+    /// back in the unrotated order (slot `(i + k) % N` of the result is slot `i` of `self`).
+    #[inline]
+    pub fn unrotated(self, k: usize) -> Self {
+        let mut r = SampledSpectrum::zero();
+        for i in 0..N_WAVELENGTHS {
+            r.0[(i + k) % N_WAVELENGTHS] = self.0[i];
+        }
+        r
+    }
 }
 
 macro_rules! spectrum_binop {
@@ -208,6 +218,19 @@ impl SampledWavelengths {
         self.pdf[0] /= N_WAVELENGTHS as f32;
     }
 
+    /// The same wavelengths with slot `k` moved first (slot `i` of the result is slot `(i + k) % N` of
+    /// `self`): a path that must keep one wavelength keeps the original slot `k`. Spectra computed with
+    /// the rotated wavelengths go back to the original order with [`SampledSpectrum::unrotated`].
+    #[inline]
+    pub fn rotated(&self, k: usize) -> Self {
+        let mut r = *self;
+        for i in 0..N_WAVELENGTHS {
+            r.lambda[i] = self.lambda[(i + k) % N_WAVELENGTHS];
+            r.pdf[i] = self.pdf[(i + k) % N_WAVELENGTHS];
+        }
+        r
+    }
+
     /// True once [`terminate_secondary`](Self::terminate_secondary) has run.
     pub fn secondary_terminated(&self) -> bool {
         self.pdf[1..].iter().all(|&p| p == 0.0)
@@ -260,6 +283,17 @@ mod tests {
             .lambda
             .iter()
             .all(|l| (LAMBDA_MIN..=LAMBDA_MAX).contains(l)));
+    }
+
+    #[test]
+    fn rotation_round_trips_and_moves_the_hero() {
+        let w = SampledWavelengths::sample_visible(0.1);
+        for k in 0..N_WAVELENGTHS {
+            let r = w.rotated(k);
+            assert_eq!(r.lambda[0], w.lambda[k]);
+            let s = SampledSpectrum(r.lambda);
+            assert_eq!(s.unrotated(k).0, w.lambda);
+        }
     }
 
     #[test]

@@ -2,10 +2,15 @@
 //! exactly.
 //!
 //! Iteration i is a pure function of (scene, settings, seed, i):
-//! - its wavelengths: four hero wavelengths drawn from (seed, i), shared by the camera pass and the
-//!   photon pass, so a photon and the visible point it lands on agree on lambda. A wavelength-dependent
-//!   event (dispersion) keeps only the first wavelength and scales its throughput by 4 instead of
-//!   changing the iteration's pdfs, so earlier contributions keep all four;
+//! - its wavelengths: four wavelengths stratified over iterations ([`iteration_wavelengths`]), shared
+//!   by the camera pass and the photon pass, so a photon and the visible point it lands on agree on
+//!   lambda. A wavelength-dependent event (dispersion, a Cherenkov cone) keeps one wavelength and
+//!   scales its throughput by 4 instead of changing the iteration's pdfs, so earlier contributions keep
+//!   all four. The camera sub-path keeps slot 0; photon j keeps slot j mod 4 ([`photon_hero_slot`]:
+//!   it traces the wavelengths rotated to that slot). Where both sub-paths kept one wavelength they
+//!   meet only if they kept the same slot (a quarter of such photons), and then with 4 x 4: the mean
+//!   over photons is the unbiased 4 x (camera x photon) at slot 0, the estimate of one path that
+//!   kept one wavelength (docs/sppm.md, "Wavelengths");
 //! - its radius: Knaus & Zwicker's global schedule ([`super::radius`]);
 //! - its random numbers: streams keyed by (seed, i, pixel) and (seed, i, photon).
 //!
@@ -133,6 +138,8 @@ struct VisiblePointKey {
     ns_face: Vec3,
     /// The BSDF is Lambertian with value `f`.
     lambertian: bool,
+    /// The BSDF transmits: photons arriving from the far side of the surface count.
+    transmits: bool,
     f: SampledSpectrum,
 }
 
@@ -144,13 +151,39 @@ const NO_VISIBLE_POINT: VisiblePointKey = VisiblePointKey {
     depth: u32::MAX / 2,
     ns_face: Vec3::ZERO,
     lambertian: false,
+    transmits: false,
     f: SampledSpectrum::zero(),
 };
 
-/// The iteration's wavelengths.
+/// The iteration's wavelengths, stratified over iterations. The four wavelengths of iteration i sit a
+/// quarter of the visible distribution apart (cumulative probabilities `u + k/4`). The 32 bits of `u`
+/// are: on top, which quarter the first wavelength falls in (the sum of i's base-4 digits mod 4), then
+/// the base-2 radical inverse of i; all XOR-scrambled by a hash of the seed (a digit scramble keeps the
+/// stratification, unlike an additive shift). Over iterations 0..4^m the first wavelengths (what a path
+/// that keeps one wavelength sees) hit each of 4^m equal-probability strata once, and all wavelengths
+/// together each of 4^(m+1) strata once. A pure function of (seed, i): shards and resumes draw the same
+/// wavelengths.
 pub fn iteration_wavelengths(seed: u64, iteration: u32) -> SampledWavelengths {
-    let h = hash_key(&[seed, iteration as u64, 0x5350_504d]);
-    SampledWavelengths::sample_visible((h >> 40) as f32 / (1u64 << 24) as f32)
+    let mut digits = 0u32;
+    let mut rest = iteration;
+    while rest > 0 {
+        digits += rest & 3;
+        rest >>= 2;
+    }
+    let bits = ((digits & 3) << 30) | (iteration.reverse_bits() >> 2);
+    let scramble = (hash_key(&[seed, 0x5350_504d]) >> 32) as u32;
+    let u = (bits ^ scramble) as f64 / 4_294_967_296.0;
+    // The f32 rounding of u may reach 1.0; keep it in [0, 1).
+    let u = (u as f32).min(1.0 - f32::EPSILON / 2.0);
+    SampledWavelengths::sample_visible(u)
+}
+
+/// The hero slot of photon `j`: photons rotate the iteration's wavelengths so that a photon whose
+/// direction depends on its wavelength (dispersion, a Cherenkov cone) keeps slot `j mod 4`, and the
+/// photons of one iteration carry all four wavelengths, not one.
+#[inline]
+pub fn photon_hero_slot(j: u64) -> usize {
+    (j % N_WAVELENGTHS as u64) as usize
 }
 
 /// Initial radius from the pixel footprint: three times the median footprint of a pixel at the first
@@ -260,7 +293,7 @@ fn direct_light(
                 bs.pdf
             };
             let ray = spawn_ray(hit.p, hit.ng, bs.wi);
-            match scene.intersect(&ray) {
+            match scene.intersect_surface(&ray) {
                 Some(lh) if lh.light != NONE => {
                     if let Light::Area(area) = &scene.lights[lh.light as usize] {
                         let le = area.l(lh.ng, -bs.wi, w);
@@ -323,23 +356,14 @@ fn camera_path(
     let mut single = false;
     let mut depth = 0u32;
     let mut specular = true;
-    let mut crossings = 0;
     loop {
-        let Some(hit) = scene.intersect(&ray) else {
+        let Some(hit) = scene.intersect_surface(&ray) else {
             // Only reached through specular chains (a visible point ends the path), so no MIS.
             for &i in &scene.infinite_lights {
                 ld += beta * scene.lights[i].le_escaped(ray.d, w);
             }
             break;
         };
-        if hit.material == NONE || scene.materials.is_interface(hit.material) {
-            crossings += 1;
-            if crossings > 256 {
-                break;
-            }
-            ray = spawn_ray(hit.p, hit.ng, ray.d);
-            continue;
-        }
         let wo = -ray.d.normalize();
         if hit.light != NONE && specular {
             if let Light::Area(area) = &scene.lights[hit.light as usize] {
@@ -414,6 +438,11 @@ fn trace_photons(
             return;
         };
         let light = &scene.lights[li];
+        // The photon carries the iteration's wavelengths rotated to its hero slot; its throughput is
+        // rotated back (`unrotated`) where it meets a visible point.
+        let hero = photon_hero_slot(j);
+        let wr = w.rotated(hero);
+        let w = &wr;
         let (u1, u2) = (sampler.get_2d(), sampler.get_2d());
         let Some(le) = light.sample_le(&scene.geometry, u1, u2, w) else {
             continue;
@@ -436,16 +465,7 @@ fn trace_photons(
         if single {
             keep_hero_wavelength(&mut beta);
         }
-        let mut crossings = 0;
-        while let Some(hit) = scene.intersect(&ray) {
-            if hit.material == NONE || scene.materials.is_interface(hit.material) {
-                crossings += 1;
-                if crossings > 256 {
-                    break;
-                }
-                ray = spawn_ray(hit.p, hit.ng, ray.d);
-                continue;
-            }
+        while let Some(hit) = scene.intersect_surface(&ray) {
             hits += 1;
             let wi = -ray.d.normalize();
             if hits >= first_deposit {
@@ -454,10 +474,13 @@ fn trace_photons(
                 } else {
                     -hit.ng
                 };
+                // The photon's throughput in the iteration's wavelength order.
+                let flux = beta.unrotated(hero);
                 for &v in grid.candidates(hit.p) {
                     let k = &keys[v as usize];
+                    // Photons from the far side count only where the BSDF transmits.
                     if (k.p - hit.p).length_squared() > k.r2
-                        || k.n_face.dot(n_face) <= 0.0
+                        || (!k.transmits && k.n_face.dot(n_face) <= 0.0)
                         || hits + k.depth > settings.max_depth + 1
                     {
                         continue;
@@ -475,7 +498,7 @@ fn trace_photons(
                         vp.bsdf.f(vp.wo, wi, TransportMode::Radiance)
                     };
                     if !f.is_black() {
-                        deposits.push((v, beta * f));
+                        deposits.push((v, flux * f));
                     }
                 }
             }
@@ -622,6 +645,7 @@ pub fn render_sppm(
                         depth: v.depth,
                         ns_face,
                         lambertian,
+                        transmits: v.bsdf.flags().is_transmissive(),
                         f,
                     }
                 }
@@ -750,5 +774,64 @@ pub fn render_sppm(
         camera_time,
         photon_time,
         grid_entries,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Cumulative probability of a wavelength under the visible distribution (inverse of its sampler).
+    fn visible_cdf(lambda: f32) -> f64 {
+        (0.856_910_6 - ((538.0 - lambda as f64) / 138.888_89).tanh()) / 1.827_502
+    }
+
+    fn strata_hit(values: &[f64], n: usize) -> Vec<u32> {
+        let mut hit = vec![0u32; n];
+        for &v in values {
+            hit[((v * n as f64).floor() as usize).min(n - 1)] += 1;
+        }
+        hit
+    }
+
+    #[test]
+    fn iteration_wavelengths_are_stratified() {
+        for seed in [0u64, 7, 12345] {
+            for m in 1..=3u32 {
+                let iters = 4u32.pow(m);
+                let ws: Vec<SampledWavelengths> =
+                    (0..iters).map(|i| iteration_wavelengths(seed, i)).collect();
+                // The wavelength a dispersive path keeps (slot 0): one per stratum of 4^m.
+                let first: Vec<f64> = ws.iter().map(|w| visible_cdf(w.lambda[0])).collect();
+                let hit = strata_hit(&first, iters as usize);
+                assert!(
+                    hit.iter().all(|&h| h == 1),
+                    "seed {seed}, {iters} iterations: first wavelengths per stratum {hit:?}"
+                );
+                // All four: one per stratum of 4^(m+1).
+                let all: Vec<f64> = ws
+                    .iter()
+                    .flat_map(|w| w.lambda.iter().map(|&l| visible_cdf(l)))
+                    .collect();
+                let hit = strata_hit(&all, 4 * iters as usize);
+                assert!(
+                    hit.iter().all(|&h| h == 1),
+                    "seed {seed}, {iters} iterations: wavelengths per stratum {hit:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn iteration_wavelengths_depend_only_on_seed_and_iteration() {
+        assert_eq!(iteration_wavelengths(3, 17), iteration_wavelengths(3, 17));
+        assert_ne!(iteration_wavelengths(3, 17), iteration_wavelengths(4, 17));
+        assert_ne!(iteration_wavelengths(3, 17), iteration_wavelengths(3, 18));
+    }
+
+    #[test]
+    fn photon_hero_slots_cycle_through_all_wavelengths() {
+        let slots: Vec<usize> = (0..8).map(photon_hero_slot).collect();
+        assert_eq!(slots, [0, 1, 2, 3, 0, 1, 2, 3]);
     }
 }
