@@ -5,22 +5,35 @@
 //!
 //! - [`TransportMode::Straight`]: constant beta on a straight line (the paper), one segment per medium
 //!   crossed, until the maximum length or the edge of the world.
-//! - [`TransportMode::RandomWalk`]: continuous energy loss from the total stopping power, a Highland
-//!   deflection after every step, and steps limited so that beta falls by at most `max_beta_change`
-//!   (Geant4's 10 %), the kinetic energy by at most `max_energy_loss_fraction`, and no step crosses a
-//!   boundary. A step limited by energy loss has its length integrated exactly from 1/S; a step cut by a
-//!   boundary or the length limit gets its final energy by Runge-Kutta. The walk ends at the cutoff energy.
+//! - [`TransportMode::RandomWalk`]: continuous energy loss from the total stopping power and a Highland
+//!   deflection after every step, down to the cutoff energy. Steps are limited as Geant4 limits those of
+//!   electrons (docs/cherenkov-light.md, "Random-walk transport"):
+//!   - the energy-loss step function of `G4VEnergyLossProcess`: with R the CSDA range, a step is at most
+//!     `range_fraction` R + `final_range_cm` (1 - `range_fraction`) (2 - `final_range_cm` / R) while
+//!     R > `final_range_cm`, and R below it;
+//!   - the range factor of Urban's multiple-scattering model (`G4UrbanMsc`, "UseSafety"): at most
+//!     `msc_range_factor` times the range the particle had when it entered its current medium;
+//!   - Geant4's Cherenkov limit (`G4Cerenkov`): beta falls by at most `max_beta_change` in a step;
+//!   - a floor: no step is shorter than `min_step_x0` radiation lengths (Highland's formula holds from
+//!     1e-3 X0), unless a boundary, the length limit or the cutoff energy comes first;
+//!   - no step crosses a boundary.
+//!
+//!   A step that ends at an energy (the beta limit, the cutoff) has its length integrated from 1/S; any
+//!   other gets its final energy by Runge-Kutta. Deflections use the increment of Highland's variance at
+//!   the thickness accumulated along the track ([`crate::scattering::highland_theta0_step_rad`]), so the
+//!   spread of a walk converges as the steps shrink.
 //!
 //! Boundaries: a step ends exactly on a boundary; the next medium is looked up a small `boundary_nudge_cm`
 //! beyond it along the direction, so the lookup never has to decide which side a boundary point is on.
 //! Lengths are in cm, times in ns.
 
 use crate::constants::SPEED_OF_LIGHT_CM_PER_NS;
+use crate::csda::range_cm;
 use crate::material::Material;
 use crate::particle::Particle;
 use crate::quadrature::gauss_legendre_8;
 use crate::rng::UniformSource;
-use crate::scattering::{deflect, highland_theta0_rad};
+use crate::scattering::{deflect, highland_theta0_step_rad};
 use crate::stopping_power::{kinetic_energy_after_mev, total_mev_per_cm};
 use crate::vector::{add_scaled, normalize, Vec3};
 
@@ -34,6 +47,11 @@ pub trait MediumLookup {
     fn distance_to_boundary_cm(&self, point_cm: Vec3, direction: Vec3) -> f64;
     /// The energy-loss properties of medium `medium` (only called in random-walk mode).
     fn material(&self, medium: usize) -> &Material;
+    /// Whether the world ended the track by absorbing the particle (an opaque surface) rather than by
+    /// its edge; asked after [`MediumLookup::medium_at`] returned `None`. By default never.
+    fn absorbed(&self) -> bool {
+        false
+    }
 }
 
 /// How the particle moves.
@@ -54,10 +72,19 @@ pub struct TransportSettings {
     pub max_length_cm: f64,
     /// Random walk: the walk ends when the kinetic energy reaches this, MeV.
     pub cutoff_kinetic_energy_mev: f64,
-    /// Random walk: the largest relative fall of beta in one step.
+    /// Random walk: the largest relative fall of beta in one step (Geant4's Cherenkov step limit).
     pub max_beta_change: f64,
-    /// Random walk: the largest fraction of the kinetic energy lost in one step.
-    pub max_energy_loss_fraction: f64,
+    /// Random walk: the fraction of the CSDA range a step may take while the range exceeds
+    /// `final_range_cm` (Geant4's dRoverRange).
+    pub range_fraction: f64,
+    /// Random walk: the range below which a step may take all of it (Geant4's finalRange), cm.
+    pub final_range_cm: f64,
+    /// Random walk: the largest step as a fraction of the range on entering the current medium (the
+    /// range factor of Geant4's Urban multiple-scattering model).
+    pub msc_range_factor: f64,
+    /// Random walk: the shortest step in radiation lengths, unless a boundary, the length limit or the
+    /// cutoff energy ends it first.
+    pub min_step_x0: f64,
     /// Whether random-walk steps deflect the particle (Highland); off gives a straight slowing-down track.
     pub scatter: bool,
     /// How far beyond a boundary the next medium is looked up, cm.
@@ -76,18 +103,36 @@ impl TransportSettings {
         }
     }
 
-    /// Random-walk transport down to `cutoff_kinetic_energy_mev`, with Geant4-like step limits.
+    /// Random-walk transport down to `cutoff_kinetic_energy_mev`, with Geant4's step limits for
+    /// electrons: dRoverRange 0.2 and finalRange 0.1 mm (the energy-loss step function of Geant4's
+    /// accurate electromagnetic physics), a multiple-scattering range factor of 0.04 (Urban's default), a
+    /// beta change of at most 10 % (`G4Cerenkov`) and a floor of 1e-3 radiation lengths (where Highland's
+    /// formula starts to hold).
     pub fn random_walk(cutoff_kinetic_energy_mev: f64) -> TransportSettings {
         TransportSettings {
             mode: TransportMode::RandomWalk,
             max_length_cm: 1e30,
             cutoff_kinetic_energy_mev,
             max_beta_change: 0.1,
-            max_energy_loss_fraction: 0.2,
+            range_fraction: 0.2,
+            final_range_cm: 0.01,
+            msc_range_factor: 0.04,
+            min_step_x0: 1e-3,
             scatter: true,
             boundary_nudge_cm: 1e-7,
-            max_segments: 100_000,
+            max_segments: 1_000_000,
         }
+    }
+
+    /// These settings with every random-walk step limit (range fraction, final range, range factor, beta
+    /// change and floor) multiplied by `factor`: `0.5` halves the steps, for convergence studies.
+    pub fn with_step_scale(mut self, factor: f64) -> TransportSettings {
+        self.range_fraction *= factor;
+        self.final_range_cm *= factor;
+        self.msc_range_factor *= factor;
+        self.max_beta_change *= factor;
+        self.min_step_x0 *= factor;
+        self
     }
 }
 
@@ -157,6 +202,8 @@ pub enum TrackEnd {
     LeftWorld,
     /// Random walk: it slowed to the cutoff energy.
     Stopped,
+    /// The world absorbed it ([`MediumLookup::absorbed`]).
+    Absorbed,
     /// It reached the segment limit.
     SegmentLimit,
 }
@@ -211,6 +258,13 @@ pub fn transport(
     let mut time_ns = 0.0;
     let mut travelled = 0.0;
     let walk = settings.mode == TransportMode::RandomWalk;
+    // Random walk: the medium the range below was computed in, the CSDA range left and the range on
+    // entering that medium, cm; the radiation lengths crossed so far and those the deflections so far
+    // stand for; the next step as planned at the end of the last one (medium, length, final energy).
+    let mut range_medium = usize::MAX;
+    let (mut range_left, mut range_entry) = (0.0, 0.0);
+    let (mut crossed_x0, mut deflected_x0) = (0.0, 0.0);
+    let mut plan: Option<(usize, f64, f64)> = None;
     loop {
         if walk && t <= settings.cutoff_kinetic_energy_mev {
             return Ok(TrackEnd::Stopped);
@@ -225,18 +279,54 @@ pub fn transport(
         let nudge = settings.boundary_nudge_cm;
         let probe = add_scaled(p, dir, nudge);
         let Some(medium) = lookup.medium_at(probe) else {
-            return Ok(TrackEnd::LeftWorld);
+            return Ok(if lookup.absorbed() {
+                TrackEnd::Absorbed
+            } else {
+                TrackEnd::LeftWorld
+            });
         };
+        let mut planned = (0.0, t);
+        if walk {
+            let material = lookup.material(medium);
+            if medium != range_medium {
+                range_medium = medium;
+                range_entry = range_cm(material, particle, t);
+                range_left = range_entry;
+            }
+            planned = match plan {
+                Some((m, length, t_end)) if m == medium => (length, t_end),
+                _ => walk_step(
+                    particle,
+                    material,
+                    t,
+                    beta,
+                    range_left,
+                    range_entry,
+                    settings,
+                ),
+            };
+            if segments.is_empty() && settings.scatter {
+                // The direction along a step is the particle's mean direction over it: before the
+                // first step, the deflection of its first half.
+                let target = 0.5 * planned.0 / material.radiation_length_cm();
+                dir = scatter(particle, t, 0.0, target, dir, rng)?;
+                deflected_x0 = target;
+            }
+        }
         let to_boundary = nudge + lookup.distance_to_boundary_cm(probe, dir).max(0.0);
         let (length, t_end) = if walk {
-            walk_step(
-                particle,
-                lookup.material(medium),
-                t,
-                beta,
-                to_boundary.min(left),
-                settings,
-            )
+            let max_length = to_boundary.min(left);
+            let step = if planned.0 <= max_length {
+                planned
+            } else {
+                let material = lookup.material(medium);
+                (
+                    max_length,
+                    kinetic_energy_after_mev(material, particle, t, max_length),
+                )
+            };
+            range_left -= step.0;
+            step
         } else {
             (to_boundary.min(left), t)
         };
@@ -257,29 +347,89 @@ pub fn transport(
         time_ns += length * inv_beta / SPEED_OF_LIGHT_CM_PER_NS;
         travelled += length;
         p = add_scaled(p, dir, length);
-        if walk && settings.scatter && length > 0.0 {
-            let mid = particle
-                .at_kinetic_energy(0.5 * (t + t_end))
-                .map_err(|_| TransportError::BadEnergy)?;
-            let x0 = lookup.material(medium).radiation_length_cm();
-            let theta0 =
-                highland_theta0_rad(mid.momentum_mev, mid.beta, particle.charge_e, length, x0);
-            let (a, b) = (rng.uniform(), rng.uniform());
-            dir = deflect(dir, theta0, a, b);
+        plan = None;
+        if walk && t_end > settings.cutoff_kinetic_energy_mev {
+            let material = lookup.material(medium);
+            let next = walk_step(
+                particle,
+                material,
+                t_end,
+                beta_end,
+                range_left,
+                range_entry,
+                settings,
+            );
+            plan = Some((medium, next.0, next.1));
+            if settings.scatter {
+                // From the middle of this step to the middle of the next as planned (a boundary or the
+                // length limit may cut the next one short; the thickness the deflections stand for is
+                // kept, so the total stays Highland's for the path).
+                crossed_x0 += length / material.radiation_length_cm();
+                let target =
+                    (crossed_x0 + 0.5 * next.0 / material.radiation_length_cm()).max(deflected_x0);
+                dir = scatter(particle, t_end, deflected_x0, target, dir, rng)?;
+                deflected_x0 = target;
+            }
         }
         t = t_end;
         beta = beta_end;
     }
 }
 
-/// One random-walk step from kinetic energy `t` (speed `beta`), at most `max_length` long: its length and
-/// the kinetic energy at its end.
+/// `dir` deflected at kinetic energy `t` for the radiation lengths from `from_x0` to `to_x0` of the track.
+fn scatter(
+    particle: &Particle,
+    t: f64,
+    from_x0: f64,
+    to_x0: f64,
+    dir: Vec3,
+    rng: &mut impl UniformSource,
+) -> Result<Vec3, TransportError> {
+    let k = particle
+        .at_kinetic_energy(t)
+        .map_err(|_| TransportError::BadEnergy)?;
+    let theta0 = highland_theta0_step_rad(
+        k.momentum_mev,
+        k.beta,
+        particle.charge_e,
+        from_x0,
+        to_x0 - from_x0,
+    );
+    let (a, b) = (rng.uniform(), rng.uniform());
+    Ok(deflect(dir, theta0, a, b))
+}
+
+/// The longest step the range limits allow with `range_left` cm of CSDA range left and `range_entry` cm
+/// on entering the medium: Geant4's energy-loss step function and Urban's range factor, at least the
+/// floor in radiation lengths.
+fn step_limit_cm(
+    material: &Material,
+    range_left: f64,
+    range_entry: f64,
+    s: &TransportSettings,
+) -> f64 {
+    let f = s.range_fraction.clamp(1e-6, 1.0);
+    let r = range_left.max(0.0);
+    let fin = s.final_range_cm.max(0.0);
+    let energy_loss = if r > fin {
+        f * r + fin * (1.0 - f) * (2.0 - fin / r)
+    } else {
+        r
+    };
+    let msc = s.msc_range_factor.max(0.0) * range_entry;
+    let floor = s.min_step_x0.max(0.0) * material.radiation_length_cm();
+    energy_loss.min(msc).max(floor)
+}
+
+/// The random-walk step from kinetic energy `t` (speed `beta`) that the step limits allow, before
+/// boundaries and the length limit: its length and the kinetic energy at its end.
 fn walk_step(
     particle: &Particle,
     material: &Material,
     t: f64,
     beta: f64,
-    max_length: f64,
+    range_left: f64,
+    range_entry: f64,
     s: &TransportSettings,
 ) -> (f64, f64) {
     let cutoff = s.cutoff_kinetic_energy_mev.max(0.0);
@@ -287,17 +437,17 @@ fn walk_step(
     let t_beta = particle
         .at_beta(beta_floor)
         .map_or(0.0, |k| k.kinetic_energy_mev);
-    let t_frac = t * (1.0 - s.max_energy_loss_fraction.clamp(1e-6, 1.0));
-    let t_target = t_beta.max(t_frac).max(cutoff);
+    let t_target = t_beta.max(cutoff);
     // Path to lose (t - t_target) exactly: the integral of dT / S(T).
     let mut inv_s = |e: f64| 1.0 / total_mev_per_cm(material, particle, e);
     let energy_limited = gauss_legendre_8(&mut inv_s, t_target, t);
-    if energy_limited <= max_length {
+    let limit = step_limit_cm(material, range_left, range_entry, s);
+    if energy_limited <= limit {
         (energy_limited, t_target)
     } else {
         (
-            max_length,
-            kinetic_energy_after_mev(material, particle, t, max_length),
+            limit,
+            kinetic_energy_after_mev(material, particle, t, limit),
         )
     }
 }
@@ -400,13 +550,33 @@ mod tests {
         )
         .unwrap();
         assert_eq!(end, TrackEnd::Stopped);
-        for s in &segs {
+        let w = slabs();
+        let mut entry_range = 0.0;
+        for (i, s) in segs.iter().enumerate() {
+            let material = &w.materials[s.medium];
+            if i == 0 || segs[i - 1].medium != s.medium {
+                entry_range = range_cm(material, &Particle::ELECTRON, s.kinetic_energy_start_mev);
+            }
             assert!(s.beta_end >= 0.9 * s.beta_start * (1.0 - 1e-9));
-            assert!(s.kinetic_energy_end_mev >= 0.8 * s.kinetic_energy_start_mev * (1.0 - 1e-9));
-            // No segment straddles z = 10.
+            // At most 4 % of the range on entering the medium, or the floor of 1e-3 X0.
+            let floor = 1e-3 * material.radiation_length_cm();
+            assert!(
+                s.length_cm <= (0.04 * entry_range).max(floor) * (1.0 + 1e-9),
+                "{i}: {} cm, range {entry_range} cm",
+                s.length_cm
+            );
+            // Shorter than the floor only where a boundary, the beta limit or the cutoff ends the step.
             let (a, b) = (s.start_cm[2], s.end_cm()[2]);
+            let on_boundary = (b - 10.0).abs() < 1e-6;
+            let energy_limited = s.beta_end <= 0.9 * s.beta_start * (1.0 + 1e-9)
+                || s.kinetic_energy_end_mev <= 0.01 * (1.0 + 1e-9);
+            assert!(s.length_cm >= floor * (1.0 - 1e-9) || on_boundary || energy_limited);
+            // No segment straddles z = 10.
             assert!(!(a < 10.0 - 1e-6 && b > 10.0 + 1e-6));
+            assert!(!(b < 10.0 - 1e-6 && a > 10.0 + 1e-6));
         }
+        // About 25 steps of 4 % of the range at least, where 20 % energy-loss steps took 15.
+        assert!(segs.len() > 25, "{}", segs.len());
         assert!(segs.iter().any(|s| s.medium == 1));
     }
 

@@ -1,0 +1,3 @@
+//! Helpers shared by the physics crate's integration tests.
+
+pub mod walk_angles;
