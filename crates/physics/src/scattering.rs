@@ -60,7 +60,7 @@ pub fn highland_theta0_step_rad(
     let z = charge_e.abs();
     // Highland's variance divided by the momentum factor squared, at thickness t radiation lengths.
     let shape = |t: f64| {
-        if !(t > 0.0) {
+        if t.is_nan() || t <= 0.0 {
             return 0.0;
         }
         let bracket = (1.0 + 0.038 * (t * z * z / (beta * beta)).ln()).max(0.0);

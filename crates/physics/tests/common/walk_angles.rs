@@ -113,7 +113,7 @@ pub fn measure(energy_mev: f64, scale: f64, tracks: usize, seed: u64) -> WalkSta
                 yields.photons_per_cm(s.beta_start),
                 yields.photons_per_cm(s.beta_end),
             );
-            if !(w > 0.0) {
+            if w.is_nan() || w <= 0.0 {
                 continue;
             }
             photons += w;
