@@ -27,21 +27,27 @@ impl MediumLookup for Water {
     }
 }
 
-/// `count` electron tracks of `energy_mev` from the origin along +z, with or without scattering.
-fn walk(energy_mev: f64, count: u64, scatter: bool) -> Vec<Vec<TrackSegment>> {
+/// `count` electron tracks from the origin along +z, the k-th of `energy_mev(k)`, with or without
+/// scattering, from one random stream (so every track is walked with its own random numbers).
+fn walk_energies(
+    energy_mev: impl Fn(usize) -> f64,
+    count: usize,
+    scatter: bool,
+    seed: u64,
+) -> Vec<Vec<TrackSegment>> {
     let water = Water(Material::named("water").unwrap());
     let mut settings =
         TransportSettings::random_walk(lowest_kinetic_energy_mev(&Particle::ELECTRON));
     settings.scatter = scatter;
-    let mut rng = SplitMix64::new(11);
+    let mut rng = SplitMix64::new(seed);
     (0..count)
-        .map(|_| {
+        .map(|k| {
             let mut segs = Vec::new();
             transport(
                 &Particle::ELECTRON,
                 [0.0; 3],
                 [0.0, 0.0, 1.0],
-                energy_mev,
+                energy_mev(k),
                 &water,
                 &settings,
                 &mut rng,
@@ -53,30 +59,80 @@ fn walk(energy_mev: f64, count: u64, scatter: bool) -> Vec<Vec<TrackSegment>> {
         .collect()
 }
 
+/// `count` electron tracks of `energy_mev` from the origin along +z, with or without scattering.
+fn walk(energy_mev: f64, count: usize, scatter: bool) -> Vec<Vec<TrackSegment>> {
+    walk_energies(|_| energy_mev, count, scatter, 11)
+}
+
+fn path_cm(track: &[TrackSegment]) -> f64 {
+    track.iter().map(|s| s.length_cm).sum()
+}
+
+/// Mean and standard error of the mean.
+fn mean_se(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, (var / n).sqrt())
+}
+
 #[test]
-fn mean_track_length_is_the_csda_range() {
+fn every_track_is_as_long_as_the_csda_range_and_tracks_differ() {
+    // Continuous slowing down has no straggling: the path to the cutoff is the CSDA range for every
+    // track whatever its deflections, so each track (not a mean) is held to it, to the accuracy of the
+    // step integration (0.5 %). The tracks are genuinely different walks: their end points scatter.
     let water = Material::named("water").unwrap();
     for energy in [1.0, 2.0] {
         let tracks = walk(energy, 100, true);
-        let mean = tracks
-            .iter()
-            .map(|t| t.iter().map(|s| s.length_cm).sum::<f64>())
-            .sum::<f64>()
-            / tracks.len() as f64;
         let range = range_cm(&water, &Particle::ELECTRON, energy);
-        eprintln!("{energy} MeV: mean length {mean:.4} cm, CSDA range {range:.4} cm");
-        assert!(
-            (mean / range - 1.0).abs() < 0.05,
-            "{energy} MeV: {mean} cm vs {range} cm"
-        );
-        // Scattering bends the tracks: the mean depth reached is well short of the path length.
-        let depth = tracks
+        for t in &tracks {
+            let p = path_cm(t);
+            assert!((p / range - 1.0).abs() < 0.005, "{energy} MeV: {p} cm vs {range} cm");
+        }
+        let depth: Vec<f64> = tracks
             .iter()
             .map(|t| t.last().map_or(0.0, |s| s.end_cm()[2]))
-            .sum::<f64>()
-            / tracks.len() as f64;
-        assert!(depth < 0.8 * mean, "{energy} MeV: depth {depth} of {mean}");
+            .collect();
+        let (mean_depth, se) = mean_se(&depth);
+        eprintln!(
+            "{energy} MeV: CSDA range {range:.4} cm, mean depth reached {mean_depth:.4} +- {se:.4} cm"
+        );
+        // Distinct walks: end depths spread (a standard error > 0.5 % of the range means a sample sd
+        // above 5 %), and no two tracks end at the same point.
+        assert!(se > 0.005 * range, "{energy} MeV: the tracks do not differ ({se})");
+        let mut ends: Vec<[f64; 3]> = tracks.iter().map(|t| t.last().unwrap().end_cm()).collect();
+        ends.sort_by(|a, b| a[2].total_cmp(&b[2]));
+        assert!(ends.windows(2).all(|w| w[0] != w[1]));
+        // Scattering bends the tracks: the mean depth is well short of the path, by more than its
+        // statistical error allows.
+        assert!(mean_depth + 3.0 * se < 0.8 * range, "{energy} MeV: depth {mean_depth} of {range}");
     }
+}
+
+#[test]
+fn mean_path_over_random_energies_is_the_mean_csda_range() {
+    // Electrons of energies uniform in [1, 2] MeV, drawn at random: the mean path over the tracks
+    // against the mean CSDA range over the energy spectrum (a quadrature), within three standard
+    // errors of the sample mean plus the 0.5 % of the step integration.
+    let water = Material::named("water").unwrap();
+    let mut draw = SplitMix64::new(99);
+    use cherenkov_physics::UniformSource;
+    let energies: Vec<f64> = (0..200).map(|_| 1.0 + draw.uniform()).collect();
+    let tracks = walk_energies(|k| energies[k], energies.len(), true, 12);
+    let paths: Vec<f64> = tracks.iter().map(|t| path_cm(t)).collect();
+    let (mean, se) = mean_se(&paths);
+    // Midpoint rule over 1000 energies: far more accurate than the statistics.
+    let want = (0..1000)
+        .map(|i| range_cm(&water, &Particle::ELECTRON, 1.0 + (i as f64 + 0.5) / 1000.0))
+        .sum::<f64>()
+        / 1000.0;
+    eprintln!("mean path {mean:.4} +- {se:.4} cm, mean CSDA range {want:.4} cm");
+    // The spread of the ranges over the spectrum makes the standard error ~1.3 % of the mean.
+    assert!(se > 0.005 * want && se < 0.03 * want, "{se}");
+    assert!(
+        (mean - want).abs() < 3.0 * se + 0.005 * want,
+        "{mean} +- {se} vs {want}"
+    );
 }
 
 #[test]

@@ -234,6 +234,7 @@ struct Pending {
 struct TrackState {
     started: bool,
     ended: bool,
+    absorbed: bool,
     stack: Vec<(u32, u32)>,
     pending: Option<Pending>,
 }
@@ -272,6 +273,7 @@ impl<'a> Tracker<'a> {
         let mut s = self.state.borrow_mut();
         s.started = false;
         s.ended = false;
+        s.absorbed = false;
         s.stack.clear();
         s.pending = None;
     }
@@ -300,7 +302,11 @@ impl MediumLookup for Tracker<'_> {
                             None => s.stack.push((shape, medium)),
                         }
                     }
-                    Event::Absorb | Event::Leave => s.ended = true,
+                    Event::Absorb => {
+                        s.ended = true;
+                        s.absorbed = true;
+                    }
+                    Event::Leave => s.ended = true,
                 }
             }
         }
@@ -354,6 +360,10 @@ impl MediumLookup for Tracker<'_> {
     fn material(&self, medium: usize) -> &Material {
         &self.media.materials[medium.min(self.media.materials.len() - 1)]
     }
+
+    fn absorbed(&self) -> bool {
+        self.state.borrow().absorbed
+    }
 }
 
 #[cfg(test)]
@@ -365,9 +375,13 @@ mod tests {
     const BOX: &str = "Shape \"trianglemesh\" \"integer indices\" [ 0 1 2 0 2 3 4 6 5 4 7 6 0 4 5 0 5 1 3 2 6 3 6 7 0 3 7 0 7 4 1 5 6 1 6 2 ]
         \"point3 P\" [ -1 -1 -1  1 -1 -1  1 1 -1  -1 1 -1  -1 -1 1  1 -1 1  1 1 1  -1 1 1 ]";
 
-    /// Transports a 2 MeV electron along +x from (x0, 0, 0) through `world` (after a water box):
-    /// (medium, length in scene units) per segment and how the track ended.
-    fn track(world: &str, x0: f64) -> (Vec<(usize, f64)>, TrackEnd) {
+    /// Transports a 2 MeV electron along +x from (x0, 0, 0) through `world` (after a water box), straight
+    /// or by random walk: (medium, length in scene units) per segment and how the track ended.
+    fn track_with(
+        world: &str,
+        x0: f64,
+        settings: TransportSettings,
+    ) -> (Vec<(usize, f64)>, TrackEnd) {
         let text = format!(
             "WorldBegin AttributeBegin Material \"dielectric\" \"spectrum eta\" \"water\" {BOX} AttributeEnd {world}"
         );
@@ -377,7 +391,7 @@ mod tests {
         let media = SceneMedia::new(&scene, &geometry, &mut warnings);
         assert!(warnings.is_empty());
         let tracker = Tracker::new(&media, &geometry, 100.0);
-        let mut settings = TransportSettings::straight(1e6);
+        let mut settings = settings;
         settings.boundary_nudge_cm = media.nudge as f64 * 100.0;
         let mut segs = Vec::new();
         let end = transport(
@@ -398,19 +412,55 @@ mod tests {
         (out, end)
     }
 
+    /// [`track_with`] on a straight track.
+    fn track(world: &str, x0: f64) -> (Vec<(usize, f64)>, TrackEnd) {
+        track_with(world, x0, TransportSettings::straight(1e6))
+    }
+
+    /// A diffuse (opaque) wall across the box at x = `x` scene units (100 cm each).
+    fn wall(x: f64) -> String {
+        format!(
+            "AttributeBegin Material \"diffuse\" Shape \"trianglemesh\" \"integer indices\" [ 0 1 2 0 2 3 ]
+            \"point3 P\" [ {x} -1 -1  {x} 1 -1  {x} 1 1  {x} -1 1 ] AttributeEnd"
+        )
+    }
+
     #[test]
     fn opaque_surfaces_absorb_and_interfaces_let_through() {
-        let wall = "AttributeBegin Material \"diffuse\" Shape \"trianglemesh\" \"integer indices\" [ 0 1 2 0 2 3 ]
-            \"point3 P\" [ 0.5 -1 -1  0.5 1 -1  0.5 1 1  0.5 -1 1 ] AttributeEnd";
-        let (segs, end) = track(wall, -0.9);
-        assert_eq!(end, TrackEnd::LeftWorld);
+        // The wall at x = 0.5 absorbs the particle there: the track ends at the wall, absorbed.
+        let (segs, end) = track(&wall(0.5), -0.9);
+        assert_eq!(end, TrackEnd::Absorbed);
         assert_eq!(segs.len(), 1);
         assert_eq!(segs[0].0, 1);
         assert!((segs[0].1 - 1.4).abs() < 1e-4, "{segs:?}");
-        let sheet = wall.replace("Material \"diffuse\"", "Material \"interface\"");
-        let (segs, _) = track(&sheet, -0.9);
+        // The same sheet as an interface: the particle crosses it and leaves the world at the box's
+        // far side (x = 1) instead.
+        let sheet = wall(0.5).replace("Material \"diffuse\"", "Material \"interface\"");
+        let (segs, end) = track(&sheet, -0.9);
+        assert_eq!(end, TrackEnd::LeftWorld);
         assert_eq!(segs[0].0, 1, "{segs:?}");
         assert!((segs[0].1 - 1.9).abs() < 1e-4, "{segs:?}");
+        // No wall: it leaves the world too, past the box.
+        let (_, end) = track("", -0.9);
+        assert_eq!(end, TrackEnd::LeftWorld);
+    }
+
+    #[test]
+    fn a_slowing_particle_stops_before_a_far_wall_and_is_absorbed_by_a_near_one() {
+        // 2 MeV electrons walk about 0.98 cm of water; a wall 1 mm ahead absorbs them, one 50 cm
+        // ahead is never reached: they stop at the cutoff inside the water.
+        let walk = TransportSettings::random_walk(0.3);
+        let (segs, end) = track_with(&wall(0.001), 0.0, walk);
+        assert_eq!(end, TrackEnd::Absorbed, "{segs:?}");
+        let (segs, end) = track_with(&wall(0.5), 0.0, walk);
+        assert_eq!(end, TrackEnd::Stopped);
+        assert!(segs.iter().all(|s| s.0 == 1));
+        let path_cm: f64 = segs.iter().map(|s| s.1 * 100.0).sum();
+        let water = Material::named("water").unwrap();
+        let e = Particle::ELECTRON;
+        let want = cherenkov_physics::csda::range_cm(&water, &e, 2.0)
+            - cherenkov_physics::csda::range_cm(&water, &e, 0.3);
+        assert!((path_cm / want - 1.0).abs() < 0.01, "{path_cm} {want}");
     }
 
     #[test]
