@@ -51,7 +51,14 @@ fn particle_tracks(s: &Scene) -> String {
         return String::new();
     }
     match cherenkov_render::scene::RenderScene::build(s) {
-        Ok(r) => cherenkov_render::cherenkov::track_summary(&r.lights, 8),
+        Ok(r) => {
+            let mut o = cherenkov_render::cherenkov::track_summary(&r.lights, 8);
+            // Warnings of the scene build (tracing the particles among them), as `render` prints them.
+            for w in &r.warnings {
+                let _ = writeln!(o, "warning: {w}");
+            }
+            o
+        }
         Err(e) => format!("particle tracks: not traced: {e}\n"),
     }
 }

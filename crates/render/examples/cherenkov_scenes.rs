@@ -89,6 +89,10 @@ fn cornell_cylinders() -> String {
          # towards four cylinders of different refractive index: air (below threshold: dark), water\n\
          # (n 1.33, cone 40 deg), PMMA (n 1.49, 46 deg) and N-BK7 (n 1.52, 47 deg). The wider the cone, the more\n\
          # light and the farther it spreads on the floor and walls.\n\
+         # Transport: \"straight\" (the paper's model, constant beta). The electrons run about 2.5 cm above\n\
+         # threshold in each target, several times their CSDA range (0.34-0.71 cm): they emit 5-9x the light\n\
+         # they could before stopping, and the scene build warns with the numbers. \"string transport\"\n\
+         # \"randomwalk\" gives the physical result (slowing, scattering electrons).\n\
          Integrator \"sppm\" \"integer maxdepth\" [ 6 ] \"integer iterations\" [ 32 ] \"integer photonsperiteration\" [ 300000 ]\n\
          Sampler \"independent\" \"integer pixelsamples\" [ 1 ]\n\
          PixelFilter \"box\"\n\
@@ -104,6 +108,7 @@ fn cornell_cylinders() -> String {
           \x20   Material \"diffuse\" \"rgb reflectance\" [ 0.2 0.2 0.2 ]\n\
           \x20   AreaLightSource \"cherenkov\" \"string particle\" \"electron\" \"float energy\" [ 1.5 ]\n\
           \x20       \"integer particles\" [ 2000 ] \"string direction\" \"cosine\" \"float rate\" [ 3e18 ]\n\
+          \x20       \"string transport\" \"straight\"\n\
           \x20   Shape \"cylinder\" \"float radius\" [ 0.05 ] \"float zmin\" [ 0.2 ] \"float zmax\" [ 0.8 ]\n\
           AttributeEnd\n";
     let targets = [
@@ -155,8 +160,10 @@ fn reactor() -> String {
          # reactor modelled on the Reed TRIGA Mark I (physics/REFERENCE.md): a {depth} m deep tank of water, 2 m\n\
          # across, and at its bottom a core of 58 fuel elements (3.7 cm rods, 72 cm long) in hexagonal rings at a\n\
          # 4.05 cm pitch, inside a graphite reflector. Every rod's 38 cm fuel section emits 1.5 MeV electrons\n\
-         # (beta-decay and Compton electrons) into the water; straight tracks of 5 mm (about their range). Seen\n\
-         # from above the tank through the water surface.\n\
+         # (beta-decay and Compton electrons) into the water. Seen from above the tank through the water surface.\n\
+         # Transport: \"straight\" (the paper's model, constant beta), tracks cut at 5 mm, short of the 0.71 cm\n\
+         # CSDA range of 1.5 MeV electrons in water (so no more light than they can emit, but at the initial\n\
+         # beta throughout); \"string transport\" \"randomwalk\" slows and scatters them instead.\n\
          Integrator \"sppm\" \"integer maxdepth\" [ 8 ] \"integer iterations\" [ 32 ] \"integer photonsperiteration\" [ 300000 ]\n\
          Sampler \"independent\" \"integer pixelsamples\" [ 1 ]\n\
          PixelFilter \"box\"\n\
@@ -187,6 +194,7 @@ fn reactor() -> String {
              Translate 0 0 0.72\n    Shape \"disk\" \"float radius\" [ 0.0185 ]\n    Translate 0 0 -0.72\n    \
              AreaLightSource \"cherenkov\" \"string particle\" \"electron\" \"float energy\" [ 1.5 ]\n        \
              \"integer particles\" [ 200 ] \"string direction\" \"uniform\" \"float maxlength\" [ 0.005 ]\n        \
+             \"string transport\" \"straight\"\n        \
              \"float rate\" [ 2e18 ] \"integer seed\" [ {i} ]\n    \
              Shape \"cylinder\" \"float radius\" [ 0.0185 ] \"float zmin\" [ 0.17 ] \"float zmax\" [ 0.55 ]\n\
              AttributeEnd\n"

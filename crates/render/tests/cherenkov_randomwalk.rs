@@ -87,7 +87,10 @@ fn every_track_is_as_long_as_the_csda_range_and_tracks_differ() {
         let range = range_cm(&water, &Particle::ELECTRON, energy);
         for t in &tracks {
             let p = path_cm(t);
-            assert!((p / range - 1.0).abs() < 0.005, "{energy} MeV: {p} cm vs {range} cm");
+            assert!(
+                (p / range - 1.0).abs() < 0.005,
+                "{energy} MeV: {p} cm vs {range} cm"
+            );
         }
         let depth: Vec<f64> = tracks
             .iter()
@@ -99,13 +102,19 @@ fn every_track_is_as_long_as_the_csda_range_and_tracks_differ() {
         );
         // Distinct walks: end depths spread (a standard error > 0.5 % of the range means a sample sd
         // above 5 %), and no two tracks end at the same point.
-        assert!(se > 0.005 * range, "{energy} MeV: the tracks do not differ ({se})");
+        assert!(
+            se > 0.005 * range,
+            "{energy} MeV: the tracks do not differ ({se})"
+        );
         let mut ends: Vec<[f64; 3]> = tracks.iter().map(|t| t.last().unwrap().end_cm()).collect();
         ends.sort_by(|a, b| a[2].total_cmp(&b[2]));
         assert!(ends.windows(2).all(|w| w[0] != w[1]));
         // Scattering bends the tracks: the mean depth is well short of the path, by more than its
         // statistical error allows.
-        assert!(mean_depth + 3.0 * se < 0.8 * range, "{energy} MeV: depth {mean_depth} of {range}");
+        assert!(
+            mean_depth + 3.0 * se < 0.8 * range,
+            "{energy} MeV: depth {mean_depth} of {range}"
+        );
     }
 }
 

@@ -1,5 +1,6 @@
-//! The shipped Cherenkov scenes parse and build, every one of them with Cherenkov lights that emit, and
-//! the built-in example of `cherenkov render` is scenes/cornell-beam.pbrt.
+//! The shipped Cherenkov scenes parse and build, every one of them with Cherenkov lights that emit and a
+//! stated transport (the straight ones warn where their tracks outrun the CSDA range), and the built-in
+//! example of `cherenkov render` is scenes/cornell-beam.pbrt.
 
 use cherenkov_render::light::Light;
 use cherenkov_render::scene::RenderScene;
@@ -11,16 +12,24 @@ fn root() -> &'static Path {
 
 #[test]
 fn shipped_scenes_build_with_emitting_cherenkov_lights() {
-    for (name, lights) in [
-        ("cornell-beam", 1),
-        ("cornell-cylinders", 1),
-        ("reactor", 58),
-        ("ring", 1),
+    // (scene, lights, media where straight tracks outrun the CSDA range: one warning each).
+    for (name, lights, outrun) in [
+        ("cornell-beam", 1, 1),
+        ("cornell-cylinders", 1, 3),
+        ("reactor", 58, 0),
+        ("ring", 1, 1),
     ] {
         let path = root().join(format!("scenes/{name}.pbrt"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        // Every shipped scene says which transport it uses.
+        assert!(text.contains("\"string transport\" \"straight\""), "{name}");
+        assert!(text.contains("# Transport: \"straight\""), "{name}");
         let desc = cherenkov_scene::parse_file(&path).unwrap();
         let scene = RenderScene::build(&desc).unwrap();
-        assert!(scene.warnings.is_empty(), "{name}: {:?}", scene.warnings);
+        assert_eq!(scene.warnings.len(), outrun, "{name}: {:?}", scene.warnings);
+        for w in &scene.warnings {
+            assert!(w.contains("straight tracks keep beta"), "{name}: {w}");
+        }
         let reports: Vec<_> = scene
             .lights
             .iter()

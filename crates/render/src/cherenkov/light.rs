@@ -27,7 +27,7 @@ use cherenkov_core::ray::Ray;
 use cherenkov_core::sampling::sample_uniform_sphere;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
 use cherenkov_physics::constants::{FINE_STRUCTURE, HC_EV_NM, NM_PER_CM};
-use cherenkov_physics::{frank_tamm, Band, RefractiveIndex};
+use cherenkov_physics::{csda, frank_tamm, Band, Medium, Particle, RefractiveIndex};
 use std::sync::Arc;
 
 use crate::light::LightLeSample;
@@ -38,6 +38,8 @@ const JOULE_PER_EV: f64 = 1.602_176_634e-19;
 /// A medium that tracks of this light cross, with their total length in it.
 #[derive(Clone, Debug)]
 struct TrackMedium {
+    /// The medium's index in the scene's media.
+    medium: u32,
     index: RefractiveIndex,
     name: String,
     /// Range of this medium's segments in the track set.
@@ -54,6 +56,8 @@ struct Inner {
     beta: f64,
     kinetic_energy_mev: f64,
     particle: &'static str,
+    /// The particle itself (mass and charge, for ranges).
+    kind: Particle,
     sampling: Sampling,
     subluminal: Subluminal,
     /// Particles per second each track stands for.
@@ -115,6 +119,7 @@ impl CherenkovLight {
             .media
             .iter()
             .map(|(m, range, length)| TrackMedium {
+                medium: *m,
                 index: media.indices[*m as usize].clone(),
                 name: media.names[*m as usize].clone(),
                 range: range.clone(),
@@ -130,6 +135,7 @@ impl CherenkovLight {
             beta: params.beta(),
             kinetic_energy_mev: params.kinetic_energy_mev,
             particle: params.particle.name(),
+            kind: params.particle,
             sampling: params.sampling,
             subluminal: params.subluminal,
             power_factor: params.scale / (mpu * mpu),
@@ -326,6 +332,70 @@ impl CherenkovLight {
             pdf_pos,
             pdf_dir,
         })
+    }
+}
+
+/// Where straight tracks outrun their particle: per medium, what [`CherenkovLight::range_excess`] finds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RangeExcess {
+    /// The medium's name.
+    pub medium: String,
+    /// The energy-loss material its CSDA range was computed for.
+    pub material: String,
+    /// Mean superluminal length per track in the medium, cm.
+    pub superluminal_cm: f64,
+    /// The particle's CSDA range in the medium's material at its starting energy, cm.
+    pub csda_range_cm: f64,
+    /// Photons per track emitted over 360-830 nm in the medium at constant beta.
+    pub photons_emitted: f64,
+    /// Photons over 360-830 nm that the particle can emit in the medium while slowing to threshold.
+    pub photons_possible: f64,
+}
+
+impl CherenkovLight {
+    /// The media in which the straight tracks of this light (constant beta, the paper's model) run
+    /// further above threshold per track than their particle's CSDA range there, with the photons they
+    /// emit against those a particle slowing to threshold in that medium could; empty for slowing tracks.
+    pub fn range_excess(&self, media: &SceneMedia) -> Vec<RangeExcess> {
+        let s = &self.inner;
+        if s.slowing.is_some() {
+            return Vec::new();
+        }
+        let band = Band::VISIBLE;
+        let tracks = s.tracks.tracks.max(1) as f64;
+        let particle = s.kind;
+        let mut out = Vec::new();
+        for m in &s.media {
+            if !(s.beta * m.index.max_n_in(band.from_nm, band.to_nm) > 1.0) {
+                continue;
+            }
+            let superluminal_cm = m.length * s.cm_per_unit / tracks;
+            let material = media.material(m.medium as usize).clone();
+            let csda_range_cm = csda::range_cm(&material, &particle, s.kinetic_energy_mev);
+            if !(superluminal_cm > csda_range_cm) {
+                continue;
+            }
+            let photons_emitted =
+                frank_tamm::photons_per_cm(s.charge_e, s.beta, &m.index, band) * superluminal_cm;
+            let medium = Medium {
+                refractive_index: m.index.clone(),
+                material,
+            };
+            out.push(RangeExcess {
+                medium: m.name.clone(),
+                material: medium.material.name.clone(),
+                superluminal_cm,
+                csda_range_cm,
+                photons_emitted,
+                photons_possible: csda::photons_to_threshold(
+                    &medium,
+                    &particle,
+                    s.kinetic_energy_mev,
+                    band,
+                ),
+            });
+        }
+        out
     }
 }
 

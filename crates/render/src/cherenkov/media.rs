@@ -149,6 +149,13 @@ impl SceneMedia {
         }
     }
 
+    /// The energy-loss properties of medium `medium` (the ambient medium's for an unknown index).
+    pub fn material(&self, medium: usize) -> &Material {
+        self.materials
+            .get(medium)
+            .unwrap_or(&self.materials[AMBIENT])
+    }
+
     fn role(&self, material: u32) -> Role {
         if material == NONE {
             return Role::PassThrough;
@@ -358,7 +365,7 @@ impl MediumLookup for Tracker<'_> {
     }
 
     fn material(&self, medium: usize) -> &Material {
-        &self.media.materials[medium.min(self.media.materials.len() - 1)]
+        self.media.material(medium)
     }
 
     fn absorbed(&self) -> bool {

@@ -58,7 +58,9 @@ pub fn beam_light(
         return Ok(CherenkovLight::with_slowing(&p, set, Some(slowing), media));
     }
     let (set, slowing) = tracks::trace(&p, &Source::Beam { from, axis }, media, geometry, key);
-    Ok(CherenkovLight::with_slowing(&p, set, slowing, media))
+    let light = CherenkovLight::with_slowing(&p, set, slowing, media);
+    warn_of_range_excess(&light, &p, params, media, warnings);
+    Ok(light)
 }
 
 /// The light of `AreaLightSource "cherenkov"` on the primitives `prims` of one shape.
@@ -73,5 +75,42 @@ pub fn surface_light(
     let p = EmitterParams::parse(params, true, warnings)?;
     let source = Source::Surface { prims, geometry };
     let (set, slowing) = tracks::trace(&p, &source, media, geometry, key);
-    Ok(CherenkovLight::with_slowing(&p, set, slowing, media))
+    let light = CherenkovLight::with_slowing(&p, set, slowing, media);
+    warn_of_range_excess(&light, &p, params, media, warnings);
+    Ok(light)
+}
+
+/// Warns, with the numbers, where straight tracks (constant beta, the paper's model) stay superluminal
+/// over more than their particle's CSDA range in a medium: they emit more light than the particle can
+/// before it stops. The warning points at `"string transport"` when the scene gives it.
+fn warn_of_range_excess(
+    light: &CherenkovLight,
+    p: &EmitterParams,
+    params: &ParamList,
+    media: &SceneMedia,
+    warnings: &mut Vec<String>,
+) {
+    let loc = params
+        .get("transport")
+        .or_else(|| params.0.first())
+        .map_or_else(String::new, |q| format!("{}: ", q.loc));
+    for e in light.range_excess(media) {
+        warnings.push(format!(
+            "{loc}cherenkov light: straight tracks keep beta {:.4} ({} MeV {}) over {:.4} m above \
+             threshold in {} per track, but its CSDA range in {} is {:.4} cm: each track emits {:.0} \
+             photons (360-830 nm) where the particle can emit {:.1} before it stops ({:.1}x); this \
+             is the paper's straight model, as asked; \"string transport\" \"randomwalk\" gives the \
+             physical result",
+            p.beta(),
+            p.kinetic_energy_mev,
+            p.particle.name(),
+            e.superluminal_cm / 100.0,
+            e.medium,
+            e.material,
+            e.csda_range_cm,
+            e.photons_emitted,
+            e.photons_possible,
+            e.photons_emitted / e.photons_possible.max(1e-300),
+        ));
+    }
 }
