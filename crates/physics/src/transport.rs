@@ -7,7 +7,7 @@
 //!   crossed, until the maximum length or the edge of the world.
 //! - [`TransportMode::RandomWalk`]: continuous energy loss from the total stopping power and a Highland
 //!   deflection after every step, down to the cutoff energy. Steps are limited as Geant4 limits those of
-//!   electrons (docs/cherenkov-light.md, "Random-walk transport"):
+//!   electrons (docs/track-files.md, "Random-walk transport"):
 //!   - the energy-loss step function of `G4VEnergyLossProcess`: with R the CSDA range, a step is at most
 //!     `range_fraction` R + `final_range_cm` (1 - `range_fraction`) (2 - `final_range_cm` / R) while
 //!     R > `final_range_cm`, and R below it;

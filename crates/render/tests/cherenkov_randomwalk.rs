@@ -80,18 +80,25 @@ fn mean_se(x: &[f64]) -> (f64, f64) {
 fn every_track_is_as_long_as_the_csda_range_and_tracks_differ() {
     // Continuous slowing down has no straggling: the path to the cutoff is the CSDA range for every
     // track whatever its deflections, so each track (not a mean) is held to it, to the accuracy of the
-    // step integration (0.5 %). The tracks are genuinely different walks: their end points scatter.
+    // step integration (0.1 %; measured: 1e-6). The tracks are genuinely different walks: their end
+    // points scatter.
     let water = Material::named("water").unwrap();
     for energy in [1.0, 2.0] {
         let tracks = walk(energy, 100, true);
         let range = range_cm(&water, &Particle::ELECTRON, energy);
+        let mut worst = 0.0f64;
         for t in &tracks {
             let p = path_cm(t);
+            worst = worst.max((p / range - 1.0).abs());
             assert!(
-                (p / range - 1.0).abs() < 0.005,
+                (p / range - 1.0).abs() < 0.001,
                 "{energy} MeV: {p} cm vs {range} cm"
             );
         }
+        eprintln!(
+            "{energy} MeV: every path within {:.4} % of the CSDA range",
+            100.0 * worst
+        );
         let depth: Vec<f64> = tracks
             .iter()
             .map(|t| t.last().map_or(0.0, |s| s.end_cm()[2]))
@@ -122,7 +129,7 @@ fn every_track_is_as_long_as_the_csda_range_and_tracks_differ() {
 fn mean_path_over_random_energies_is_the_mean_csda_range() {
     // Electrons of energies uniform in [1, 2] MeV, drawn at random: the mean path over the tracks
     // against the mean CSDA range over the energy spectrum (a quadrature), within three standard
-    // errors of the sample mean plus the 0.5 % of the step integration.
+    // errors of the sample mean plus the 0.1 % of the step integration.
     let water = Material::named("water").unwrap();
     let mut draw = SplitMix64::new(99);
     use cherenkov_physics::UniformSource;
@@ -139,7 +146,7 @@ fn mean_path_over_random_energies_is_the_mean_csda_range() {
     // The spread of the ranges over the spectrum makes the standard error ~1.3 % of the mean.
     assert!(se > 0.005 * want && se < 0.03 * want, "{se}");
     assert!(
-        (mean - want).abs() < 3.0 * se + 0.005 * want,
+        (mean - want).abs() < 3.0 * se + 0.001 * want,
         "{mean} +- {se} vs {want}"
     );
 }
