@@ -120,7 +120,7 @@ impl TransportSettings {
             min_step_x0: 1e-3,
             scatter: true,
             boundary_nudge_cm: 1e-7,
-            max_segments: 1_000_000,
+            max_segments: 100_000,
         }
     }
 
