@@ -1,10 +1,13 @@
-//! The Cherenkov light emits what the physics crate says: for a beam through nested dielectrics (a glass
+//! The Cherenkov light emits what Frank and Tamm say: for a beam through nested dielectrics (a glass
 //! prism inside a water box) the tracks find their media, starting media included, and the light's photon
-//! flux equals rate x the Frank-Tamm photons per track, with dispersion, to 0.1 %.
+//! flux equals rate x the photons per track computed here independently of the physics crate: the
+//! closed form 2 pi alpha z^2 (1/lambda1 - 1/lambda2)(1 - 1/(beta n)^2) per length for constant
+//! indices, and a numerical integral of the Frank-Tamm spectrum over the band for dispersive ones
+//! (the media's n(lambda) is the only input taken from the physics crate), to 0.1 %.
 
 use cherenkov_core::math::Vec2;
 use cherenkov_core::spectrum::SampledWavelengths;
-use cherenkov_physics::{frank_tamm, Band, Particle, RefractiveIndex};
+use cherenkov_physics::{Particle, RefractiveIndex};
 use cherenkov_render::cherenkov::CherenkovLight;
 use cherenkov_render::light::{Light, LightSampler};
 use cherenkov_render::scene::RenderScene;
@@ -49,14 +52,24 @@ fn water_box() -> &'static str {
 
 /// The scene: water box, glass prism, one beam along +x from `from_x` with `extra` parameters.
 fn scene(from_x: f64, extra: &str) -> RenderScene {
+    scene_with(
+        from_x,
+        extra,
+        "\"spectrum eta\" \"water\"",
+        "\"spectrum eta\" \"glass-BK7\"",
+    )
+}
+
+/// The scene with the box's and the prism's index parameters `box_eta` and `prism_eta`.
+fn scene_with(from_x: f64, extra: &str, box_eta: &str, prism_eta: &str) -> RenderScene {
     let text = format!(
         "Film \"rgb\" \"integer xresolution\" [ 8 ] \"integer yresolution\" [ 8 ]
          Camera \"perspective\"
          WorldBegin
          LightSource \"cherenkov\" \"float energy\" [ 2 ] \"point3 from\" [ {from_x} 0 0 ]
              \"point3 to\" [ 1 0 0 ] \"integer particles\" [ 10 ] \"float rate\" [ 1e9 ] {extra}
-         AttributeBegin Material \"dielectric\" \"spectrum eta\" \"water\" {} AttributeEnd
-         AttributeBegin Material \"dielectric\" \"spectrum eta\" \"glass-BK7\" {} AttributeEnd",
+         AttributeBegin Material \"dielectric\" {box_eta} {} AttributeEnd
+         AttributeBegin Material \"dielectric\" {prism_eta} {} AttributeEnd",
         water_box(),
         prism()
     );
@@ -71,14 +84,52 @@ fn cherenkov(scene: &RenderScene) -> &CherenkovLight {
     }
 }
 
-/// Photons per second the physics crate expects for `water_cm` of water and `glass_cm` of glass per
-/// track, over `band`.
-fn expected(water_cm: f64, glass_cm: f64, band: Band) -> f64 {
-    let beta = Particle::ELECTRON.at_kinetic_energy(2.0).unwrap().beta;
+/// Fine-structure constant (CODATA 2018).
+const ALPHA: f64 = 7.297_352_569_3e-3;
+/// The band, nm.
+const BAND: (f64, f64) = (360.0, 830.0);
+
+/// Beta of a 2 MeV electron, from its mass (CODATA 2018, 0.51099895 MeV).
+fn beta() -> f64 {
+    let gamma: f64 = 1.0 + 2.0 / 0.510_998_95;
+    (1.0 - 1.0 / (gamma * gamma)).sqrt()
+}
+
+/// Frank-Tamm photons per cm over the band for a constant index: the closed form
+/// 2 pi alpha (1/lambda1 - 1/lambda2)(1 - 1/(beta n)^2), lambda in cm.
+fn closed_form_per_cm(n: f64) -> f64 {
+    let (l1, l2) = (BAND.0 * 1e-7, BAND.1 * 1e-7);
+    2.0 * PI * ALPHA * (1.0 / l1 - 1.0 / l2) * (1.0 - 1.0 / (beta() * n).powi(2)).max(0.0)
+}
+
+/// Frank-Tamm photons per cm over the band for a dispersive index: composite Gauss-Legendre (3 points
+/// per 1 nm panel) of 2 pi alpha (1 - 1/(beta n(lambda))^2) / lambda^2 where it is positive.
+fn integral_per_cm(index: &RefractiveIndex) -> f64 {
+    let nodes = [
+        (-0.774_596_669_241_483_4, 5.0 / 9.0),
+        (0.0, 8.0 / 9.0),
+        (0.774_596_669_241_483_4, 5.0 / 9.0),
+    ];
+    let panels = (BAND.1 - BAND.0) as usize;
+    let mut s = 0.0;
+    for k in 0..panels {
+        let mid = BAND.0 + k as f64 + 0.5;
+        for (x, w) in nodes {
+            let lambda = mid + 0.5 * x;
+            let l_cm = lambda * 1e-7;
+            let f = (1.0 - 1.0 / (beta() * index.n(lambda)).powi(2)).max(0.0);
+            // d lambda in nm is 1e-7 cm.
+            s += 0.5 * w * 2.0 * PI * ALPHA * f / (l_cm * l_cm) * 1e-7;
+        }
+    }
+    s
+}
+
+/// Photons per second expected for `water_cm` of water and `glass_cm` of glass per track.
+fn expected(water_cm: f64, glass_cm: f64) -> f64 {
     let w = RefractiveIndex::named("water").unwrap();
     let g = RefractiveIndex::named("glass-BK7").unwrap();
-    1e9 * (frank_tamm::photons_per_cm(-1.0, beta, &w, band) * water_cm
-        + frank_tamm::photons_per_cm(-1.0, beta, &g, band) * glass_cm)
+    1e9 * (integral_per_cm(&w) * water_cm + integral_per_cm(&g) * glass_cm)
 }
 
 /// The light's photon flux over 360-830 nm: Simpson's rule over its spectral photon rate.
@@ -100,11 +151,10 @@ fn flux_equals_rate_times_frank_tamm_photons_through_nested_dielectrics() {
     let s = scene(-0.9, "");
     let light = cherenkov(&s);
     let report = light.report();
-    let band = Band::VISIBLE;
-    let want = expected((1.9 - chord) * 100.0, chord * 100.0, band);
+    let want = expected((1.9 - chord) * 100.0, chord * 100.0);
     let got = integrated(light);
     println!(
-        "flux {got:.6e} photons/s, physics {want:.6e}, report {:.6e}, relative {:.2e}; media {:?}",
+        "flux {got:.6e} photons/s, Frank-Tamm integral {want:.6e}, report {:.6e}, relative {:.2e}; media {:?}",
         report.photons_per_s,
         (got - want) / want,
         report.media
@@ -124,9 +174,28 @@ fn flux_equals_rate_times_frank_tamm_photons_through_nested_dielectrics() {
     // Starting inside the glass prism, itself inside the water.
     let s = scene(0.0, "");
     let light = cherenkov(&s);
-    let want = expected((1.0 - 0.5 * chord) * 100.0, 0.5 * chord * 100.0, band);
+    let want = expected((1.0 - 0.5 * chord) * 100.0, 0.5 * chord * 100.0);
     let got = integrated(light);
     assert!(((got - want) / want).abs() < 1e-3, "{got} {want}");
+}
+
+#[test]
+fn flux_of_constant_indices_equals_the_closed_form() {
+    let chord = 2.0 * R * (PI / SIDES as f64).cos();
+    let s = scene_with(-0.9, "", "\"float eta\" [ 1.33 ]", "\"float eta\" [ 1.5 ]");
+    let light = cherenkov(&s);
+    let want = 1e9
+        * (closed_form_per_cm(1.33) * (1.9 - chord) * 100.0
+            + closed_form_per_cm(1.5) * chord * 100.0);
+    let got = integrated(light);
+    println!("constant indices: flux {got:.6e} photons/s, closed form {want:.6e}");
+    assert!(((got - want) / want).abs() < 1e-3, "{got} {want}");
+    let report = light.report().photons_per_s;
+    assert!(((report - want) / want).abs() < 1e-3, "{report} {want}");
+    // The numerical integral used for dispersive media agrees with the closed form.
+    let flat = RefractiveIndex::Constant(1.33);
+    let (a, b) = (integral_per_cm(&flat), closed_form_per_cm(1.33));
+    assert!(((a - b) / b).abs() < 1e-6, "{a} {b}");
 }
 
 #[test]
