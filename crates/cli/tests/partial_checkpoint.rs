@@ -42,43 +42,77 @@ impl Delays {
     }
 }
 
+/// Iterations held by the checkpoint in `dir` (0 when there is none).
+fn checkpoint_iterations(dir: &Path) -> u64 {
+    let path = dir.join("ck.partial");
+    if !path.exists() {
+        return 0;
+    }
+    cherenkov_render::partial::Partial::read(&path)
+        .unwrap_or_else(|e| panic!("a checkpoint on disk is always whole: {e}"))
+        .iterations
+        .len()
+}
+
 #[test]
 fn sigkill_at_random_moments_then_resume_gives_the_uninterrupted_image() {
     let dir = scratch("sigkill");
     const N: u32 = 40;
+    /// Kills that must land mid-render (the process still running, its checkpoint incomplete).
+    const WANTED: u32 = 3;
+    /// Bound on the attempts.
+    const TRIES: u32 = 20;
     render(&dir, &small(N), &["-o", "whole.exr"]);
     let mut delays = Delays(0x9e37_79b9_7f4a_7c15);
-    let mut interrupted = 0;
-    for round in 0..4 {
+    let mut landed = 0;
+    let mut tries = 0;
+    while landed < WANTED && tries < TRIES {
+        tries += 1;
+        let before = checkpoint_iterations(&dir);
         let mut child = checkpointed(&dir, N, "1", true);
-        // Wait for a checkpoint to exist (the first one of the run, or the resumed one), then kill
-        // the render at a random moment: while rendering, while writing a checkpoint, or after.
-        for _ in 0..5000 {
-            if dir.join("ck.partial").exists() || child.try_wait().unwrap().is_some() {
+        // Wait until this run has written a checkpoint of its own (it holds more iterations than
+        // the one it resumed), then kill it at a random moment: while rendering, while writing a
+        // checkpoint, or after it finished.
+        let mut exited = false;
+        for _ in 0..10_000 {
+            if child.try_wait().unwrap().is_some() {
+                exited = true;
                 break;
             }
-            std::thread::sleep(Duration::from_millis(2));
+            if checkpoint_iterations(&dir) > before {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(1));
         }
-        std::thread::sleep(Duration::from_millis(delays.next_ms(60)));
-        let finished = child.try_wait().unwrap().is_some();
+        std::thread::sleep(Duration::from_millis(delays.next_ms(15)));
+        exited |= child.try_wait().unwrap().is_some();
         child.kill().unwrap_or_default();
         let status = child.wait().unwrap();
-        if !finished && !status.success() {
-            interrupted += 1;
-        }
-        // Whatever the moment, the checkpoint on disk is whole (it is renamed into place); it is
-        // missing only if the kill came before the first one was written.
-        if dir.join("ck.partial").exists() {
-            let ck = cherenkov_render::partial::Partial::read(&dir.join("ck.partial"))
-                .unwrap_or_else(|e| panic!("round {round}: {e}"));
-            eprintln!(
-                "round {round}: checkpoint holds iterations {}",
-                ck.iterations
-            );
+        // Whatever the moment, the checkpoint on disk is whole (it is renamed into place).
+        let held = checkpoint_iterations(&dir);
+        let mid_render = !exited && !status.success() && held < u64::from(N);
+        eprintln!(
+            "try {tries}: checkpoint held {before}, now {held} of {N}; {}",
+            if mid_render {
+                "killed mid-render"
+            } else {
+                "the render finished first"
+            }
+        );
+        if mid_render {
+            assert!(held > before, "the checkpoint did not advance");
+            landed += 1;
+        } else {
+            // Complete: nothing left to interrupt; start over from nothing.
+            std::fs::remove_file(dir.join("ck.partial")).unwrap_or_default();
         }
     }
-    eprintln!("{interrupted} of 4 kills landed while rendering");
-    // The last resume runs to the end.
+    assert_eq!(
+        landed, WANTED,
+        "only {landed} of {tries} kills landed mid-render"
+    );
+    // The last try was a kill mid-render: resuming its checkpoint runs to the end.
+    assert!(checkpoint_iterations(&dir) < u64::from(N));
     let out = checkpointed(&dir, N, "1", true).wait_with_output().unwrap();
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(
