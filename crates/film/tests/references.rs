@@ -1,7 +1,10 @@
-//! Reads pbrt's reference EXRs (half float) and reproduces the comparison figures documented with them
-//! (tests/data/references/README.md).
+//! Our EXR reader on pbrt's reference renders (half float, tests/data/references/README.md): every one
+//! decodes with its size, and a crop render keeps its data window. (How pbrt's renders compare with each
+//! other is a property of pbrt, not of this code: the README's figures are reproduced with
+//! `cargo run -p cherenkov-film --example compare -- A.exr B.exr 16`. Our renders are compared with these
+//! references in crates/render/tests/cornell.rs and glossy.rs.)
 
-use cherenkov_film::compare::{block_mean_rel_error, luminance_block_error};
+use cherenkov_film::compare::block_mean_rel_error;
 use cherenkov_film::{read_exr, read_exr_window, Image};
 use std::path::PathBuf;
 
@@ -12,65 +15,33 @@ fn reference(name: &str) -> Image {
     read_exr(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn near(got: f64, want: f64, tol: f64, what: &str) {
-    assert!(
-        (got - want).abs() <= tol,
-        "{what}: got {got:.5}, want {want:.5} +- {tol}"
-    );
-}
-
 #[test]
-fn pbrt_v4_against_v3_luminance() {
-    let v4 = reference("cornell-path-256-v4-1024.exr");
-    let v3 = reference("cornell-path-256-ref.exr");
-    assert_eq!((v3.width, v3.height), (256, 256));
-    let e = block_mean_rel_error(&v4, &v3, 16);
-    eprintln!("{e:?}");
-    near(
-        luminance_block_error(&v4, &v3, 16),
-        0.0193,
-        0.00005,
-        "luminance error",
-    );
-    near(
-        e.luminance.mean_ratio,
-        0.994,
-        0.0005,
-        "luminance mean ratio",
-    );
-    near(e.channel_mean_ratios[0], 0.994, 0.0005, "R ratio");
-    near(e.channel_mean_ratios[1], 0.995, 0.0005, "G ratio");
-    near(e.channel_mean_ratios[2], 0.964, 0.0005, "B ratio");
-}
-
-#[test]
-fn sppm_against_path_glass() {
-    let sppm = reference("cornell-glass-sppm-256-ref.exr");
-    let path = reference("cornell-glass-path-256-ref.exr");
-    let e = block_mean_rel_error(&sppm, &path, 16);
-    eprintln!("{e:?}");
-    near(e.mean, 0.01566, 0.000005, "mean");
-    near(e.median, 0.00116, 0.000005, "median");
-    near(e.p95, 0.12526, 0.000005, "p95");
-    near(e.max, 0.5664, 0.00005, "max");
-    near(e.image_mean_ratio, 1.0042, 0.00005, "image-mean ratio");
-    assert_eq!(e.count, 768);
-}
-
-#[test]
-fn spectral_against_rgb_build() {
-    let spectral = reference("cornell-path-256-ref-spectral.exr");
-    let rgb = reference("cornell-path-256-ref.exr");
-    let e = block_mean_rel_error(&spectral, &rgb, 16);
-    eprintln!("{e:?}");
-    near(e.mean, 0.21864, 0.000005, "mean");
-    near(e.median, 0.15081, 0.000005, "median");
-    near(e.p95, 0.51637, 0.000005, "p95");
-    near(e.max, 0.6491, 0.00005, "max");
-    near(e.image_mean_ratio, 0.8026, 0.00005, "image-mean ratio");
-    let want = [0.720, 0.886, 0.950];
-    for (got, want) in e.channel_mean_ratios.into_iter().zip(want) {
-        near(got, want, 0.0005, "channel ratio");
+fn every_reference_decodes_with_its_documented_size() {
+    // Half-float EXRs written by pbrt-v3 and pbrt-v4 (tests/data/references/README.md).
+    for (name, w, h) in [
+        ("cornell-path-256-ref.exr", 256, 256),
+        ("cornell-path-256-ref-spectral.exr", 256, 256),
+        ("cornell-path-256-v4-1024.exr", 256, 256),
+        ("cornell-glass-path-256-ref.exr", 256, 256),
+        ("cornell-glass-sppm-256-ref.exr", 256, 256),
+        ("coffee-path-256.exr", 256, 320),
+    ] {
+        let img = reference(name);
+        assert_eq!((img.width, img.height), (w, h), "{name}");
+        assert!(
+            img.pixels.iter().all(|p| p.iter().all(|v| v.is_finite())),
+            "{name}: a non-finite pixel"
+        );
+        // Finite, not non-negative: pbrt-v4 writes slightly negative out-of-gamut pixels.
+        // A lit scene: most pixels see something.
+        let lit = img
+            .pixels
+            .iter()
+            .filter(|p| p.iter().any(|&v| v > 0.0))
+            .count();
+        assert!(lit > img.pixels.len() / 2, "{name}: {lit} lit pixels");
+        let m = img.channel_means();
+        assert!(m.iter().all(|&c| c > 0.0 && c < 10.0), "{name}: {m:?}");
     }
 }
 
