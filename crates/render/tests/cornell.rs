@@ -94,3 +94,65 @@ fn sppm_with_pbrt_v3_per_pixel_radius_matches_the_path_tracer() {
     );
     assert!(e < 0.05, "SPPM (pixel radius) vs path: {e}");
 }
+
+/// Luminance means of 8x8-pixel blocks.
+fn blocks8(img: &Image) -> Vec<f64> {
+    let mut out = Vec::new();
+    for by in 0..img.height / 8 {
+        for bx in 0..img.width / 8 {
+            out.push(mean_lum(img, bx * 8, by * 8, bx * 8 + 8, by * 8 + 8));
+        }
+    }
+    out
+}
+
+/// The glass-sphere box through our path tracer against pbrt-v3's 4096-spp path reference, block by
+/// block (8x8 blocks of our 64x64 image). The noise is measured from K = 6 renders of different seeds:
+/// per block, the larger of its own sample standard deviation and the median one over blocks
+/// (the caustic under the sphere is heavy-tailed: a path tracer finds it only by BSDF sampling through
+/// two refractions, so few seeds understate its noise). The mean of the K renders must lie within 5 of
+/// its standard deviations plus 1 % plus that block's gap between pbrt-v4's spectral and pbrt-v3's RGB
+/// render of the box without the sphere (pbrt-v3 renders in RGB; we, like pbrt-v4, render spectra: on
+/// the red wall the two pbrts differ by 9-10 % in luminance, elsewhere by about 1 %).
+#[test]
+fn path_tracer_matches_pbrt_v3_block_by_block_through_the_glass_sphere() {
+    const K: usize = 6;
+    let scene = cornell("cornell-glass-path-256.pbrt");
+    let runs: Vec<Vec<f64>> = (0..K as u64)
+        .map(|s| blocks8(&path(&scene, 96, 5, 21 + s)))
+        .collect();
+    let r = blocks8(&reference("cornell-glass-path-256-ref.exr"));
+    let v4 = blocks8(&reference("cornell-path-256-v4-1024.exr"));
+    let v3 = blocks8(&reference("cornell-path-256-ref.exr"));
+    let n = r.len();
+    let mean: Vec<f64> = (0..n)
+        .map(|i| runs.iter().map(|x| x[i]).sum::<f64>() / K as f64)
+        .collect();
+    // One render's relative standard deviation per block.
+    let sd: Vec<f64> = (0..n)
+        .map(|i| {
+            let v = runs.iter().map(|x| (x[i] - mean[i]).powi(2)).sum::<f64>() / (K - 1) as f64;
+            v.sqrt() / r[i]
+        })
+        .collect();
+    let mut sorted = sd.clone();
+    sorted.sort_by(f64::total_cmp);
+    let pooled = sorted[n / 2];
+    let mut worst = 0.0f64;
+    for i in 0..n {
+        let sigma = pooled.max(sd[i]) / (K as f64).sqrt();
+        let err = mean[i] / r[i] - 1.0;
+        let gap = (v4[i] / v3[i] - 1.0).abs();
+        let tol = 0.01 + gap + 5.0 * sigma;
+        worst = worst.max(err.abs() / tol);
+        assert!(
+            err.abs() < tol,
+            "block {i}: relative error {err:+.4}, tolerance {tol:.4} (sd {:.4}, pbrt v4/v3 gap {gap:.4})",
+            sd[i]
+        );
+    }
+    eprintln!(
+        "cornell glass path 64x64 {K}x96 spp vs pbrt-v3: median noise {:.2} % per block and render, worst block at {worst:.2} of its tolerance",
+        pooled * 100.0
+    );
+}
