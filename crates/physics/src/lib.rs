@@ -14,13 +14,14 @@
 //!
 //! Modules, one concept each: [`constants`], [`particle`], [`refractive_index`], [`material`],
 //! [`density_effect`], [`medium`], [`band`], [`frank_tamm`], [`wavelength_sampler`], [`cone`],
-//! [`stopping_power`], [`estar`], [`csda`], [`scattering`], [`mod@transport`], [`rng`], [`vector`],
-//! [`quadrature`], [`yield_table`].
+//! [`stopping_power`], [`delta_ray`], [`estar`], [`csda`], [`scattering`], [`mod@transport`], [`rng`],
+//! [`vector`], [`quadrature`], [`yield_table`].
 
 pub mod band;
 pub mod cone;
 pub mod constants;
 pub mod csda;
+pub mod delta_ray;
 pub mod density_effect;
 pub mod estar;
 pub mod frank_tamm;
