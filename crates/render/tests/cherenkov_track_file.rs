@@ -1,5 +1,6 @@
 //! Track files: steps a random walk took, written as CSV and as JSON Lines, read back to the same
-//! segments, media and boundary cuts included; a malformed file is refused with its line.
+//! segments, media and boundary cuts included; a malformed file is refused with its line; the light's
+//! `rate` is events per second, so every track of an event carries the event's whole rate.
 
 use cherenkov_physics::rng::SplitMix64;
 use cherenkov_physics::vector::Vec3;
@@ -62,6 +63,7 @@ fn walked() -> Vec<FileTrack> {
             )
             .unwrap();
             FileTrack {
+                event: 7,
                 id: k + 1,
                 particle: Particle::ELECTRON,
                 segments,
@@ -99,7 +101,7 @@ fn written_tracks_read_back_to_the_same_segments() {
         let read = track_file::tracks_from_steps(&back, &world, |_| {}, cm_per_unit, 1e-7).unwrap();
         assert_eq!(read.len(), tracks.len());
         for (a, b) in tracks.iter().zip(&read) {
-            assert_eq!((a.id, a.particle), (b.id, b.particle));
+            assert_eq!((a.event, a.id, a.particle), (b.event, b.id, b.particle));
             assert_eq!(a.segments.len(), b.segments.len(), "{format:?}");
             for (s, r) in a.segments.iter().zip(&b.segments) {
                 assert!(close(s, r), "{format:?}\n{s:?}\n{r:?}");
@@ -178,6 +180,112 @@ fn the_shipped_track_file_scene_renders_its_tracks() {
     assert_eq!(report.tracks as usize, ids.len());
     assert!(report.media.iter().any(|m| m.0 == "water" && m.1 > 0.05));
     assert!(light.spectral_photon_rate(450.0) > 0.0);
+    // One event: a muon and its delta rays, as the report says.
+    let w = report.slowing.expect("a track file's report");
+    assert!(w.from_file);
+    assert_eq!(w.events, 1);
+    assert_eq!(w.particles[0], ("muon", 1));
+    assert_eq!(w.particles[1], ("electron", ids.len() - 1));
+    let (lo, hi) = w.energy_range_mev.unwrap();
+    assert!(lo < 0.3 && hi == 1000.0, "{lo} {hi}");
+}
+
+/// A scene of a water box (|x|, |y|, |z| < 10 cm) with a Cherenkov light of rate `rate` reading the
+/// track file `text` (scene units of 1 cm), and its light.
+fn track_light(name: &str, text: &str, rate: f64) -> cherenkov_render::cherenkov::CherenkovLight {
+    use cherenkov_render::light::Light;
+    let dir = std::env::temp_dir().join(format!("cherenkov-track-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("t.csv"), text).unwrap();
+    let scene = format!(
+        "Film \"rgb\" \"integer xresolution\" [ 8 ] \"integer yresolution\" [ 8 ]
+         Camera \"perspective\"
+         WorldBegin
+         LightSource \"cherenkov\" \"string tracks\" \"t.csv\" \"float rate\" [ {rate} ]
+             \"float metersperunit\" [ 0.01 ]
+         AttributeBegin Material \"dielectric\" \"spectrum eta\" \"water\"
+         Shape \"trianglemesh\" \"integer indices\" [ 0 1 2 0 2 3 4 6 5 4 7 6 0 4 5 0 5 1 3 2 6 3 6 7 0 3 7 0 7 4 1 5 6 1 6 2 ]
+         \"point3 P\" [ -10 -10 -10  10 -10 -10  10 10 -10  -10 10 -10  -10 -10 10  10 -10 10  10 10 10  -10 10 10 ]
+         AttributeEnd"
+    );
+    std::fs::write(dir.join("s.pbrt"), scene).unwrap();
+    let desc = cherenkov_scene::parse_file(&dir.join("s.pbrt")).unwrap();
+    let built = cherenkov_render::scene::RenderScene::build(&desc).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let Light::Cherenkov(light) = &built.lights[0] else {
+        panic!("a Cherenkov light");
+    };
+    light.clone()
+}
+
+/// Photons per second over 360-830 nm emitted by `light`, integrated over its spectral photon rate.
+fn band_photon_rate(light: &cherenkov_render::cherenkov::CherenkovLight) -> f64 {
+    let band = cherenkov_physics::Band::VISIBLE;
+    let steps = 470;
+    let dl = (band.to_nm - band.from_nm) / steps as f64;
+    (0..steps)
+        .map(|i| light.spectral_photon_rate(band.from_nm + (i as f64 + 0.5) * dl) * dl)
+        .sum()
+}
+
+#[test]
+fn rate_is_events_per_second_and_every_track_of_an_event_gets_all_of_it() {
+    use cherenkov_physics::{frank_tamm, Band, RefractiveIndex};
+    // Five muon tracks of 4 cm at a constant 1 GeV (beta constant along each step), no event column.
+    let rows = |event: &dyn Fn(usize) -> Option<i64>| -> String {
+        (0..5)
+            .map(|k| {
+                let e = event(k).map_or(String::new(), |e| format!("{e},"));
+                let y = k as f64 - 2.0;
+                format!(
+                    "{e}{},mu-,-2,{y},0,1000,0\n{e}{},mu-,2,{y},0,1000,0.14\n",
+                    k + 1,
+                    k + 1
+                )
+            })
+            .collect()
+    };
+    let rate = 1e6;
+    let water = RefractiveIndex::named("water").unwrap();
+    let beta = cherenkov_physics::Particle::MUON.beta_at(1000.0);
+    let per_track = frank_tamm::photons_per_cm(-1.0, beta, &water, Band::VISIBLE) * 4.0;
+    let one = track_light("one-event", &rows(&|_| None), rate);
+    let flux = band_photon_rate(&one);
+    // One event of five tracks: rate x the photons of all five (not a fifth of it).
+    let want = rate * 5.0 * per_track;
+    assert!((flux / want - 1.0).abs() < 1e-3, "{flux} vs {want}");
+    let report = one.report();
+    assert!((report.photons_per_s / want - 1.0).abs() < 1e-3);
+    let w = report.slowing.unwrap();
+    assert_eq!((w.events, w.particles.clone()), (1, vec![("muon", 5)]));
+    assert!((w.photons_per_event / (5.0 * per_track) - 1.0).abs() < 1e-3);
+    // The same tracks given one event id in a column: the same light.
+    let same = band_photon_rate(&track_light("same-event", &rows(&|_| Some(42)), rate));
+    assert!((same / flux - 1.0).abs() < 1e-12);
+    // Two events (tracks 1-3 in event 1, 4-5 in event 2): the light of the mean event, half of it.
+    let two = track_light(
+        "two-events",
+        &rows(&|k| Some(if k < 3 { 1 } else { 2 })),
+        rate,
+    );
+    assert!((band_photon_rate(&two) / (0.5 * flux) - 1.0).abs() < 1e-12);
+    assert_eq!(two.report().slowing.unwrap().events, 2);
+    // An event id may come back later in the file (rows of events interleaved): still two events.
+    let interleaved = track_light("interleaved", &rows(&|k| Some((k % 2) as i64)), rate);
+    assert_eq!(interleaved.report().slowing.unwrap().events, 2);
+}
+
+#[test]
+fn a_change_of_event_starts_a_new_track_even_with_the_same_track_id() {
+    let text = "event,track,particle,x,y,z,energy,time\n\
+                1,1,e-,0,0,0,2,0\n1,1,e-,0,0,1,1.5,0.04\n\
+                2,1,e-,0,0,0,2,0\n2,1,e-,0,0,1,1.5,0.04\n";
+    let steps = track_file::parse(text, TrackFormat::Csv).unwrap();
+    assert_eq!(track_file::event_count(&steps), 2);
+    let tracks = track_file::tracks_from_steps(&steps, &slabs(), |_| {}, 1.0, 1e-7).unwrap();
+    assert_eq!(tracks.len(), 2);
+    assert_eq!((tracks[0].event, tracks[1].event), (1, 2));
+    assert!(tracks.iter().all(|t| t.segments.len() == 1));
 }
 
 #[test]

@@ -21,6 +21,7 @@
 use super::media::SceneMedia;
 use super::params::{EmitterParams, Sampling, Subluminal};
 use super::slowing::SlowingTracks;
+use super::track_file::TrackFileContents;
 use super::tracks::TrackSet;
 use cherenkov_core::math::{Frame, Vec2, Vec3, INV_2PI, INV_4PI, PI};
 use cherenkov_core::ray::Ray;
@@ -51,12 +52,15 @@ struct Inner {
     tracks: TrackSet,
     media: Vec<TrackMedium>,
     charge_e: f64,
+    /// Rest energy of the light's particle, MeV.
+    mass_mev: f64,
     beta: f64,
     kinetic_energy_mev: f64,
     particle: &'static str,
     sampling: Sampling,
     subluminal: Subluminal,
-    /// Particles per second each track stands for.
+    /// Particles per second each track stands for; for a track file, events per second each event
+    /// stands for (rate / events: every track of an event gets the event's rate).
     rate_per_track: f64,
     /// scale / metersperunit^2.
     power_factor: f64,
@@ -65,6 +69,10 @@ struct Inner {
     mean_power: f32,
     /// Tracks whose particles slow down (random walk, track files): they emit instead of `media`.
     slowing: Option<SlowingTracks>,
+    /// What the track file holds, for a light of one.
+    file: Option<TrackFileContents>,
+    /// The smallest and largest index over 360-830 nm per scene medium (slowing tracks' reports).
+    n_range: Vec<(f64, f64)>,
 }
 
 /// A light made of particle tracks; cheap to clone (the tracks are shared).
@@ -96,6 +104,26 @@ pub struct TrackReport {
     pub angle_range_deg: Option<(f64, f64)>,
     /// (medium name, length in m) per medium crossed.
     pub media: Vec<(String, f64)>,
+    /// Slowing tracks (random walk, track files): what they really hold, `None` for straight tracks.
+    /// With it, `superluminal_length_m` and `angle_range_deg` follow the betas along the steps, and
+    /// `particle`, `kinetic_energy_mev` and `beta` are the light's parameters only (unused by a file).
+    pub slowing: Option<SlowingReport>,
+}
+
+/// What `cherenkov info` reports about slowing tracks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlowingReport {
+    /// Whether the tracks came from a track file (else a random walk of the light's particle).
+    pub from_file: bool,
+    /// Tracks per particle name.
+    pub particles: Vec<(&'static str, usize)>,
+    /// Events: the file's distinct event ids, or one per particle of a random walk. `rate` is events
+    /// per second.
+    pub events: usize,
+    /// The lowest and highest kinetic energy along the steps (emitting steps of a random walk), MeV.
+    pub energy_range_mev: Option<(f64, f64)>,
+    /// Photons over 360-830 nm per event (before `scale`).
+    pub photons_per_event: f64,
 }
 
 impl CherenkovLight {
@@ -104,11 +132,35 @@ impl CherenkovLight {
         Self::with_slowing(params, tracks, None, media)
     }
 
+    /// The light of the tracks of a track file: `tracks` and `slowing` as [`track_file::load`] gives
+    /// them, with the file's `contents`; `rate` is events per second.
+    ///
+    /// [`track_file::load`]: super::track_file::load
+    pub fn from_track_file(
+        params: &EmitterParams,
+        tracks: TrackSet,
+        slowing: SlowingTracks,
+        contents: TrackFileContents,
+        media: &SceneMedia,
+    ) -> CherenkovLight {
+        Self::build(params, tracks, Some(slowing), Some(contents), media)
+    }
+
     /// The light of `tracks`, emitted by `slowing` where the particles slow down (slowing.rs).
     pub fn with_slowing(
         params: &EmitterParams,
         tracks: TrackSet,
         slowing: Option<SlowingTracks>,
+        media: &SceneMedia,
+    ) -> CherenkovLight {
+        Self::build(params, tracks, slowing, None, media)
+    }
+
+    fn build(
+        params: &EmitterParams,
+        tracks: TrackSet,
+        slowing: Option<SlowingTracks>,
+        file: Option<TrackFileContents>,
         media: &SceneMedia,
     ) -> CherenkovLight {
         let track_media = tracks
@@ -122,11 +174,27 @@ impl CherenkovLight {
             })
             .collect();
         let mpu = params.meters_per_unit;
+        let per = file.as_ref().map_or(tracks.tracks as usize, |f| f.events);
+        let band = Band::VISIBLE;
+        let n_range = match slowing {
+            Some(_) => media
+                .indices
+                .iter()
+                .map(|n| {
+                    let min = (0..=94)
+                        .map(|i| n.n(band.from_nm + 5.0 * i as f64))
+                        .fold(f64::INFINITY, f64::min);
+                    (min, n.max_n_in(band.from_nm, band.to_nm))
+                })
+                .collect(),
+            None => Vec::new(),
+        };
         let mut inner = Inner {
-            rate_per_track: params.rate_per_s / tracks.tracks.max(1) as f64,
+            rate_per_track: params.rate_per_s / per.max(1) as f64,
             tracks,
             media: track_media,
             charge_e: params.particle.charge_e,
+            mass_mev: params.particle.mass_mev,
             beta: params.beta(),
             kinetic_energy_mev: params.kinetic_energy_mev,
             particle: params.particle.name(),
@@ -136,6 +204,8 @@ impl CherenkovLight {
             cm_per_unit: mpu * 100.0,
             mean_power: 0.0,
             slowing,
+            file,
+            n_range,
         };
         let steps = 94;
         let mean = (0..steps)
@@ -181,19 +251,34 @@ impl CherenkovLight {
         let mut superluminal = 0.0;
         let mut photons = 0.0;
         let mut angles: Option<(f64, f64)> = None;
-        if let Some(slow) = &s.slowing {
+        let slowing = s.slowing.as_ref().map(|slow| {
             photons = slow.band_photons();
-        }
-        for m in &s.media {
+            (superluminal, angles) = s.slowing_lengths_and_angles(slow);
+            let (particles, events, energy_range_mev) = match &s.file {
+                Some(f) => (f.particles.clone(), f.events, f.energy_range_mev),
+                None => (
+                    vec![(s.particle, s.tracks.tracks as usize)],
+                    s.tracks.tracks as usize,
+                    s.walk_energy_range(slow),
+                ),
+            };
+            SlowingReport {
+                from_file: s.file.is_some(),
+                particles,
+                events,
+                energy_range_mev,
+                photons_per_event: photons / events.max(1) as f64,
+            }
+        });
+        // Straight tracks keep the light's beta.
+        for m in s.media.iter().filter(|_| s.slowing.is_none()) {
             let n_max = m.index.max_n_in(band.from_nm, band.to_nm);
             if s.beta * n_max > 1.0 {
                 superluminal += m.length;
             }
-            if s.slowing.is_none() {
-                photons += frank_tamm::photons_per_cm(s.charge_e, s.beta, &m.index, band)
-                    * m.length
-                    * s.cm_per_unit;
-            }
+            photons += frank_tamm::photons_per_cm(s.charge_e, s.beta, &m.index, band)
+                * m.length
+                * s.cm_per_unit;
             for i in 0..=94 {
                 let l = band.from_nm + 5.0 * i as f64;
                 if let Some(a) = frank_tamm::angle_rad(s.beta, m.index.n(l)) {
@@ -217,6 +302,7 @@ impl CherenkovLight {
                 .iter()
                 .map(|m| (m.name.clone(), m.length * m_per_unit))
                 .collect(),
+            slowing,
         }
     }
 
@@ -330,6 +416,56 @@ impl CherenkovLight {
 }
 
 impl Inner {
+    /// The superluminal length (scene units; beta above 1 / n_max of its medium, beta linear along a
+    /// step) and the range of Cherenkov angles (degrees) of slowing tracks from the betas along their
+    /// steps: the widest cone is that of the fastest point at the largest index, and the cone closes
+    /// (angle 0) wherever a step reaches threshold at some wavelength.
+    fn slowing_lengths_and_angles(&self, slow: &SlowingTracks) -> (f64, Option<(f64, f64)>) {
+        let mut length = 0.0;
+        let mut angles: Option<(f64, f64)> = None;
+        for seg in &slow.segments {
+            let Some(&(n_min, n_max)) = self.n_range.get(seg.medium as usize) else {
+                continue;
+            };
+            let (b0, b1) = (
+                seg.beta_start.max(seg.beta_end),
+                seg.beta_start.min(seg.beta_end),
+            );
+            let bt = 1.0 / n_max;
+            let fraction = if b1 >= bt {
+                1.0
+            } else if b0 > bt {
+                (b0 - bt) / (b0 - b1)
+            } else {
+                0.0
+            };
+            length += fraction * seg.length as f64;
+            let Some(hi) = frank_tamm::angle_rad(b0, n_max) else {
+                continue;
+            };
+            let lo = frank_tamm::angle_rad(b1, n_min).unwrap_or(0.0);
+            let (lo, hi) = (lo.to_degrees(), hi.to_degrees());
+            angles = Some(angles.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))));
+        }
+        (length, angles)
+    }
+
+    /// The kinetic energies along the emitting steps of a random walk of the light's particle, MeV.
+    fn walk_energy_range(&self, slow: &SlowingTracks) -> Option<(f64, f64)> {
+        let mass = self.mass_mev;
+        let t = |beta: f64| {
+            let b = beta.clamp(0.0, 1.0 - 1e-15);
+            mass * (1.0 / (1.0 - b * b).sqrt() - 1.0)
+        };
+        slow.segments.iter().fold(None, |r, seg| {
+            let (lo, hi) = (
+                t(seg.beta_start.min(seg.beta_end)),
+                t(seg.beta_start.max(seg.beta_end)),
+            );
+            Some(r.map_or((lo, hi), |(a, b): (f64, f64)| (a.min(lo), b.max(hi))))
+        })
+    }
+
     /// Photons per scene unit of track per nm at `lambda` in medium `m`, and whether they leave on the
     /// cone (else isotropically).
     #[inline]

@@ -54,8 +54,11 @@ pub fn beam_light(
     }
     if let Some(path) = &p.tracks {
         let cm_per_unit = p.meters_per_unit * 100.0;
-        let (set, slowing) = track_file::load(path, transform, media, geometry, cm_per_unit)?;
-        return Ok(CherenkovLight::with_slowing(&p, set, Some(slowing), media));
+        let (set, slowing, contents) =
+            track_file::load(path, transform, media, geometry, cm_per_unit)?;
+        return Ok(CherenkovLight::from_track_file(
+            &p, set, slowing, contents, media,
+        ));
     }
     let (set, slowing) = tracks::trace(&p, &Source::Beam { from, axis }, media, geometry, key);
     Ok(CherenkovLight::with_slowing(&p, set, slowing, media))

@@ -251,22 +251,19 @@ impl EmitterParams {
                 ("randomwalk", Transport::RandomWalk),
             ],
         )?;
-        let tracks = match p.get("tracks") {
-            None => None,
-            Some(_) if surface => {
-                return Err(format!(
+        let tracks =
+            match p.get("tracks") {
+                None => None,
+                Some(_) if surface => {
+                    return Err(format!(
                     "{}: a track file belongs to LightSource \"cherenkov\", not to an area light",
                     at(p, "tracks")
                 ))
-            }
-            Some(q) => {
-                let name = p.string("tracks").ok_or_else(|| {
+                }
+                Some(_) => Some(super::track_file::named_path(p).ok_or_else(|| {
                     format!("{}: \"tracks\" must be a file name", at(p, "tracks"))
-                })?;
-                let dir = std::path::Path::new(&*q.loc.file).parent();
-                Some(dir.map_or_else(|| name.into(), |d| d.join(name)))
-            }
-        };
+                })?),
+            };
         let sampling = choice(
             p,
             "sampling",

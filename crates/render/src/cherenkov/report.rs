@@ -1,6 +1,8 @@
 //! The particle-track report of `cherenkov info`: per Cherenkov light, its tracks (count, total and
 //! superluminal length, the media crossed), the photons per second it emits over 360-830 nm and the range
-//! of its Cherenkov angles.
+//! of its Cherenkov angles. Slowing tracks (random walks, track files) are reported as they are: their
+//! particles and counts, the kinetic energies along their steps, the events and photons per event, and
+//! lengths and angles from the betas along the steps rather than the light's parameters.
 
 use super::light::TrackReport;
 use crate::light::Light;
@@ -32,13 +34,40 @@ pub fn track_summary(lights: &[Light], max_lines: usize) -> String {
             .iter()
             .map(|(name, m)| format!("{name} {m:.4} m"))
             .collect();
+        let what = match &r.slowing {
+            None => format!(
+                "{} {:.4} MeV (beta {:.4}), {} tracks",
+                r.particle, r.kinetic_energy_mev, r.beta, r.tracks
+            ),
+            Some(w) => {
+                let kinds: Vec<String> = w
+                    .particles
+                    .iter()
+                    .map(|(name, n)| format!("{n} {name}"))
+                    .collect();
+                let energies = w
+                    .energy_range_mev
+                    .map_or("no steps in the scene".to_string(), |(lo, hi)| {
+                        format!("kinetic energy {lo:.4}-{hi:.4} MeV along the steps")
+                    });
+                let plural =
+                    |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+                let events = if w.from_file {
+                    format!("track file: {}, ", plural(w.events, "event"))
+                } else {
+                    "random walk (an event per particle): ".to_string()
+                };
+                format!(
+                    "{events}{} ({}), {energies}, {:.4e} photons per event",
+                    plural(r.tracks as usize, "track"),
+                    kinds.join(", "),
+                    w.photons_per_event
+                )
+            }
+        };
         let _ = writeln!(
             s,
-            "  light {i}: {} {:.4} MeV (beta {:.4}), {} tracks, {} segments, length {:.4} m ({:.4} m superluminal), {:.4e} photons/s, Cherenkov angle {angles}; {}",
-            r.particle,
-            r.kinetic_energy_mev,
-            r.beta,
-            r.tracks,
+            "  light {i}: {what}, {} segments, length {:.4} m ({:.4} m superluminal), {:.4e} photons/s, Cherenkov angle {angles}; {}",
             r.segments,
             r.total_length_m,
             r.superluminal_length_m,

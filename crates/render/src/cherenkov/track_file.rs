@@ -3,16 +3,20 @@
 //! tracker produces (docs/track-files.md).
 //!
 //! ```text
-//! # track,particle,x,y,z,energy,time
-//! 1,e-,0,0,0,2.0,0
-//! 1,e-,0,0,0.25,1.55,0.0087
-//! 1,e-,0.01,0,0.48,1.07,0.0166
+//! # event,track,particle,x,y,z,energy,time
+//! 0,1,e-,0,0,0,2.0,0
+//! 0,1,e-,0,0,0.25,1.55,0.0087
+//! 0,1,e-,0.01,0,0.48,1.07,0.0166
 //! ```
-//! One row per step point: the track id, the particle, the position in scene units, the kinetic energy
-//! there in MeV and the time in ns. Consecutive rows with the same id are one track; a track of N rows
-//! is N - 1 straight steps, the energy falling from one row's value to the next. A change of id starts a
-//! new track (ids may repeat later, as Geant4's do from one event to the next). The JSON Lines form has
-//! one object per line with the keys `track`, `particle`, `x`, `y`, `z`, `energy`, `time`.
+//! One row per step point: the event id (an optional first column), the track id, the particle, the
+//! position in scene units, the kinetic energy there in MeV and the time in ns. Consecutive rows with
+//! the same event and track ids are one track; a track of N rows is N - 1 straight steps, the energy
+//! falling from one row's value to the next. A change of either id starts a new track (track ids may
+//! repeat later, as Geant4's do from one event to the next). The JSON Lines form has one object per line
+//! with the keys `event` (optional), `track`, `particle`, `x`, `y`, `z`, `energy`, `time`.
+//!
+//! The light's `rate` is events per second: the file's light is divided by its number of distinct event
+//! ids, and a file without the event column is one event (docs/track-files.md says why).
 //!
 //! Steps are cut where they cross a boundary between the scene's media, exactly as the tracker cuts its
 //! own, with energy and time interpolated linearly along the step; a step that reaches an opaque
@@ -30,9 +34,26 @@ use std::fmt::Write as _;
 /// The column names of a track file, in CSV order.
 pub const COLUMNS: [&str; 7] = ["track", "particle", "x", "y", "z", "energy", "time"];
 
+/// The optional event column, first in CSV order when present.
+pub const EVENT_COLUMN: &str = "event";
+
+/// The columns of a file with events: [`EVENT_COLUMN`], then [`COLUMNS`].
+pub const COLUMNS_WITH_EVENT: [&str; 8] = [
+    EVENT_COLUMN,
+    "track",
+    "particle",
+    "x",
+    "y",
+    "z",
+    "energy",
+    "time",
+];
+
 /// One row of a track file.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TrackStep {
+    /// The event id the row belongs to (0 in a file without the event column: one event).
+    pub event: i64,
     /// The track id the row belongs to.
     pub track: i64,
     /// The particle.
@@ -67,6 +88,8 @@ impl std::error::Error for TrackFileError {}
 /// One track read from a file, cut into segments in the lookup's media (lengths in cm).
 #[derive(Clone, Debug, PartialEq)]
 pub struct FileTrack {
+    /// The event it belongs to.
+    pub event: i64,
     /// The id the file gave it.
     pub id: i64,
     /// Its particle.
@@ -103,40 +126,86 @@ fn err(line: usize, message: impl Into<String>) -> TrackFileError {
     }
 }
 
-/// Parses the text of a track file.
+/// Parses the text of a track file. Whether it has the event column is fixed by its header or, without
+/// one, by its first row; every row must then have it or none may.
 pub fn parse(text: &str, format: TrackFormat) -> Result<Vec<TrackStep>, TrackFileError> {
     let mut steps = Vec::new();
+    // Whether the file has the event column, once known.
+    let mut with_event: Option<bool> = None;
     for (i, raw) in text.lines().enumerate() {
         let line = i + 1;
         let row = raw.trim();
         if row.is_empty() || row.starts_with('#') {
             continue;
         }
-        let fields = match format {
+        let (fields, event) = match format {
             TrackFormat::Csv => {
-                let f: Vec<&str> = row.split(',').map(str::trim).collect();
-                if steps.is_empty() && f.first() == Some(&"track") {
-                    if f != COLUMNS {
+                let mut f: Vec<&str> = row.split(',').map(str::trim).collect();
+                let first = f.first().copied();
+                if with_event.is_none() && (first == Some("track") || first == Some(EVENT_COLUMN)) {
+                    with_event = Some(if f == COLUMNS {
+                        false
+                    } else if f == COLUMNS_WITH_EVENT {
+                        true
+                    } else {
                         return Err(err(
                             line,
-                            format!("the header must be {}", COLUMNS.join(",")),
+                            format!(
+                                "the header must be {} or {}",
+                                COLUMNS.join(","),
+                                COLUMNS_WITH_EVENT.join(",")
+                            ),
                         ));
-                    }
+                    });
                     continue;
                 }
-                if f.len() != COLUMNS.len() {
-                    return Err(err(
-                        line,
-                        format!("expected {} fields, found {}", COLUMNS.len(), f.len()),
-                    ));
+                let has = *with_event.get_or_insert(f.len() == COLUMNS_WITH_EVENT.len());
+                let want = if has {
+                    COLUMNS_WITH_EVENT.len()
+                } else {
+                    COLUMNS.len()
+                };
+                if f.len() != want {
+                    let what = if steps.is_empty() {
+                        format!(
+                            "expected {} fields ({} with the event column first)",
+                            COLUMNS.len(),
+                            COLUMNS_WITH_EVENT.len()
+                        )
+                    } else {
+                        format!("expected {want} fields as in the rows before")
+                    };
+                    return Err(err(line, format!("{what}, found {}", f.len())));
                 }
-                f.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+                let event = has.then(|| f.remove(0).to_string());
+                (f.iter().map(|s| s.to_string()).collect::<Vec<_>>(), event)
             }
-            TrackFormat::JsonLines => json_fields(row).map_err(|m| err(line, m))?,
+            TrackFormat::JsonLines => {
+                let (fields, event) = json_fields(row).map_err(|m| err(line, m))?;
+                let has = *with_event.get_or_insert(event.is_some());
+                if has != event.is_some() {
+                    let m = if has {
+                        "missing key \"event\" (the first row has one)"
+                    } else {
+                        "key \"event\" given, but the first row has none"
+                    };
+                    return Err(err(line, m));
+                }
+                (fields, event)
+            }
         };
-        steps.push(step(&fields, line)?);
+        steps.push(step(&fields, event.as_deref(), line)?);
     }
     Ok(steps)
+}
+
+/// The number of distinct event ids of `steps`: the events a file holds (1 for a file without the
+/// event column, 0 for one without rows).
+pub fn event_count(steps: &[TrackStep]) -> usize {
+    let mut ids: Vec<i64> = steps.iter().map(|s| s.event).collect();
+    ids.sort_unstable();
+    ids.dedup();
+    ids.len()
 }
 
 /// Reads a track file, its format from its name.
@@ -145,17 +214,54 @@ pub fn read(path: &std::path::Path) -> Result<Vec<TrackStep>, String> {
     parse(&text, TrackFormat::of_path(path)).map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// What a track file holds, for the light's rate (events per second) and for `cherenkov info`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TrackFileContents {
+    /// Distinct event ids in the file (1 without the event column): the light's `rate` is events per
+    /// second, so each event's light is rate / events.
+    pub events: usize,
+    /// Tracks per particle name, in the order the particles first appear.
+    pub particles: Vec<(&'static str, usize)>,
+    /// The lowest and highest kinetic energy along the steps inside the scene, MeV; `None` if no step is.
+    pub energy_range_mev: Option<(f64, f64)>,
+}
+
+impl TrackFileContents {
+    /// The contents of `tracks` (cut into the scene) read from rows holding `events` events.
+    pub fn of(tracks: &[FileTrack], events: usize) -> TrackFileContents {
+        let mut particles: Vec<(&'static str, usize)> = Vec::new();
+        let mut range: Option<(f64, f64)> = None;
+        for t in tracks {
+            match particles.iter_mut().find(|p| p.0 == t.particle.name()) {
+                Some(p) => p.1 += 1,
+                None => particles.push((t.particle.name(), 1)),
+            }
+            for s in &t.segments {
+                for e in [s.kinetic_energy_start_mev, s.kinetic_energy_end_mev] {
+                    range = Some(range.map_or((e, e), |(lo, hi)| (lo.min(e), hi.max(e))));
+                }
+            }
+        }
+        TrackFileContents {
+            events,
+            particles,
+            energy_range_mev: range,
+        }
+    }
+}
+
 /// The tracks of the file at `path`, its positions mapped to the world by `transform`, cut into the
-/// scene's media (lengths of `cm_per_unit` cm per scene unit): as scene segments and as emitting
-/// slowing tracks, one per track of the file.
+/// scene's media (lengths of `cm_per_unit` cm per scene unit): as scene segments, as emitting slowing
+/// tracks (one per track of the file), and what the file holds.
 pub fn load(
     path: &std::path::Path,
     transform: &cherenkov_scene::Transform,
     media: &SceneMedia,
     geometry: &Geometry,
     cm_per_unit: f64,
-) -> Result<(TrackSet, SlowingTracks), String> {
+) -> Result<(TrackSet, SlowingTracks, TrackFileContents), String> {
     let mut steps = read(path)?;
+    let events = event_count(&steps);
     for s in &mut steps {
         s.position = transform.point(s.position);
     }
@@ -172,11 +278,27 @@ pub fn load(
     Ok((
         TrackSet::from_segments(segments, tracks.len() as u32),
         slowing,
+        TrackFileContents::of(&tracks, events),
     ))
 }
 
-/// A row from its seven fields in [`COLUMNS`] order.
-fn step(f: &[String], line: usize) -> Result<TrackStep, TrackFileError> {
+/// The file a `LightSource "cherenkov"` names in `"string tracks"`, resolved against the directory of
+/// the scene file that names it; `None` without the parameter or when it is not a string.
+pub fn named_path(params: &cherenkov_scene::ParamList) -> Option<std::path::PathBuf> {
+    let q = params.get("tracks")?;
+    let name = params.string("tracks")?;
+    let dir = std::path::Path::new(&*q.loc.file).parent();
+    Some(dir.map_or_else(|| name.into(), |d| d.join(name)))
+}
+
+/// A row from its seven fields in [`COLUMNS`] order and its event id, if the file has them.
+fn step(f: &[String], event: Option<&str>, line: usize) -> Result<TrackStep, TrackFileError> {
+    let event: i64 = match event {
+        None => 0,
+        Some(e) => e
+            .parse()
+            .map_err(|_| err(line, format!("event id '{e}' is not an integer")))?,
+    };
     let track: i64 = f[0]
         .parse()
         .map_err(|_| err(line, format!("track id '{}' is not an integer", f[0])))?;
@@ -200,6 +322,7 @@ fn step(f: &[String], line: usize) -> Result<TrackStep, TrackFileError> {
         ));
     }
     Ok(TrackStep {
+        event,
         track,
         particle,
         position,
@@ -209,9 +332,11 @@ fn step(f: &[String], line: usize) -> Result<TrackStep, TrackFileError> {
     })
 }
 
-/// The values of the seven keys of one flat JSON object, as text in [`COLUMNS`] order.
-fn json_fields(row: &str) -> Result<Vec<String>, String> {
+/// The values of the seven keys of one flat JSON object, as text in [`COLUMNS`] order, and that of the
+/// optional `event` key.
+fn json_fields(row: &str) -> Result<(Vec<String>, Option<String>), String> {
     let mut out: Vec<Option<String>> = vec![None; COLUMNS.len()];
+    let mut event: Option<String> = None;
     let mut rest = row
         .strip_prefix('{')
         .and_then(|r| r.strip_suffix('}'))
@@ -230,11 +355,18 @@ fn json_fields(row: &str) -> Result<Vec<String>, String> {
             let end = r.find(',').unwrap_or(r.len());
             (r[..end].trim().to_string(), &r[end..])
         };
-        match COLUMNS.iter().position(|c| *c == key) {
-            Some(k) if out[k].is_some() => return Err(format!("key \"{key}\" given twice")),
-            Some(k) => out[k] = Some(value),
-            None => return Err(format!("unknown key \"{key}\"")),
+        let slot = if key == EVENT_COLUMN {
+            &mut event
+        } else {
+            match COLUMNS.iter().position(|c| *c == key) {
+                Some(k) => &mut out[k],
+                None => return Err(format!("unknown key \"{key}\"")),
+            }
+        };
+        if slot.is_some() {
+            return Err(format!("key \"{key}\" given twice"));
         }
+        *slot = Some(value);
         rest = r.trim_start();
         if let Some(r) = rest.strip_prefix(',') {
             rest = r.trim_start();
@@ -245,10 +377,12 @@ fn json_fields(row: &str) -> Result<Vec<String>, String> {
             return Err("expected ',' between members".into());
         }
     }
-    out.into_iter()
+    let fields = out
+        .into_iter()
         .zip(COLUMNS)
         .map(|(v, c)| v.ok_or_else(|| format!("missing key \"{c}\"")))
-        .collect()
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((fields, event))
 }
 
 /// A JSON string at the start of `s` (simple escapes only) and the text after it.
@@ -271,8 +405,9 @@ fn json_string(s: &str) -> Result<(String, &str), String> {
 
 /// Turns rows into tracks through the media of `lookup` (whose lengths are cm; rows are in scene units
 /// of `cm_per_unit` cm), cutting steps at boundaries `nudge_cm` beyond which the next medium is looked
-/// up. `reset` is called before each track (a stateful lookup forgets the previous one). A track whose
-/// particle changes between rows is an error naming the row.
+/// up. `reset` is called before each track (a stateful lookup forgets the previous one). A track is a
+/// run of rows with the same event and track ids; one whose particle changes between rows is an error
+/// naming the row.
 pub fn tracks_from_steps<L: MediumLookup>(
     steps: &[TrackStep],
     lookup: &L,
@@ -285,7 +420,7 @@ pub fn tracks_from_steps<L: MediumLookup>(
     while i < steps.len() {
         let first = &steps[i];
         let mut j = i + 1;
-        while j < steps.len() && steps[j].track == first.track {
+        while j < steps.len() && steps[j].track == first.track && steps[j].event == first.event {
             if steps[j].particle != first.particle {
                 return Err(err(
                     steps[j].line,
@@ -302,6 +437,7 @@ pub fn tracks_from_steps<L: MediumLookup>(
             }
         }
         tracks.push(FileTrack {
+            event: first.event,
             id: first.track,
             particle: first.particle,
             segments,
@@ -386,6 +522,7 @@ pub fn rows(tracks: &[FileTrack], cm_per_unit: f64) -> Result<Vec<TrackStep>, St
         }
         let mut row = |p: Vec3, e: f64, time: f64| {
             out.push(TrackStep {
+                event: t.event,
                 track: t.id,
                 particle: t.particle,
                 position: scale(p, 1.0 / cm_per_unit),
@@ -404,23 +541,24 @@ pub fn rows(tracks: &[FileTrack], cm_per_unit: f64) -> Result<Vec<TrackStep>, St
     Ok(out)
 }
 
-/// The text of a track file holding `steps` (numbers written so that they read back exactly).
+/// The text of a track file holding `steps`, with the event column (numbers written so that they read
+/// back exactly).
 pub fn write(steps: &[TrackStep], format: TrackFormat) -> String {
     let mut out = String::new();
     if format == TrackFormat::Csv {
-        out.push_str(&COLUMNS.join(","));
+        out.push_str(&COLUMNS_WITH_EVENT.join(","));
         out.push('\n');
     }
     for s in steps {
         let [x, y, z] = s.position;
         let name = s.particle.name();
-        let (id, e, t) = (s.track, s.kinetic_energy_mev, s.time_ns);
+        let (ev, id, e, t) = (s.event, s.track, s.kinetic_energy_mev, s.time_ns);
         // Writing to a String cannot fail.
         let _ = match format {
-            TrackFormat::Csv => writeln!(out, "{id},{name},{x:?},{y:?},{z:?},{e:?},{t:?}"),
+            TrackFormat::Csv => writeln!(out, "{ev},{id},{name},{x:?},{y:?},{z:?},{e:?},{t:?}"),
             TrackFormat::JsonLines => writeln!(
                 out,
-                "{{\"track\":{id},\"particle\":\"{name}\",\"x\":{x:?},\"y\":{y:?},\"z\":{z:?},\"energy\":{e:?},\"time\":{t:?}}}"
+                "{{\"event\":{ev},\"track\":{id},\"particle\":\"{name}\",\"x\":{x:?},\"y\":{y:?},\"z\":{z:?},\"energy\":{e:?},\"time\":{t:?}}}"
             ),
         };
     }
@@ -496,6 +634,92 @@ mod tests {
             ("{\"colour\":1}\n", TrackFormat::JsonLines, 1, "unknown key"),
             ("{\"track\":1,}\n", TrackFormat::JsonLines, 1, "trailing"),
             ("{\"track:1}\n", TrackFormat::JsonLines, 1, "unterminated"),
+        ];
+        for (text, format, line, what) in cases {
+            let e = parse(text, format).unwrap_err();
+            assert_eq!(e.line, line, "{text}");
+            assert!(e.to_string().contains(what), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_event_column_is_optional_and_read_in_both_formats() {
+        let csv =
+            "event,track,particle,x,y,z,energy,time\n3,1,e-,0,0,0,2,0\n4,1,e-,0,0,1,1.5,0.04\n";
+        let bare = "3,1,e-,0,0,0,2,0\n4,1,e-,0,0,1,1.5,0.04\n";
+        let jsonl = "{\"event\":3,\"track\":1,\"particle\":\"e-\",\"x\":0,\"y\":0,\"z\":0,\"energy\":2,\"time\":0}\n\
+                     {\"track\":1,\"particle\":\"e-\",\"x\":0,\"y\":0,\"z\":1,\"energy\":1.5,\"time\":0.04,\"event\":4}\n";
+        for (text, format) in [
+            (csv, TrackFormat::Csv),
+            (bare, TrackFormat::Csv),
+            (jsonl, TrackFormat::JsonLines),
+        ] {
+            let rows = parse(text, format).unwrap();
+            assert_eq!(
+                rows.iter().map(|r| (r.event, r.track)).collect::<Vec<_>>(),
+                [(3, 1), (4, 1)],
+                "{text}"
+            );
+            assert_eq!(event_count(&rows), 2);
+            // Written and read back, the events stay.
+            let back = parse(&write(&rows, format), format).unwrap();
+            assert_eq!(back.iter().map(|r| r.event).collect::<Vec<_>>(), [3, 4]);
+        }
+        // Without the column every row is in event 0: the file is one event.
+        let plain = parse("1,e-,0,0,0,2,0\n2,e-,0,0,1,1.5,0\n", TrackFormat::Csv).unwrap();
+        assert!(plain.iter().all(|r| r.event == 0));
+        assert_eq!(event_count(&plain), 1);
+        assert_eq!(event_count(&[]), 0);
+    }
+
+    #[test]
+    fn rows_with_and_without_events_do_not_mix() {
+        let cases = [
+            (
+                "1,1,e-,0,0,0,2,0\n1,e-,0,0,1,1,0\n",
+                TrackFormat::Csv,
+                2,
+                "expected 8 fields as in the rows before, found 7",
+            ),
+            (
+                "track,particle,x,y,z,energy,time\n1,1,e-,0,0,1,1,0\n",
+                TrackFormat::Csv,
+                2,
+                "found 8",
+            ),
+            (
+                "event,track,x\n",
+                TrackFormat::Csv,
+                1,
+                "or event,track,particle",
+            ),
+            ("x,1,e-,0,0,0,2,0\n", TrackFormat::Csv, 1, "event id 'x'"),
+            (
+                "{\"event\":1,\"track\":1,\"particle\":\"e-\",\"x\":0,\"y\":0,\"z\":0,\"energy\":2,\"time\":0}\n\
+                 {\"track\":1,\"particle\":\"e-\",\"x\":0,\"y\":0,\"z\":0,\"energy\":2,\"time\":0}\n",
+                TrackFormat::JsonLines,
+                2,
+                "missing key \"event\"",
+            ),
+            (
+                "{\"track\":1,\"particle\":\"e-\",\"x\":0,\"y\":0,\"z\":0,\"energy\":2,\"time\":0}\n\
+                 {\"event\":1,\"track\":1,\"particle\":\"e-\",\"x\":0,\"y\":0,\"z\":0,\"energy\":2,\"time\":0}\n",
+                TrackFormat::JsonLines,
+                2,
+                "the first row has none",
+            ),
+            (
+                "{\"event\":1,\"event\":2}\n",
+                TrackFormat::JsonLines,
+                1,
+                "twice",
+            ),
+            (
+                "{\"event\":1.5,\"track\":1,\"particle\":\"e-\",\"x\":0,\"y\":0,\"z\":0,\"energy\":2,\"time\":0}\n",
+                TrackFormat::JsonLines,
+                1,
+                "event id '1.5' is not an integer",
+            ),
         ];
         for (text, format, line, what) in cases {
             let e = parse(text, format).unwrap_err();
