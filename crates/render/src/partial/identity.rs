@@ -4,7 +4,8 @@
 //! - The scene hash is SHA-256 of a canonical serialisation of the parsed description (its `Debug`
 //!   text, which prints every float so it reads back exactly), with the source locations and parser
 //!   warnings left out (so the same scene opened from another directory hashes the same) and each
-//!   referenced image file (image textures, environment maps) replaced by the SHA-256 of its bytes.
+//!   referenced image file (image textures, environment maps) and track file (a Cherenkov light's
+//!   `"string tracks"`) replaced by the SHA-256 of its bytes.
 //! - The settings are a canonical `key=value` text of the image-changing settings (integrator,
 //!   iterations, photons, radius, alpha, maxdepth, seed, resolution, crop window, radius update) and
 //!   the renderer's version; threads, output paths, time limits and checkpointing are not part of it.
@@ -12,7 +13,7 @@
 
 use crate::integrator::sppm::{RadiusUpdate, SppmSettings};
 use cherenkov_film::PixelBounds;
-use cherenkov_scene::description::{LightKind, Loc, Scene, TextureKind};
+use cherenkov_scene::description::{LightKind, Loc, ParamValue, Scene, TextureKind};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
@@ -186,11 +187,19 @@ pub fn scene_hash(scene: &Scene) -> [u8; 32] {
         }
     }
     for l in &mut s.lights {
-        if let LightKind::Infinite {
-            filename: Some(f), ..
-        } = &mut l.kind
-        {
-            *f = content_token(f);
+        match &mut l.kind {
+            LightKind::Infinite {
+                filename: Some(f), ..
+            } => *f = content_token(f),
+            LightKind::Cherenkov(params) => {
+                if let Some(path) = crate::cherenkov::track_file::named_path(params) {
+                    let token = content_token(&path).display().to_string();
+                    for p in params.0.iter_mut().filter(|p| p.name == "tracks") {
+                        p.value = ParamValue::String(vec![token.clone()]);
+                    }
+                }
+            }
+            _ => {}
         }
     }
     let text = strip_locs(&format!("{s:?}"));
@@ -236,6 +245,30 @@ mod tests {
             cherenkov_scene::parse_str(&text.replace(" 1\n", " 2\n"), "a.pbrt", Path::new("/x"))
                 .unwrap();
         assert_ne!(scene_hash(&a), scene_hash(&c));
+    }
+
+    #[test]
+    fn the_track_file_contents_are_in_the_scene_hash() {
+        let dir =
+            std::env::temp_dir().join(format!("cherenkov-hash-tracks-{}", std::process::id()));
+        let (one, two) = (dir.join("one"), dir.join("two"));
+        for d in [&one, &two] {
+            std::fs::create_dir_all(d).unwrap();
+        }
+        let rows = "1,e-,0,0,0,2,0\n1,e-,0,0,1,1.5,0.04\n";
+        std::fs::write(one.join("t.csv"), rows).unwrap();
+        std::fs::write(two.join("t.csv"), rows.replace("1.5", "1.4")).unwrap();
+        std::fs::write(two.join("same.csv"), rows).unwrap();
+        let scene = |dir: &Path, name: &str| {
+            let text =
+                format!("WorldBegin\nLightSource \"cherenkov\" \"string tracks\" \"{name}\"\n");
+            let file = dir.join("s.pbrt").display().to_string();
+            scene_hash(&cherenkov_scene::parse_str(&text, &file, dir).unwrap())
+        };
+        // One row differs: another scene. The same rows under another name and directory: the same.
+        assert_ne!(scene(&one, "t.csv"), scene(&two, "t.csv"));
+        assert_eq!(scene(&one, "t.csv"), scene(&two, "same.csv"));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
