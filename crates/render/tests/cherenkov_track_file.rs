@@ -321,3 +321,51 @@ fn beam_parameters_beside_a_track_file_are_warnings() {
     assert!(warnings[0].contains("\"energy\" is not used with a track file"));
     assert!(cherenkov_render::cherenkov::EmitterParams::parse(p, true, &mut warnings).is_err());
 }
+
+#[test]
+fn the_shipped_muon_loses_what_its_delta_rays_carry_plus_the_restricted_loss() {
+    use cherenkov_physics::delta_ray::restricted_energy_after_mev;
+    use cherenkov_physics::vector::length;
+    let rows = track_file::read(&root().join("scenes/tracks/muon-deltas.csv")).unwrap();
+    let muon: Vec<_> = rows.iter().filter(|r| r.track == 1).collect();
+    assert!(muon.iter().all(|r| r.particle == Particle::MUON));
+    let water = Material::named("water").unwrap();
+    let n_max = cherenkov_physics::RefractiveIndex::named("water")
+        .unwrap()
+        .max_n_in(360.0, 830.0);
+    let cut = Particle::ELECTRON.threshold_kinetic_energy_mev(n_max);
+    // Every step of the muon either loses the restricted loss along its length or, at one point, the
+    // energy of the delta ray born there.
+    let (mut continuous, mut drops) = (0.0, Vec::new());
+    for w in muon.windows(2) {
+        let d = [0, 1, 2].map(|k| w[1].position[k] - w[0].position[k]);
+        let (t0, t1) = (w[0].kinetic_energy_mev, w[1].kinetic_energy_mev);
+        if length(d) == 0.0 {
+            drops.push((w[0].position, t0 - t1));
+        } else {
+            let want = restricted_energy_after_mev(&water, &Particle::MUON, t0, length(d), cut);
+            assert!((t1 - want).abs() < 1e-9 * t0, "{t1} vs {want}");
+            continuous += t0 - t1;
+        }
+    }
+    // Each delta ray starts where the muon drops by its energy, above the cut.
+    let mut starts: Vec<_> = Vec::new();
+    for (i, r) in rows.iter().enumerate() {
+        if r.track != 1 && (i == 0 || rows[i - 1].track != r.track) {
+            assert_eq!(r.particle, Particle::ELECTRON);
+            starts.push((r.position, r.kinetic_energy_mev));
+        }
+    }
+    assert!(!starts.is_empty());
+    assert_eq!(starts.len(), drops.len());
+    for ((p, e), (q, drop)) in starts.iter().zip(&drops) {
+        assert_eq!(p, q);
+        assert!((e - drop).abs() < 1e-9 && *e >= cut, "{e} {drop}");
+    }
+    let total = muon[0].kinetic_energy_mev - muon[muon.len() - 1].kinetic_energy_mev;
+    let deltas: f64 = starts.iter().map(|s| s.1).sum();
+    assert!(
+        (total - deltas - continuous).abs() < 1e-9,
+        "{total} {deltas} {continuous}"
+    );
+}
