@@ -173,8 +173,7 @@ fn main() {
     let (t0, t1) = (
         rows[0].kinetic_energy_mev,
         rows.iter()
-            .filter(|r| r.track == 1)
-            .last()
+            .rfind(|r| r.track == 1)
             .expect("muon rows")
             .kinetic_energy_mev,
     );
