@@ -126,4 +126,39 @@ mod tests {
         assert!(s.contains("47.08-47.08 deg"), "{s}");
         assert!(track_summary(&[], 4).is_empty());
     }
+
+    #[test]
+    fn slowing_tracks_report_the_betas_along_their_steps() {
+        let text = "Film \"rgb\" \"integer xresolution\" [ 4 ] \"integer yresolution\" [ 4 ]
+            Camera \"perspective\" WorldBegin
+            LightSource \"cherenkov\" \"point3 from\" [ 0 0 0 ] \"point3 to\" [ 0 0 1 ] \"integer particles\" [ 3 ]
+                \"string transport\" \"randomwalk\" \"float metersperunit\" [ 0.01 ]
+            AttributeBegin Material \"dielectric\" \"float eta\" [ 1.5 ]
+            Shape \"trianglemesh\" \"integer indices\" [ 0 1 2 0 2 3 4 6 5 4 7 6 0 4 5 0 5 1 3 2 6 3 6 7 0 3 7 0 7 4 1 5 6 1 6 2 ]
+                \"point3 P\" [ -9 -9 -9  9 -9 -9  9 9 -9  -9 9 -9  -9 -9 9  9 -9 9  9 9 9  -9 9 9 ]
+            AttributeEnd";
+        let desc = cherenkov_scene::parse_str(text, "t.pbrt", Path::new(".")).unwrap();
+        let scene = RenderScene::build(&desc).unwrap();
+        let s = track_summary(&scene.lights, 4);
+        // 2 MeV electrons slowing to threshold in n = 1.5: the widest cone is 47.08 degrees at the
+        // start, and the ring closes at threshold (not one angle for the whole track).
+        assert!(s.contains("random walk"), "{s}");
+        assert!(s.contains("3 tracks (3 electron)"), "{s}");
+        assert!(s.contains("Cherenkov angle 0.00-47.08 deg"), "{s}");
+        let Light::Cherenkov(c) = &scene.lights[0] else {
+            panic!("a Cherenkov light");
+        };
+        let r = c.report();
+        let w = r.slowing.unwrap();
+        assert_eq!(w.events, 3);
+        let (lo, hi) = w.energy_range_mev.unwrap();
+        // Threshold in n = 1.5: T = m (1/sqrt(1 - 1/n^2) - 1) = 0.1746 MeV.
+        assert!(
+            (hi - 2.0).abs() < 1e-9 && (lo - 0.1746).abs() < 0.01,
+            "{lo} {hi}"
+        );
+        assert!(r.superluminal_length_m <= r.total_length_m && r.superluminal_length_m > 0.0);
+        // The default rate, 1e10 particles per second, each an event.
+        assert!((r.photons_per_s / (w.photons_per_event * 1e10) - 1.0).abs() < 1e-9);
+    }
 }

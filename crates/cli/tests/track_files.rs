@@ -1,5 +1,6 @@
-//! The contents of a Cherenkov light's track file are part of the scene's identity: shards rendered
-//! from track files that differ in one row do not merge, while the same rows do.
+//! Track files on the command line: their contents are part of the scene's identity (shards rendered
+//! from track files that differ in one row do not merge, while the same rows do), and `cherenkov info`
+//! reports what the file's tracks are.
 
 mod partial_helpers;
 use partial_helpers::*;
@@ -75,5 +76,36 @@ fn shards_of_different_track_files_do_not_merge() {
     let out = merge(&dir, &["a.partial", "b.partial", "-o", "m.exr"]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(dir.join("m.exr").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn info_reports_what_the_tracks_of_a_file_are() {
+    let dir = scratch("track-info");
+    std::fs::write(dir.join("s.pbrt"), SCENE).unwrap();
+    std::fs::write(dir.join("tracks.csv"), ROWS).unwrap();
+    let out = run(&dir, &["info".to_string(), "s.pbrt".to_string()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    let line = text
+        .lines()
+        .find(|l| l.contains("light 0:"))
+        .unwrap_or_else(|| panic!("{text}"));
+    // The particles, events and energies of the file, not the light's unused 2 MeV electron.
+    assert!(
+        line.contains("track file: 1 event, 2 tracks (1 muon, 1 electron)"),
+        "{line}"
+    );
+    assert!(
+        line.contains("kinetic energy 1.2000-1000.0000 MeV along the steps"),
+        "{line}"
+    );
+    assert!(!line.contains("2.0000 MeV (beta"), "{line}");
+    assert!(line.contains("photons per event"), "{line}");
+    // Angles from the betas along the steps: the muon's cone (beta 0.9954) is wider than a 2 MeV
+    // electron's (beta 0.9791, at most 40.74 degrees in water).
+    let angles = line.split("Cherenkov angle ").nth(1).unwrap();
+    let hi: f64 = angles.split(['-', ' ']).nth(1).unwrap().parse().unwrap();
+    assert!(hi > 41.5 && hi < 42.0, "{line}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
