@@ -159,6 +159,18 @@ impl<'a> Lexer<'a> {
         }
     }
 
+    /// The error for a control byte where text is expected (NUL and the like: a binary file).
+    fn not_text(&self, line: u32, col: u32, byte: u8) -> SceneError {
+        SceneError::new(
+            Loc {
+                file: self.file.clone(),
+                line,
+                col,
+            },
+            format!("expected text, found the control byte 0x{byte:02x} (is this a binary file?)"),
+        )
+    }
+
     fn scan(&mut self) -> Result<Option<Token<'a>>, SceneError> {
         let src = self.src;
         // Skip white space and comments.
@@ -218,6 +230,7 @@ impl<'a> Lexer<'a> {
                             ));
                         }
                         Some(b'"') => break,
+                        Some(0) => return Err(self.not_text(self.line, self.col, 0)),
                         Some(b'\\') => {
                             escaped = true;
                             self.bump(b'\\');
@@ -243,6 +256,20 @@ impl<'a> Lexer<'a> {
                     })
                     .unwrap_or(src.len() - start);
                 let text = &src[start..start + len];
+                if let Some(i) = text.iter().position(|&c| c < 0x20 || c == 0x7F) {
+                    let at = col + text[..i].iter().filter(|&&c| c & 0xC0 != 0x80).count() as u32;
+                    return Err(self.not_text(line, at, text[i]));
+                }
+                if std::str::from_utf8(text).is_err() {
+                    return Err(SceneError::new(
+                        Loc {
+                            file: self.file.clone(),
+                            line,
+                            col,
+                        },
+                        "expected UTF-8 text, found bytes that are not UTF-8 (is this a binary file?)",
+                    ));
+                }
                 self.pos += len;
                 self.col += text.iter().filter(|&&c| c & 0xC0 != 0x80).count() as u32;
                 let kind = if b.is_ascii_digit() || b == b'-' || b == b'+' || b == b'.' {

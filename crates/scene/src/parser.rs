@@ -19,6 +19,69 @@ const MAX_INCLUDE_DEPTH: usize = 64;
 /// Deepest allowed nesting of attribute, transform and object blocks.
 const MAX_BLOCK_DEPTH: usize = 10_000;
 
+/// Which block of the file the parser is in: pbrt's options block (camera, film, sampler, ...)
+/// before `WorldBegin`, the world block (shapes, lights, materials) after it, and the end of a
+/// pbrt-v3 file after `WorldEnd`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    Options,
+    World,
+    Ended,
+}
+
+/// Directives allowed only before `WorldBegin` (pbrt-v4's `VERIFY_OPTIONS`).
+const OPTIONS_ONLY: &[&[u8]] = &[
+    b"Camera",
+    b"Film",
+    b"Sampler",
+    b"PixelFilter",
+    b"Integrator",
+    b"Accelerator",
+    b"WorldBegin",
+];
+
+/// Directives allowed only after `WorldBegin` (pbrt-v4's `VERIFY_WORLD`).
+const WORLD_ONLY: &[&[u8]] = &[
+    b"Shape",
+    b"Material",
+    b"MakeNamedMaterial",
+    b"NamedMaterial",
+    b"Texture",
+    b"LightSource",
+    b"AreaLightSource",
+    b"AttributeBegin",
+    b"AttributeEnd",
+    b"Attribute",
+    b"TransformBegin",
+    b"TransformEnd",
+    b"ReverseOrientation",
+    b"ObjectBegin",
+    b"ObjectEnd",
+    b"ObjectInstance",
+    b"WorldEnd",
+];
+
+/// Every directive of the pbrt-v3 and pbrt-v4 languages that is read here.
+const DIRECTIVES: &[&[u8]] = &[
+    b"Identity",
+    b"Translate",
+    b"Scale",
+    b"Rotate",
+    b"LookAt",
+    b"Transform",
+    b"ConcatTransform",
+    b"CoordinateSystem",
+    b"CoordSysTransform",
+    b"TransformTimes",
+    b"ActiveTransform",
+    b"ColorSpace",
+    b"Option",
+    b"MakeNamedMedium",
+    b"MediumInterface",
+    b"Include",
+    b"Import",
+];
+
 /// Names and tables shared by the builders of materials, textures and shapes.
 pub(crate) struct Tables {
     /// Named materials.
@@ -46,6 +109,7 @@ pub(crate) struct Parser {
     camera_medium: Option<(String, Loc)>,
     seed_option: Option<u64>,
     warned_motion: bool,
+    phase: Phase,
 }
 
 impl Parser {
@@ -85,6 +149,7 @@ impl Parser {
             camera_medium: None,
             seed_option: None,
             warned_motion: false,
+            phase: Phase::Options,
         }
     }
 
@@ -158,6 +223,38 @@ impl Parser {
         }
     }
 
+    /// Refuses a directive that is unknown or does not belong in the current block, as pbrt-v4 does.
+    fn check_block(&self, lx: &Lexer, t: &Token, loc: &Loc) -> Result<(), SceneError> {
+        let name = String::from_utf8_lossy(t.text);
+        let known = |set: &[&[u8]]| set.contains(&t.text);
+        if !(known(OPTIONS_ONLY) || known(WORLD_ONLY) || known(DIRECTIVES)) {
+            return Err(err_at(
+                lx,
+                Some(t),
+                "a directive (Shape, Material, LightSource, WorldBegin, ...)",
+            ));
+        }
+        let message = match self.phase {
+            Phase::Ended => Some(format!(
+                "expected the end of the input after WorldEnd (one world per file), found {name}"
+            )),
+            Phase::World if t.text == b"WorldBegin" => Some(
+                "expected one WorldBegin per scene, found a second WorldBegin".to_string(),
+            ),
+            Phase::World if known(OPTIONS_ONLY) => Some(format!(
+                "expected {name} before WorldBegin (options cannot be set inside the world block), found it after"
+            )),
+            Phase::Options if known(WORLD_ONLY) => Some(format!(
+                "expected WorldBegin before {name} (scene description must be inside the world block), found {name} first"
+            )),
+            _ => None,
+        };
+        match message {
+            Some(m) => Err(SceneError::new(loc.clone(), m)),
+            None => Ok(()),
+        }
+    }
+
     fn directive(
         &mut self,
         lx: &mut Lexer,
@@ -165,6 +262,7 @@ impl Parser {
         t: &Token,
         loc: Loc,
     ) -> Result<(), SceneError> {
+        self.check_block(lx, t, &loc)?;
         match t.text {
             b"Identity" => self.set_ctm(Some(Transform::IDENTITY), loc, "Identity"),
             b"Translate" => {
@@ -282,14 +380,15 @@ impl Parser {
                 }
             }
             b"WorldBegin" => {
+                self.phase = Phase::World;
                 self.state.ctm = [Transform::IDENTITY; 2];
                 self.named_coords.insert("world".into(), self.state.ctm);
             }
-            b"WorldEnd" => {}
+            b"WorldEnd" => self.phase = Phase::Ended,
             b"AttributeBegin" => self.push(Block::Attribute, loc)?,
             b"TransformBegin" => self.push(Block::Transform, loc)?,
-            b"AttributeEnd" => self.pop(Block::Attribute, loc),
-            b"TransformEnd" => self.pop(Block::Transform, loc),
+            b"AttributeEnd" => self.pop(Block::Attribute, loc)?,
+            b"TransformEnd" => self.pop(Block::Transform, loc)?,
             b"Attribute" => {
                 let (target, tloc) =
                     string_arg(lx, "an attribute target (shape, light, material, ...)")?;
@@ -394,6 +493,12 @@ impl Parser {
                 };
             }
             b"LightSource" => {
+                if self.current_object.is_some() {
+                    return Err(SceneError::new(
+                        loc,
+                        "expected ObjectEnd before LightSource (lights cannot be part of an object), found LightSource inside ObjectBegin",
+                    ));
+                }
                 let (ty, _) = string_arg(lx, "a light type")?;
                 let mut p = parse_params(lx, base)?;
                 p.add_defaults(&self.state.attributes.light);
@@ -474,11 +579,14 @@ impl Parser {
                 self.current_object = Some(idx);
             }
             b"ObjectEnd" => {
-                if self.current_object.take().is_none() {
-                    self.warn(loc, "ObjectEnd without ObjectBegin; it is ignored");
-                } else {
-                    self.pop(Block::Object, loc);
+                if self.current_object.is_none() {
+                    return Err(SceneError::new(
+                        loc,
+                        "expected ObjectBegin before ObjectEnd, found ObjectEnd outside an object",
+                    ));
                 }
+                self.pop(Block::Object, loc)?;
+                self.current_object = None;
             }
             b"ObjectInstance" => {
                 let (name, nloc) = string_arg(lx, "an object name")?;
@@ -506,20 +614,8 @@ impl Parser {
                 let (name, nloc) = string_arg(lx, "a file name")?;
                 self.include(&base.join(&name), nloc)?;
             }
-            _ => {
-                let name = String::from_utf8_lossy(t.text).into_owned();
-                self.warn(
-                    loc,
-                    format!("unknown directive '{name}'; it and its arguments are skipped"),
-                );
-                // Skip to the next bare word that is not a boolean value.
-                while let Some(n) = lx.peek()? {
-                    if n.kind == TokKind::Word && n.text != b"true" && n.text != b"false" {
-                        break;
-                    }
-                    lx.next()?;
-                }
-            }
+            // `check_block` refused every other word.
+            _ => return Err(err_at(lx, Some(t), "a directive")),
         }
         Ok(())
     }
@@ -535,34 +631,44 @@ impl Parser {
         Ok(())
     }
 
-    fn pop(&mut self, want: Block, loc: Loc) {
-        let name = |b: Block| match b {
+    fn pop(&mut self, want: Block, loc: Loc) -> Result<(), SceneError> {
+        let end = |b: Block| match b {
             Block::Attribute => "AttributeEnd",
             Block::Transform => "TransformEnd",
             Block::Object => "ObjectEnd",
         };
+        let begin = |b: Block| match b {
+            Block::Attribute => "AttributeBegin",
+            Block::Transform => "TransformBegin",
+            Block::Object => "ObjectBegin",
+        };
         match self.stack.pop() {
-            None => self.warn(
+            None => Err(SceneError::new(
                 loc,
-                format!("{} without a matching begin; it is ignored", name(want)),
-            ),
+                format!(
+                    "expected a {} before this {}, found none open",
+                    begin(want),
+                    end(want)
+                ),
+            )),
+            Some((got, _, open)) if got != want => Err(SceneError::new(
+                loc,
+                format!(
+                    "expected {} (closing the {} of line {}), found {}",
+                    end(got),
+                    begin(got),
+                    open.line,
+                    end(want)
+                ),
+            )),
             Some((got, saved, _)) => {
-                if got != want {
-                    self.warn(
-                        loc,
-                        format!(
-                            "expected {}, found {}; the block is closed anyway",
-                            name(got),
-                            name(want)
-                        ),
-                    );
-                }
                 if got == Block::Transform {
                     self.state.ctm = saved.ctm;
                     self.state.active = saved.active;
                 } else {
                     self.state = saved;
                 }
+                Ok(())
             }
         }
     }

@@ -26,6 +26,11 @@ fn check(src: &str, line: u32, col: u32, what: &str) {
     );
 }
 
+/// [`check`] of `src` inside the world block: `line` and `col` are those within `src`.
+fn check_world(src: &str, line: u32, col: u32, what: &str) {
+    check(&format!("WorldBegin\n{src}"), line + 1, col, what);
+}
+
 fn tmpdir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("cherenkov-scene-err-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -46,28 +51,28 @@ fn syntax_errors() {
     check("Scale 1 1", 1, 10, "end of the file");
     check("WorldBegin\n 42", 2, 2, "a directive");
     check("WorldBegin\n [ ", 2, 2, "a directive");
-    check("Shape sphere", 1, 7, "a shape type");
+    check_world("Shape sphere", 1, 7, "a shape type");
     check("ActiveTransform Sometimes", 1, 17, "StartTime");
-    check(
+    check_world(
         "Shape \"sphere\" \"float radius\"",
         1,
         30,
         "parameter value",
     );
-    check("Shape \"sphere\" \"float radius\" [ 1 ", 1, 35, "']'");
-    check(
+    check_world("Shape \"sphere\" \"float radius\" [ 1 ", 1, 35, "']'");
+    check_world(
         "Shape \"sphere\" \"float radius\" [ 1 \"two\" ]",
         1,
         35,
         "a number",
     );
-    check(
+    check_world(
         "Attribute \"camera\" \"float fov\" 3",
         1,
         11,
         "attribute target",
     );
-    check(
+    check_world(
         "Texture \"t\" \"vector\" \"constant\"",
         1,
         13,
@@ -77,68 +82,68 @@ fn syntax_errors() {
 
 #[test]
 fn parameter_errors() {
-    check(
+    check_world(
         "Shape \"sphere\" \"real radius\" 1",
         1,
         16,
         "parameter type",
     );
-    check("Shape \"sphere\" \"radius\" 1", 1, 16, "declaration");
-    check(
+    check_world("Shape \"sphere\" \"radius\" 1", 1, 16, "declaration");
+    check_world(
         "Shape \"trianglemesh\" \"integer indices\" [ 0 1.5 2 ]",
         1,
         22,
         "integers",
     );
-    check(
+    check_world(
         "Shape \"trianglemesh\" \"point3 P\" [ 0 1 ]",
         1,
         22,
         "triples",
     );
-    check(
+    check_world(
         "Shape \"trianglemesh\" \"point2 uv\" [ 0 1 2 ]",
         1,
         22,
         "pairs",
     );
-    check(
+    check_world(
         "LightSource \"point\" \"rgb I\" [ 1 1 ]",
         1,
         21,
         "three numbers",
     );
-    check(
+    check_world(
         "LightSource \"point\" \"bool on\" \"yes\"",
         1,
         21,
         "true or false",
     );
-    check(
+    check_world(
         "Material \"dielectric\" \"spectrum eta\" \"unobtainium\"",
         1,
         23,
         "named spectrum",
     );
-    check(
+    check_world(
         "Material \"dielectric\" \"spectrum eta\" [ 400 1.5 500 ]",
         1,
         23,
         "pairs",
     );
-    check(
+    check_world(
         "LightSource \"point\" \"blackbody I\" [ ]",
         1,
         21,
         "temperature",
     );
-    check(
+    check_world(
         "Material \"diffuse\" \"texture reflectance\" [ 1 ]",
         1,
         20,
         "texture name",
     );
-    check(
+    check_world(
         "LightSource \"point\" \"float scale\" [ 1e999 ]",
         1,
         37,
@@ -149,39 +154,39 @@ fn parameter_errors() {
 #[test]
 fn mesh_errors() {
     let tri = "Shape \"trianglemesh\" \"point3 P\" [ 0 0 0 1 0 0 0 1 0 0 0 1 ]";
-    check(
+    check_world(
         &format!("{tri} \"integer indices\" [ 0 1 ]"),
         1,
         61,
         "multiple of 3",
     );
-    check(
+    check_world(
         &format!("{tri} \"integer indices\" [ 0 1 4 ]"),
         1,
         61,
         "0..4",
     );
-    check(
+    check_world(
         &format!("{tri} \"integer indices\" [ 0 1 -1 ]"),
         1,
         61,
         "found -1",
     );
-    check(tri, 1, 1, "integer indices");
-    check(
+    check_world(tri, 1, 1, "integer indices");
+    check_world(
         "Shape \"trianglemesh\" \"integer indices\" [ 0 1 2 ]",
         1,
         1,
         "positions",
     );
-    check("Shape \"bilinearmesh\" \"point3 P\" [ 0 0 0 1 0 0 0 1 0 1 1 0 ] \"integer indices\" [ 0 1 2 ]", 1, 61, "multiple of 4");
-    check(
+    check_world("Shape \"bilinearmesh\" \"point3 P\" [ 0 0 0 1 0 0 0 1 0 1 1 0 ] \"integer indices\" [ 0 1 2 ]", 1, 61, "multiple of 4");
+    check_world(
         "Shape \"plymesh\" \"string filename\" \"nowhere.ply\"",
         1,
         17,
         "readable PLY",
     );
-    check("Shape \"plymesh\"", 1, 1, "filename");
+    check_world("Shape \"plymesh\"", 1, 1, "filename");
 }
 
 #[test]
@@ -211,7 +216,7 @@ fn reference_errors() {
         16,
         "two material names",
     );
-    check("ObjectBegin \"a\"\nObjectBegin \"b\"", 2, 13, "ObjectEnd");
+    check_world("ObjectBegin \"a\"\nObjectBegin \"b\"", 2, 13, "ObjectEnd");
 }
 
 #[test]
@@ -297,12 +302,6 @@ fn warns(src: &str, line: u32, col: u32, what: &str) {
 #[test]
 fn unknown_things_are_located_warnings() {
     warns(
-        "WorldBegin\nFrobnicate \"x\" [ 1 2 ] \"float y\" 3\nShape \"sphere\"",
-        2,
-        1,
-        "Frobnicate",
-    );
-    warns(
         "WorldBegin\nShape \"hyperboloid\" \"float p1\" 1",
         2,
         1,
@@ -360,7 +359,6 @@ fn unknown_things_are_located_warnings() {
         20,
         "ghost",
     );
-    warns("WorldBegin\nAttributeEnd", 2, 1, "AttributeEnd");
     warns(
         "WorldBegin\nAttributeBegin\nShape \"sphere\"",
         2,
@@ -402,9 +400,9 @@ fn bad_input_never_panics_on_odd_bytes() {
 
 #[test]
 fn deep_nesting_is_a_clean_error() {
-    let src = "AttributeBegin\n".repeat(20_000);
+    let src = format!("WorldBegin\n{}", "AttributeBegin\n".repeat(20_000));
     let e = error(&src);
-    assert_eq!(e.loc.line, 10_001);
+    assert_eq!(e.loc.line, 10_002);
     assert!(e.message.contains("nested blocks"), "{e}");
 }
 
@@ -422,4 +420,94 @@ fn v3_blackbody_scale_outside_lights_warns() {
         49,
         "blackbody scale 3",
     );
+}
+
+#[test]
+fn structural_errors_follow_pbrt_v4() {
+    // Unknown directives are errors (they were skipped with a warning).
+    check(
+        "WorldBegin\nFrobnicate \"x\" [ 1 2 ] \"float y\" 3\nShape \"sphere\"",
+        2,
+        1,
+        "a directive",
+    );
+    check("Frobnicate", 1, 1, "'Frobnicate'");
+    // Unmatched and mismatched ends.
+    check("WorldBegin\nAttributeEnd", 2, 1, "AttributeBegin");
+    check("WorldBegin\n  TransformEnd", 2, 3, "TransformBegin");
+    check("WorldBegin\nObjectEnd", 2, 1, "ObjectBegin");
+    check(
+        "WorldBegin\nAttributeBegin\nTransformEnd",
+        3,
+        1,
+        "AttributeEnd (closing the AttributeBegin of line 2)",
+    );
+    check(
+        "WorldBegin\nObjectBegin \"o\"\nAttributeEnd",
+        3,
+        1,
+        "ObjectEnd",
+    );
+    // One world, options before it, the scene description inside it.
+    check("WorldBegin\nWorldBegin", 2, 1, "second WorldBegin");
+    check(
+        "WorldBegin\nFilm \"rgb\" \"integer xresolution\" 8",
+        2,
+        1,
+        "before WorldBegin",
+    );
+    check(
+        "WorldBegin\nCamera \"perspective\"",
+        2,
+        1,
+        "before WorldBegin",
+    );
+    check("Shape \"sphere\"", 1, 1, "WorldBegin before Shape");
+    check("\nAttributeBegin", 2, 1, "WorldBegin before AttributeBegin");
+    check(
+        "WorldBegin\nWorldEnd\nShape \"sphere\"",
+        3,
+        1,
+        "after WorldEnd",
+    );
+    check(
+        "WorldBegin\nObjectBegin \"o\"\nLightSource \"point\"",
+        3,
+        1,
+        "inside ObjectBegin",
+    );
+}
+
+#[test]
+fn binary_input_is_an_error_not_an_empty_scene() {
+    for (src, line, col) in [
+        (&b"\0\0\0\x01"[..], 1, 1),
+        (b"WorldBegin\n  Shape\0", 2, 8),
+        (b"WorldBegin\n\x7fELF", 2, 1),
+        (b"WorldBegin Shape \"a\0b\"", 1, 20),
+        (b"\xff\xfe\xfd", 1, 1),
+        (b"PK\x03\x04\x14\x00", 1, 3),
+    ] {
+        let dir = tmpdir("bin");
+        let file = dir.join("b.pbrt");
+        std::fs::write(&file, src).unwrap();
+        let e = parse_file(&file).unwrap_err();
+        assert_eq!((e.loc.line, e.loc.col), (line, col), "{src:?}: {e}");
+        assert!(
+            e.message.contains("expected") && e.message.contains("binary file"),
+            "{src:?}: {e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+    // Invalid UTF-8 inside a string or a comment is still read (lossily): only the language's own
+    // words and numbers must be text.
+    let dir = tmpdir("latin1");
+    let file = dir.join("l.pbrt");
+    std::fs::write(
+        &file,
+        b"WorldBegin # caf\xe9\nMakeNamedMaterial \"caf\xe9\" \"string type\" \"diffuse\"\n",
+    )
+    .unwrap();
+    assert!(parse_file(&file).is_ok());
+    std::fs::remove_dir_all(&dir).unwrap();
 }
