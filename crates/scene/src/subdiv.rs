@@ -19,17 +19,26 @@ fn add(a: [f64; 3], b: [f64; 3], s: f64) -> [f64; 3] {
 }
 
 /// One level of subdivision.
+///
+/// Edges are kept in the order the triangles first name them (the map only finds them), so the new
+/// vertices' order and every floating-point sum are the same on every run: the mesh, and with it
+/// the scene hash, does not depend on the hasher's random seed.
 fn level(pos: &[[f64; 3]], tris: &[u32]) -> (Vec<[f64; 3]>, Vec<u32>) {
-    // Edge -> (opposite vertices seen, count of faces).
-    let mut edges: HashMap<(u32, u32), ([u32; 2], u32)> = HashMap::with_capacity(tris.len());
+    // Edge -> its index in `edges`: (edge, opposite vertices seen, count of faces).
+    let mut edge_index: HashMap<(u32, u32), u32> = HashMap::with_capacity(tris.len());
+    let mut edges: Vec<((u32, u32), [u32; 2], u32)> = Vec::with_capacity(tris.len());
     for t in tris.chunks_exact(3) {
         for k in 0..3 {
             let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
-            let e = edges.entry(key(a, b)).or_insert(([c, c], 0));
-            if e.1 < 2 {
-                e.0[e.1 as usize] = c;
+            let i = *edge_index.entry(key(a, b)).or_insert_with(|| {
+                edges.push((key(a, b), [c, c], 0));
+                (edges.len() - 1) as u32
+            });
+            let e = &mut edges[i as usize];
+            if e.2 < 2 {
+                e.1[e.2 as usize] = c;
             }
-            e.1 += 1;
+            e.2 += 1;
         }
     }
     let n = pos.len();
@@ -37,7 +46,7 @@ fn level(pos: &[[f64; 3]], tris: &[u32]) -> (Vec<[f64; 3]>, Vec<u32>) {
     let mut valence = vec![0u32; n];
     let mut boundary_sum = vec![[0.0; 3]; n];
     let mut boundary_count = vec![0u32; n];
-    for (&(a, b), &(_, faces)) in &edges {
+    for &((a, b), _, faces) in &edges {
         let (a, b) = (a as usize, b as usize);
         neighbour_sum[a] = add(neighbour_sum[a], pos[b], 1.0);
         neighbour_sum[b] = add(neighbour_sum[b], pos[a], 1.0);
@@ -72,8 +81,8 @@ fn level(pos: &[[f64; 3]], tris: &[u32]) -> (Vec<[f64; 3]>, Vec<u32>) {
             }
         })
         .collect();
-    let mut edge_vertex: HashMap<(u32, u32), u32> = HashMap::with_capacity(edges.len());
-    for (&(a, b), &(opp, faces)) in &edges {
+    // Edge i's new vertex is vertex n + i.
+    for &((a, b), opp, faces) in &edges {
         let (pa, pb) = (pos[a as usize], pos[b as usize]);
         let p = if faces == 2 {
             add(
@@ -84,15 +93,13 @@ fn level(pos: &[[f64; 3]], tris: &[u32]) -> (Vec<[f64; 3]>, Vec<u32>) {
         } else {
             add(pa, pb, 1.0).map(|x| x * 0.5)
         };
-        edge_vertex.insert((a, b), out.len() as u32);
         out.push(p);
     }
     let mut new_tris = Vec::with_capacity(tris.len() * 4);
     for t in tris.chunks_exact(3) {
         let (a, b, c) = (t[0], t[1], t[2]);
-        let ab = edge_vertex[&key(a, b)];
-        let bc = edge_vertex[&key(b, c)];
-        let ca = edge_vertex[&key(c, a)];
+        let vertex = |u, v| n as u32 + edge_index[&key(u, v)];
+        let (ab, bc, ca) = (vertex(a, b), vertex(b, c), vertex(c, a));
         new_tris.extend_from_slice(&[a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca]);
     }
     (out, new_tris)
