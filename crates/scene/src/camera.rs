@@ -2,6 +2,8 @@
 //! pbrt-v4 names (`Film "image"` / `"rgb"`, `xwidth` / `xradius`) map to one description.
 
 use crate::description::*;
+use crate::error::SceneError;
+use crate::limits::{MAX_ITERATIONS, MAX_PHOTONS_PER_ITERATION, MAX_PIXEL_SAMPLES, MAX_RESOLUTION};
 use crate::params::Params;
 
 /// pbrt's default camera: perspective, 90 degrees, at the origin looking down +z.
@@ -57,11 +59,9 @@ pub(crate) fn default_integrator() -> IntegratorDesc {
     }
 }
 
-fn positive_u32(v: Option<i64>, default: u32) -> u32 {
-    match v {
-        Some(x) if x > 0 => x.min(u32::MAX as i64) as u32,
-        _ => default,
-    }
+/// Positive and finite.
+fn positive(v: f64) -> bool {
+    v > 0.0 && v.is_finite()
 }
 
 /// `Camera "name" ...` with the given camera-to-world transform.
@@ -71,10 +71,16 @@ pub(crate) fn camera(
     transform: Transform,
     loc: Loc,
     w: &mut Vec<Warning>,
-) -> CameraDesc {
+) -> Result<CameraDesc, SceneError> {
     let kind = match name {
         "perspective" => CameraKind::Perspective {
-            fov: p.f32_or("fov", 90.0, w),
+            fov: p.float_where(
+                "fov",
+                90.0,
+                "in (0, 180) degrees",
+                |v| v > 0.0 && v < 180.0,
+                w,
+            )? as f32,
         },
         "orthographic" => CameraKind::Orthographic,
         _ => {
@@ -85,23 +91,43 @@ pub(crate) fn camera(
             CameraKind::Perspective { fov: 90.0 }
         }
     };
-    let screen_window = p
-        .floats("screenwindow", w)
-        .and_then(|v| (v.len() == 4).then(|| [v[0] as f32, v[1] as f32, v[2] as f32, v[3] as f32]));
+    let screen_window = match p.floats("screenwindow", w) {
+        None => None,
+        Some(v) if v.len() == 4 && v[0] < v[1] && v[2] < v[3] => {
+            Some([v[0] as f32, v[1] as f32, v[2] as f32, v[3] as f32])
+        }
+        Some(v) => {
+            return Err(SceneError::new(
+                p.loc("screenwindow").unwrap_or_default(),
+                format!("expected \"screenwindow\" as 4 numbers [x0 x1 y0 y1] with x0 < x1 and y0 < y1, found {v:?}"),
+            ))
+        }
+    };
     // Time and aspect settings that do not change a still image of the default aspect.
     p.ignore(&["shutteropen", "shutterclose", "halffov"]);
-    CameraDesc {
+    Ok(CameraDesc {
         kind,
         transform,
-        lens_radius: p.f32_or("lensradius", 0.0, w),
-        focal_distance: p.f32_or("focaldistance", 1e6, w),
+        lens_radius: p.float_where(
+            "lensradius",
+            0.0,
+            "zero or positive",
+            |v| v >= 0.0 && v.is_finite(),
+            w,
+        )? as f32,
+        focal_distance: p.float_where("focaldistance", 1e6, "positive", positive, w)? as f32,
         screen_window,
         loc,
-    }
+    })
 }
 
 /// `Film "image"` (v3), `"rgb"`, `"gbuffer"`, `"spectral"` (v4).
-pub(crate) fn film(name: &str, p: &mut Params, loc: Loc, w: &mut Vec<Warning>) -> FilmDesc {
+pub(crate) fn film(
+    name: &str,
+    p: &mut Params,
+    loc: Loc,
+    w: &mut Vec<Warning>,
+) -> Result<FilmDesc, SceneError> {
     if !matches!(name, "image" | "rgb" | "gbuffer" | "spectral") {
         w.push(Warning {
             loc: loc.clone(),
@@ -110,56 +136,82 @@ pub(crate) fn film(name: &str, p: &mut Params, loc: Loc, w: &mut Vec<Warning>) -
     }
     let mut crop = [0.0, 1.0, 0.0, 1.0];
     if let Some(v) = p.floats("cropwindow", w) {
-        if v.len() == 4 {
-            let c = |a: f64| a.clamp(0.0, 1.0) as f32;
-            crop = [
-                c(v[0].min(v[1])),
-                c(v[0].max(v[1])),
-                c(v[2].min(v[3])),
-                c(v[2].max(v[3])),
-            ];
-        } else if let Some(l) = p.loc("cropwindow") {
-            w.push(Warning {
-                loc: l,
-                message: "cropwindow needs 4 values; the whole image is used instead".into(),
-            });
+        // pbrt-v3 sorts each pair, so [x1 x0 y1 y0] is the same window.
+        let ok = v.len() == 4
+            && v.iter().all(|c| (0.0..=1.0).contains(c))
+            && v[0] != v[1]
+            && v[2] != v[3];
+        if !ok {
+            return Err(SceneError::new(
+                p.loc("cropwindow").unwrap_or_default(),
+                format!(
+                    "expected \"cropwindow\" as 4 numbers [x0 x1 y0 y1] in [0, 1] with x0 != x1 and y0 != y1, found {v:?}"
+                ),
+            ));
         }
+        crop = [
+            v[0].min(v[1]) as f32,
+            v[0].max(v[1]) as f32,
+            v[2].min(v[3]) as f32,
+            v[2].max(v[3]) as f32,
+        ];
     }
-    FilmDesc {
-        x_resolution: positive_u32(p.int("xresolution", w), 1280),
-        y_resolution: positive_u32(p.int("yresolution", w), 720),
+    let max = i64::from(MAX_RESOLUTION);
+    Ok(FilmDesc {
+        x_resolution: p.int_in("xresolution", 1280, 1, max, w)? as u32,
+        y_resolution: p.int_in("yresolution", 720, 1, max, w)? as u32,
         crop_window: crop,
         filename: p.string("filename", w),
         loc,
-    }
+    })
 }
 
 /// `Sampler "name" ...`: keeps the name, the samples per pixel and the seed.
-pub(crate) fn sampler(name: &str, p: &mut Params, w: &mut Vec<Warning>) -> SamplerDesc {
+pub(crate) fn sampler(
+    name: &str,
+    p: &mut Params,
+    loc: &Loc,
+    w: &mut Vec<Warning>,
+) -> Result<SamplerDesc, SceneError> {
+    let max = i64::from(MAX_PIXEL_SAMPLES);
     let pixel_samples = if name == "stratified" {
-        let x = positive_u32(p.int("xsamples", w), 4);
-        let y = positive_u32(p.int("ysamples", w), 4);
+        let x = p.int_in("xsamples", 4, 1, max, w)?;
+        let y = p.int_in("ysamples", 4, 1, max, w)?;
         p.ignore(&["jitter"]);
-        x.saturating_mul(y)
+        if x * y > max {
+            return Err(SceneError::new(
+                p.loc("xsamples").unwrap_or_else(|| loc.clone()),
+                format!(
+                    "expected at most {max} samples per pixel, found {x} x {y} = {}",
+                    x * y
+                ),
+            ));
+        }
+        x * y
     } else {
-        positive_u32(p.int("pixelsamples", w), 16)
+        p.int_in("pixelsamples", 16, 1, max, w)?
     };
     p.ignore(&["dimensions", "randomization"]);
-    SamplerDesc {
+    Ok(SamplerDesc {
         name: name.into(),
-        pixel_samples,
+        pixel_samples: pixel_samples as u32,
         seed: p.int("seed", w).map(|s| s as u64),
-    }
+    })
 }
 
 /// `PixelFilter "name" ...`: v3 `xwidth`/`ywidth` and v4 `xradius`/`yradius` are both half-widths.
-pub(crate) fn filter(name: &str, p: &mut Params, loc: Loc, w: &mut Vec<Warning>) -> FilterDesc {
+pub(crate) fn filter(
+    name: &str,
+    p: &mut Params,
+    loc: Loc,
+    w: &mut Vec<Warning>,
+) -> Result<FilterDesc, SceneError> {
     let (kind, r) = match name {
         "box" => (FilterKind::Box, 0.5),
         "triangle" => (FilterKind::Triangle, 2.0),
         "gaussian" => (
             FilterKind::Gaussian {
-                sigma: p.f32_or("sigma", 0.5, w),
+                sigma: p.float_where("sigma", 0.5, "positive", positive, w)? as f32,
                 alpha: p.f32_or("alpha", 2.0, w),
             },
             1.5,
@@ -182,15 +234,18 @@ pub(crate) fn filter(name: &str, p: &mut Params, loc: Loc, w: &mut Vec<Warning>)
                 loc,
                 message: format!("unknown pixel filter \"{name}\"; a Gaussian filter (radius 1.5) is used instead"),
             });
-            return default_filter();
+            return Ok(default_filter());
         }
     };
-    let rx = p.float("xradius", w).or_else(|| p.float("xwidth", w));
-    let ry = p.float("yradius", w).or_else(|| p.float("ywidth", w));
-    FilterDesc {
-        kind,
-        radius: [rx.map_or(r, |v| v as f32), ry.map_or(r, |v| v as f32)],
+    let mut radius = [r; 2];
+    for (i, (v4, v3)) in [("xradius", "xwidth"), ("yradius", "ywidth")]
+        .into_iter()
+        .enumerate()
+    {
+        let name = if p.peek(v4).is_some() { v4 } else { v3 };
+        radius[i] = p.float_where(name, f64::from(r), "positive", positive, w)? as f32;
     }
+    Ok(FilterDesc { kind, radius })
 }
 
 /// `Integrator "name" ...`: every parameter is kept; `maxdepth` defaults to 5.
@@ -199,22 +254,33 @@ pub(crate) fn integrator(
     mut p: Params,
     loc: Loc,
     w: &mut Vec<Warning>,
-) -> IntegratorDesc {
-    let max_depth = match p.int("maxdepth", w) {
-        Some(d) if d >= 0 => d.min(u32::MAX as i64) as u32,
-        Some(d) => {
-            w.push(Warning {
-                loc: p.loc("maxdepth").unwrap_or_else(|| loc.clone()),
-                message: format!("maxdepth {d} is negative; 5 is used instead"),
-            });
-            5
-        }
-        None => 5,
-    };
-    IntegratorDesc {
+) -> Result<IntegratorDesc, SceneError> {
+    let max_depth = p.int_in("maxdepth", 5, 0, i64::from(u32::MAX), w)? as u32;
+    // The SPPM settings the renderer reads from the raw list, checked here so they are located.
+    let max_iterations = i64::from(MAX_ITERATIONS);
+    for n in ["iterations", "numiterations"] {
+        p.int_in(n, 1, 1, max_iterations, w)?;
+    }
+    // pbrt-v4's default -1 means one photon per pixel.
+    if p.int_in(
+        "photonsperiteration",
+        -1,
+        -1,
+        MAX_PHOTONS_PER_ITERATION as i64,
+        w,
+    )? == 0
+    {
+        return Err(SceneError::new(
+            p.loc("photonsperiteration").unwrap_or_default(),
+            "expected \"photonsperiteration\" positive (or -1 for one per pixel), found 0",
+        ));
+    }
+    p.float_where("radius", 1.0, "positive", positive, w)?;
+    p.float_where("alpha", 0.5, "in (0, 1]", |a| a > 0.0 && a <= 1.0, w)?;
+    Ok(IntegratorDesc {
         name: name.into(),
         max_depth,
         params: p.into_list(w),
         loc,
-    }
+    })
 }

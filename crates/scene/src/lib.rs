@@ -19,6 +19,7 @@ pub mod description;
 mod error;
 mod lexer;
 mod lights;
+pub mod limits;
 mod materials;
 mod obj;
 mod params;

@@ -341,6 +341,46 @@ impl Params {
         }
     }
 
+    /// The first value of integer parameter `name` (or `default` when absent), which must lie in
+    /// `lo..=hi`: outside it is an error at the parameter.
+    pub fn int_in(
+        &mut self,
+        name: &str,
+        default: i64,
+        lo: i64,
+        hi: i64,
+        w: &mut Vec<Warning>,
+    ) -> Result<i64, SceneError> {
+        match self.int(name, w) {
+            None => Ok(default),
+            Some(v) if (lo..=hi).contains(&v) => Ok(v),
+            Some(v) => Err(SceneError::new(
+                self.loc(name).unwrap_or_default(),
+                format!("expected \"{name}\" in {lo}..={hi}, found {v}"),
+            )),
+        }
+    }
+
+    /// The first value of float parameter `name` (or `default` when absent), which must satisfy
+    /// `ok`, described by `expected` ("positive", "in (0, 180)"): otherwise an error at the parameter.
+    pub fn float_where(
+        &mut self,
+        name: &str,
+        default: f64,
+        expected: &str,
+        ok: impl Fn(f64) -> bool,
+        w: &mut Vec<Warning>,
+    ) -> Result<f64, SceneError> {
+        match self.float(name, w) {
+            None => Ok(default),
+            Some(v) if ok(v) => Ok(v),
+            Some(v) => Err(SceneError::new(
+                self.loc(name).unwrap_or_default(),
+                format!("expected \"{name}\" {expected}, found {v}"),
+            )),
+        }
+    }
+
     /// `float(name)` as f32, or `default`.
     pub fn f32_or(&mut self, name: &str, default: f32, w: &mut Vec<Warning>) -> f32 {
         self.float(name, w).map_or(default, |v| v as f32)

@@ -327,25 +327,27 @@ impl Parser {
             b"Film" => {
                 let (name, _) = string_arg(lx, "a film type")?;
                 let mut p = parse_params(lx, base)?;
-                self.scene.film = camera::film(&name, &mut p, loc, &mut self.scene.warnings);
+                self.scene.film = camera::film(&name, &mut p, loc, &mut self.scene.warnings)?;
                 p.report_unused(&format!("Film \"{name}\""), &mut self.scene.warnings);
             }
             b"Sampler" => {
                 let (name, _) = string_arg(lx, "a sampler type")?;
                 let mut p = parse_params(lx, base)?;
-                self.scene.sampler = camera::sampler(&name, &mut p, &mut self.scene.warnings);
+                self.scene.sampler =
+                    camera::sampler(&name, &mut p, &loc, &mut self.scene.warnings)?;
                 p.report_unused(&format!("Sampler \"{name}\""), &mut self.scene.warnings);
             }
             b"PixelFilter" => {
                 let (name, _) = string_arg(lx, "a filter type")?;
                 let mut p = parse_params(lx, base)?;
-                self.scene.filter = camera::filter(&name, &mut p, loc, &mut self.scene.warnings);
+                self.scene.filter = camera::filter(&name, &mut p, loc, &mut self.scene.warnings)?;
                 p.report_unused(&format!("PixelFilter \"{name}\""), &mut self.scene.warnings);
             }
             b"Integrator" => {
                 let (name, _) = string_arg(lx, "an integrator type")?;
                 let p = parse_params(lx, base)?;
-                self.scene.integrator = camera::integrator(&name, p, loc, &mut self.scene.warnings);
+                self.scene.integrator =
+                    camera::integrator(&name, p, loc, &mut self.scene.warnings)?;
             }
             b"Accelerator" => {
                 string_arg(lx, "an accelerator type")?;
@@ -708,7 +710,7 @@ impl Parser {
             world_from_camera,
             loc.clone(),
             &mut self.scene.warnings,
-        );
+        )?;
         if let Some((_, outside)) = &self.state.media {
             self.camera_medium = Some((outside.clone(), loc));
         }

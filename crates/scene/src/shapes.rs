@@ -164,27 +164,41 @@ pub(crate) fn build(
     w: &mut Vec<Warning>,
 ) -> Result<Vec<ShapeKind>, SceneError> {
     let what = format!("Shape \"{ty}\"");
+    let positive = |v: f64| v > 0.0 && v.is_finite();
+    let phimax = |p: &mut Params, w: &mut Vec<Warning>| {
+        p.float_where("phimax", 360.0, "in (0, 360]", |v| v > 0.0 && v <= 360.0, w)
+            .map(|v| v as f32)
+    };
     let kind = match ty {
         "sphere" => {
-            let radius = p.f32_or("radius", 1.0, w);
+            let radius = p.float_where("radius", 1.0, "positive", positive, w)? as f32;
             ShapeKind::Sphere {
                 radius,
                 zmin: p.f32_or("zmin", -radius, w),
                 zmax: p.f32_or("zmax", radius, w),
-                phimax: p.f32_or("phimax", 360.0, w),
+                phimax: phimax(p, w)?,
             }
         }
-        "disk" => ShapeKind::Disk {
-            height: p.f32_or("height", 0.0, w),
-            radius: p.f32_or("radius", 1.0, w),
-            inner_radius: p.f32_or("innerradius", 0.0, w),
-            phimax: p.f32_or("phimax", 360.0, w),
-        },
+        "disk" => {
+            let radius = p.float_where("radius", 1.0, "positive", positive, w)?;
+            ShapeKind::Disk {
+                height: p.f32_or("height", 0.0, w),
+                radius: radius as f32,
+                inner_radius: p.float_where(
+                    "innerradius",
+                    0.0,
+                    &format!("in [0, radius {radius})"),
+                    |v| v >= 0.0 && v < radius,
+                    w,
+                )? as f32,
+                phimax: phimax(p, w)?,
+            }
+        }
         "cylinder" => ShapeKind::Cylinder {
-            radius: p.f32_or("radius", 1.0, w),
+            radius: p.float_where("radius", 1.0, "positive", positive, w)? as f32,
             zmin: p.f32_or("zmin", -1.0, w),
             zmax: p.f32_or("zmax", 1.0, w),
-            phimax: p.f32_or("phimax", 360.0, w),
+            phimax: phimax(p, w)?,
         },
         "trianglemesh" => {
             let pos = positions(p, &what, loc, w)?;
@@ -222,11 +236,12 @@ pub(crate) fn build(
         "loopsubdiv" => {
             let pos = positions(p, &what, loc, w)?;
             let idx = indices(p, 3, pos.len(), &what, loc, w)?;
-            let mut levels = p
-                .int("levels", w)
-                .or_else(|| p.int("nlevels", w))
-                .unwrap_or(3)
-                .max(0) as u32;
+            let name = if p.peek("levels").is_some() {
+                "levels"
+            } else {
+                "nlevels"
+            };
+            let mut levels = p.int_in(name, 3, 0, i64::from(u32::MAX), w)? as u32;
             let mut n = idx.len() / 3;
             for l in 0..levels {
                 if n.saturating_mul(4) > MAX_SUBDIV_TRIANGLES {

@@ -511,3 +511,149 @@ fn binary_input_is_an_error_not_an_empty_scene() {
     assert!(parse_file(&file).is_ok());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn out_of_range_values_are_located_errors() {
+    // Options block: film, sampler, camera, filter, integrator.
+    check(
+        "Film \"rgb\" \"integer xresolution\" [ -5 ]",
+        1,
+        12,
+        "\"xresolution\" in 1..=65536, found -5",
+    );
+    check(
+        "Film \"rgb\" \"integer yresolution\" 0",
+        1,
+        12,
+        "yresolution",
+    );
+    check(
+        "Film \"rgb\" \"integer xresolution\" 100000",
+        1,
+        12,
+        "found 100000",
+    );
+    for crop in [
+        "[ 0 1 0 ]",
+        "[ -0.5 1 0 1 ]",
+        "[ 0 1 0.5 1.5 ]",
+        "[ 0.5 0.5 0 1 ]",
+    ] {
+        check(
+            &format!("Film \"rgb\" \"float cropwindow\" {crop}"),
+            1,
+            12,
+            "cropwindow",
+        );
+    }
+    check(
+        "Sampler \"halton\" \"integer pixelsamples\" -4",
+        1,
+        18,
+        "\"pixelsamples\" in 1..=8388608, found -4",
+    );
+    check(
+        "Sampler \"stratified\" \"integer xsamples\" 0",
+        1,
+        22,
+        "xsamples",
+    );
+    check(
+        "Sampler \"stratified\" \"integer xsamples\" 4096 \"integer ysamples\" 4096",
+        1,
+        22,
+        "at most 8388608 samples per pixel",
+    );
+    check("Camera \"perspective\" \"float fov\" 180", 1, 22, "fov");
+    check(
+        "Camera \"perspective\" \"float lensradius\" -1",
+        1,
+        22,
+        "lensradius",
+    );
+    check(
+        "Camera \"perspective\" \"float focaldistance\" 0",
+        1,
+        22,
+        "focaldistance",
+    );
+    check(
+        "Camera \"perspective\" \"float screenwindow\" [ 1 -1 -1 1 ]",
+        1,
+        22,
+        "screenwindow",
+    );
+    check(
+        "PixelFilter \"gaussian\" \"float xradius\" -1",
+        1,
+        24,
+        "xradius",
+    );
+    check("PixelFilter \"box\" \"float ywidth\" 0", 1, 19, "ywidth");
+    check(
+        "Integrator \"path\" \"integer maxdepth\" -1",
+        1,
+        19,
+        "maxdepth",
+    );
+    check(
+        "Integrator \"sppm\" \"integer iterations\" 0",
+        1,
+        19,
+        "iterations",
+    );
+    check(
+        "Integrator \"sppm\" \"integer photonsperiteration\" 0",
+        1,
+        19,
+        "photonsperiteration",
+    );
+    check(
+        "Integrator \"sppm\" \"integer photonsperiteration\" -7",
+        1,
+        19,
+        "photonsperiteration",
+    );
+    check("Integrator \"sppm\" \"float radius\" -0.1", 1, 19, "radius");
+    check("Integrator \"sppm\" \"float alpha\" 1.5", 1, 19, "alpha");
+    // World block: shapes.
+    check_world(
+        "Shape \"sphere\" \"float radius\" -1",
+        1,
+        16,
+        "\"radius\" positive, found -1",
+    );
+    check_world("Shape \"disk\" \"float radius\" 0", 1, 14, "radius");
+    check_world(
+        "Shape \"disk\" \"float radius\" 1 \"float innerradius\" 2",
+        1,
+        31,
+        "innerradius",
+    );
+    check_world("Shape \"cylinder\" \"float radius\" -2", 1, 18, "radius");
+    check_world("Shape \"sphere\" \"float phimax\" 400", 1, 16, "phimax");
+    check_world(
+        "Shape \"loopsubdiv\" \"integer levels\" -1 \"point3 P\" [0 0 0 1 0 0 0 1 0]",
+        1,
+        20,
+        "levels",
+    );
+}
+
+#[test]
+fn in_range_values_and_pbrt_conventions_still_parse() {
+    let s = parse_str(
+        "Film \"rgb\" \"integer xresolution\" 65536 \"integer yresolution\" 1 \"float cropwindow\" [ 1 0 0.25 0 ]\n\
+         Sampler \"stratified\" \"integer xsamples\" 2 \"integer ysamples\" 3\n\
+         Integrator \"sppm\" \"integer photonsperiteration\" -1 \"integer iterations\" 8\n\
+         Camera \"perspective\" \"float fov\" 179 \"float lensradius\" 0\n\
+         WorldBegin\nShape \"disk\" \"float innerradius\" 0.5\n",
+        "ok.pbrt",
+        Path::new("."),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((s.film.x_resolution, s.film.y_resolution), (65536, 1));
+    assert_eq!(s.film.crop_window, [0.0, 1.0, 0.0, 0.25]);
+    assert_eq!(s.sampler.pixel_samples, 6);
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+}
