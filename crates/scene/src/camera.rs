@@ -3,7 +3,7 @@
 
 use crate::description::*;
 use crate::error::SceneError;
-use crate::limits::{MAX_ITERATIONS, MAX_PHOTONS_PER_ITERATION, MAX_PIXEL_SAMPLES, MAX_RESOLUTION};
+use crate::limits::{self, MAX_ITERATIONS, MAX_PHOTONS_PER_ITERATION, MAX_PIXEL_SAMPLES};
 use crate::params::Params;
 
 /// pbrt's default camera: perspective, 90 degrees, at the origin looking down +z.
@@ -156,10 +156,20 @@ pub(crate) fn film(
             v[2].max(v[3]) as f32,
         ];
     }
-    let max = i64::from(MAX_RESOLUTION);
+    let max = i64::from(u32::MAX);
+    let x_resolution = p.int_in("xresolution", 1280, 1, max, w)? as u32;
+    let y_resolution = p.int_in("yresolution", 720, 1, max, w)? as u32;
+    limits::check_film_size(x_resolution, y_resolution, crop).map_err(|m| {
+        SceneError::new(
+            p.loc("xresolution")
+                .or_else(|| p.loc("yresolution"))
+                .unwrap_or_else(|| loc.clone()),
+            m,
+        )
+    })?;
     Ok(FilmDesc {
-        x_resolution: p.int_in("xresolution", 1280, 1, max, w)? as u32,
-        y_resolution: p.int_in("yresolution", 720, 1, max, w)? as u32,
+        x_resolution,
+        y_resolution,
         crop_window: crop,
         filename: p.string("filename", w),
         loc,

@@ -519,7 +519,7 @@ fn out_of_range_values_are_located_errors() {
         "Film \"rgb\" \"integer xresolution\" [ -5 ]",
         1,
         12,
-        "\"xresolution\" in 1..=65536, found -5",
+        "\"xresolution\" in 1..=4294967295, found -5",
     );
     check(
         "Film \"rgb\" \"integer yresolution\" 0",
@@ -528,11 +528,18 @@ fn out_of_range_values_are_located_errors() {
         "yresolution",
     );
     check(
-        "Film \"rgb\" \"integer xresolution\" 100000",
+        "Film \"rgb\" \"integer xresolution\" 100000 \"integer yresolution\" 100000",
         1,
         12,
-        "found 100000",
+        "found 100000 x 100000 (10000000000 pixels rendered), which would need 1240000000000 bytes",
     );
+    // A crop window of a large image is what is rendered, and counts.
+    assert!(parse_str(
+        "Film \"rgb\" \"integer xresolution\" 100000 \"integer yresolution\" 100000 \"float cropwindow\" [ 0 0.01 0 0.01 ]",
+        "crop.pbrt",
+        Path::new(".")
+    )
+    .is_ok());
     for crop in [
         "[ 0 1 0 ]",
         "[ -0.5 1 0 1 ]",
