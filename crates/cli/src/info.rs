@@ -1,6 +1,8 @@
-//! `cherenkov info SCENE`: parses a scene and prints what it holds (shapes, triangles, materials,
-//! lights, camera, film, integrator settings and every warning), so a file can be checked before a
-//! long render. A malformed scene prints `file:line:col: expected ..., found ...` and exits non-zero.
+//! `cherenkov info SCENE`: parses a scene, builds it as a render would, and prints what it holds
+//! (shapes, triangles, materials, lights, camera, film, integrator settings and every warning), so a
+//! file can be checked before a long render. A scene that cannot be read or built (a malformed file,
+//! a Cherenkov light with an unknown particle) prints `file:line:col: ...` and exits non-zero;
+//! `--strict` makes every warning such an error.
 
 use cherenkov_scene::*;
 use std::collections::BTreeMap;
@@ -16,29 +18,55 @@ pub struct Args {
     /// Print at most this many warnings (all are counted).
     #[arg(long, default_value_t = 50)]
     pub max_warnings: usize,
+    /// Treat every warning as an error: exit non-zero if there is any.
+    #[arg(long)]
+    pub strict: bool,
 }
 
 /// Runs `cherenkov info`.
 pub fn run(args: Args) -> ExitCode {
-    match parse_file(&args.scene) {
-        Ok(scene) => {
-            print!(
-                "{}",
-                summary(&args.scene.display().to_string(), &scene, args.max_warnings)
-            );
-            print!("{}", particle_tracks(&scene));
-            ExitCode::SUCCESS
-        }
+    let scene = match parse_file(&args.scene) {
+        Ok(scene) => scene,
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::FAILURE
+            return ExitCode::FAILURE;
         }
+    };
+    // The render-side build checks what the parser leaves to the renderer (lights, media, tracks).
+    let built = cherenkov_render::scene::RenderScene::build(&scene);
+    let build_warnings = built.as_ref().map_or(&[][..], |b| &b.warnings[..]);
+    print!(
+        "{}",
+        summary(
+            &args.scene.display().to_string(),
+            &scene,
+            build_warnings,
+            args.max_warnings
+        )
+    );
+    let built = match built {
+        Ok(built) => built,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    if has_cherenkov_lights(&scene) {
+        print!(
+            "{}",
+            cherenkov_render::cherenkov::track_summary(&built.lights, 8)
+        );
     }
+    let warnings = scene.warnings.len() + built.warnings.len();
+    if args.strict && warnings > 0 {
+        eprintln!("error: {warnings} warning(s), and --strict makes warnings errors");
+        return ExitCode::FAILURE;
+    }
+    ExitCode::SUCCESS
 }
 
-/// The particle tracks of the scene's Cherenkov lights (count, lengths, photons per second, angles),
-/// traced as a render would; empty when the scene has no Cherenkov light.
-fn particle_tracks(s: &Scene) -> String {
+/// True when the scene has a Cherenkov light (a beam or a surface emitter).
+fn has_cherenkov_lights(s: &Scene) -> bool {
     let beams = s
         .lights
         .iter()
@@ -47,13 +75,7 @@ fn particle_tracks(s: &Scene) -> String {
         .shapes
         .iter()
         .any(|x| matches!(x.area_light, Some(AreaLightDesc::Cherenkov(_))));
-    if !(beams || surfaces) {
-        return String::new();
-    }
-    match cherenkov_render::scene::RenderScene::build(s) {
-        Ok(r) => cherenkov_render::cherenkov::track_summary(&r.lights, 8),
-        Err(e) => format!("particle tracks: not traced: {e}\n"),
-    }
+    beams || surfaces
 }
 
 fn material_name(k: &MaterialKind) -> &'static str {
@@ -133,8 +155,9 @@ fn param_value(v: &ParamValue) -> String {
     }
 }
 
-/// The text `cherenkov info` prints for a parsed scene.
-pub fn summary(name: &str, s: &Scene, max_warnings: usize) -> String {
+/// The text `cherenkov info` prints for a parsed scene; `build_warnings` are those of the render-side
+/// build (already located), listed after the parser's.
+pub fn summary(name: &str, s: &Scene, build_warnings: &[String], max_warnings: usize) -> String {
     let mut o = String::new();
     let _ = writeln!(o, "scene: {name}");
     let c = &s.camera;
@@ -230,12 +253,18 @@ pub fn summary(name: &str, s: &Scene, max_warnings: usize) -> String {
             tally(s.media.iter().map(|m| m.kind.as_str()))
         );
     }
-    let _ = writeln!(o, "warnings: {}", s.warnings.len());
-    for w in s.warnings.iter().take(max_warnings) {
-        let _ = writeln!(o, "  {}: {}", w.loc, w.message);
+    let total = s.warnings.len() + build_warnings.len();
+    let _ = writeln!(o, "warnings: {total}");
+    let all = s
+        .warnings
+        .iter()
+        .map(|w| format!("{}: {}", w.loc, w.message))
+        .chain(build_warnings.iter().cloned());
+    for w in all.take(max_warnings) {
+        let _ = writeln!(o, "  {w}");
     }
-    if s.warnings.len() > max_warnings {
-        let _ = writeln!(o, "  ... and {} more", s.warnings.len() - max_warnings);
+    if total > max_warnings {
+        let _ = writeln!(o, "  ... and {} more", total - max_warnings);
     }
     o
 }

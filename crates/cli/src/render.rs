@@ -91,6 +91,10 @@ pub struct Args {
     /// Continue from this checkpoint or partial file (same scene and settings).
     #[arg(long, value_name = "FILE")]
     pub resume: Option<PathBuf>,
+    /// Treat every warning (of the scene file and of the render setup) as an error: print them,
+    /// render nothing, write nothing and exit non-zero.
+    #[arg(long)]
+    pub strict: bool,
 }
 
 /// `--shard-mode` values.
@@ -158,10 +162,33 @@ fn parse_resolution(s: &str) -> Result<(u32, u32), String> {
         .trim()
         .parse()
         .map_err(|_| format!("bad height in '{s}'"))?;
-    if w == 0 || h == 0 || w > 65536 || h > 65536 {
-        return Err(format!("resolution out of range: '{s}'"));
+    if w == 0 || h == 0 {
+        return Err(format!("expected a positive width and height, found '{s}'"));
     }
+    cherenkov_scene::limits::check_film_size(w, h, [0.0, 1.0, 0.0, 1.0])?;
     Ok((w, h))
+}
+
+/// Checks that a count given by a flag is in `1..=max`.
+fn check_count(flag: &str, value: Option<u64>, max: u64) -> Result<(), String> {
+    match value {
+        Some(v) if v == 0 || v > max => Err(format!(
+            "--{flag}: expected 1..={max}, found {v} (docs/scene-input.md, \"Limits\")"
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// With `--strict`, any warning is an error: all of them are given, one per line.
+fn strict_check(strict: bool, warnings: &[String]) -> Result<(), String> {
+    if !strict || warnings.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "{} warning(s), and --strict makes warnings errors:\n  {}",
+        warnings.len(),
+        warnings.join("\n  ")
+    ))
 }
 
 /// Runs `cherenkov render`.
@@ -176,6 +203,14 @@ pub fn run(args: Args) -> ExitCode {
 }
 
 fn render(args: &Args) -> Result<(), String> {
+    use cherenkov_scene::limits::{MAX_ITERATIONS, MAX_PHOTONS_PER_ITERATION, MAX_PIXEL_SAMPLES};
+    check_count("spp", args.spp.map(u64::from), u64::from(MAX_PIXEL_SAMPLES))?;
+    check_count(
+        "iterations",
+        args.iterations.map(u64::from),
+        u64::from(MAX_ITERATIONS),
+    )?;
+    check_count("photons", args.photons, MAX_PHOTONS_PER_ITERATION)?;
     let (mut scene, scene_name) = match &args.scene {
         Some(path) => (
             cherenkov_scene::parse_file(path).map_err(|e| e.to_string())?,
@@ -187,11 +222,11 @@ fn render(args: &Args) -> Result<(), String> {
             "<built-in example>".to_string(),
         ),
     };
-    if !args.quiet {
-        for w in &scene.warnings {
-            eprintln!("warning: {}: {}", w.loc, w.message);
-        }
-    }
+    let mut warnings: Vec<String> = scene
+        .warnings
+        .iter()
+        .map(|w| format!("{}: {}", w.loc, w.message))
+        .collect();
     let partial_mode = args.shard.is_some()
         || args.checkpoint.is_some()
         || args.resume.is_some()
@@ -201,6 +236,9 @@ fn render(args: &Args) -> Result<(), String> {
     if let Some((w, h)) = args.resolution {
         scene.film.x_resolution = w;
         scene.film.y_resolution = h;
+        // The scene's crop window of the new size.
+        cherenkov_scene::limits::check_film_size(w, h, scene.film.crop_window)
+            .map_err(|m| format!("--resolution: {m}"))?;
     }
     let integrator = args
         .integrator
@@ -208,8 +246,11 @@ fn render(args: &Args) -> Result<(), String> {
         .unwrap_or_else(|| scene.integrator.name.clone());
     let integrator = match integrator.as_str() {
         "path" | "volpath" | "bdpt" | "mlt" | "ambientocclusion" | "directlighting" | "whitted" => {
-            if integrator != "path" && args.integrator.is_none() && !args.quiet {
-                eprintln!("warning: integrator \"{integrator}\" is rendered with the path tracer");
+            if integrator != "path" && args.integrator.is_none() {
+                warnings.push(format!(
+                    "{}: integrator \"{integrator}\" is rendered with the path tracer",
+                    scene.integrator.loc
+                ));
             }
             "path"
         }
@@ -252,8 +293,10 @@ fn render(args: &Args) -> Result<(), String> {
     }
 
     let built = RenderScene::build(&scene)?;
+    warnings.extend(built.warnings.iter().cloned());
+    strict_check(args.strict, &warnings)?;
     if !args.quiet {
-        for w in &built.warnings {
+        for w in &warnings {
             eprintln!("warning: {w}");
         }
     }

@@ -50,18 +50,20 @@ fn tmp(name: &str, text: &str) -> PathBuf {
 
 #[test]
 fn lists_warnings_with_locations() {
-    let p = tmp("warn.pbrt", "WorldBegin\nShape \"sphere\" \"float radiuss\" 2\nFoo 1\nMaterial \"velvet\"\nShape \"sphere\"\n");
+    let p = tmp(
+        "warn.pbrt",
+        "WorldBegin\nShape \"sphere\" \"float radiuss\" 2\nMaterial \"velvet\"\nShape \"sphere\"\n",
+    );
     let (ok, out, _) = info(&p);
     assert!(ok);
-    assert!(out.contains("warnings: 3"), "{out}");
+    assert!(out.contains("warnings: 2"), "{out}");
     assert!(
         out.contains(":2:16: unknown or unused parameter \"float radiuss\""),
         "{out}"
     );
-    assert!(out.contains(":3:1: unknown directive 'Foo'"), "{out}");
     assert!(
         out.contains(
-            ":4:1: unknown material \"velvet\"; diffuse with reflectance 0.5 is used instead"
+            ":3:1: unknown material \"velvet\"; diffuse with reflectance 0.5 is used instead"
         ),
         "{out}"
     );

@@ -146,6 +146,24 @@ fn illuminant(desc: &SpectrumDesc) -> Result<(Spectrum, f32), String> {
 }
 
 /// Per world primitive, the alpha input of its shape (partial or textured alpha only).
+/// `message` located at `loc`, unless it already starts with a location (`file:line:col: `) of its
+/// own, which is more precise (a parameter, or a line of a file the directive reads): one location
+/// per message.
+fn located(loc: &cherenkov_scene::Loc, message: String) -> String {
+    let has_location = message.match_indices(": ").any(|(i, _)| {
+        let mut parts = message[..i].rsplitn(3, ':');
+        let col = parts.next().unwrap_or("");
+        let line = parts.next().unwrap_or("");
+        let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+        digits(col) && digits(line) && parts.next().is_some_and(|f| !f.is_empty())
+    });
+    if has_location {
+        message
+    } else {
+        format!("{loc}: {message}")
+    }
+}
+
 fn alpha_table(scene: &Scene, geometry: &Geometry) -> (Vec<u32>, Vec<TexInput>) {
     let mut inputs = Vec::new();
     let mut table = Vec::new();
@@ -211,8 +229,7 @@ impl RenderScene {
                     scale,
                     power,
                 } => {
-                    let (spectrum, norm) =
-                        illuminant(l).map_err(|e| format!("{}: {e}", shape.loc))?;
+                    let (spectrum, norm) = illuminant(l).map_err(|e| located(&shape.loc, e))?;
                     let mut k = scale * norm;
                     let prims = geometry.shape_primitives(shape_index);
                     if let Some(phi) = power {
@@ -240,7 +257,7 @@ impl RenderScene {
                     let prims = geometry.shape_primitives(shape_index);
                     let key = 1 << 32 | shape_index as u64;
                     let light = surface_light(params, prims, media, &geometry, key, &mut warnings)
-                        .map_err(|e| format!("{}: {e}", shape.loc))?;
+                        .map_err(|e| located(&shape.loc, e))?;
                     lights.push(Light::Cherenkov(light));
                 }
             }
@@ -248,7 +265,7 @@ impl RenderScene {
 
         for (index, light) in scene.lights.iter().enumerate() {
             let t = &light.transform;
-            let err = |e: String| format!("{}: {e}", light.loc);
+            let err = |e: String| located(&light.loc, e);
             match &light.kind {
                 LightKind::Point {
                     from,
