@@ -292,14 +292,17 @@ fn render(args: &Args) -> Result<(), String> {
             .map_err(|e| format!("cannot set up {n} threads: {e}"))?;
     }
 
-    let built = RenderScene::build(&scene)?;
-    warnings.extend(built.warnings.iter().cloned());
+    let built = RenderScene::build(&scene);
+    if let Ok(b) = &built {
+        warnings.extend(b.warnings.iter().cloned());
+    }
     strict_check(args.strict, &warnings)?;
     if !args.quiet {
         for w in &warnings {
             eprintln!("warning: {w}");
         }
     }
+    let built = built?;
     let (image, metadata, summary, rejected) = if integrator == "sppm" {
         match render_sppm_cmd(args, &scene, &built, &scene_name, &outputs, source_hash)? {
             Some(r) => r,
@@ -721,6 +724,13 @@ fn output_paths(args: &Args, scene: &cherenkov_scene::Scene) -> Vec<PathBuf> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_film_size_limit_counts_the_film_as_it_is() {
+        let film =
+            std::mem::size_of::<cherenkov_film::PixelSum>() + std::mem::size_of::<[f32; 3]>();
+        assert_eq!(cherenkov_scene::limits::FILM_BYTES_PER_PIXEL, film as u64);
+    }
 
     #[test]
     fn cadences_are_iterations_or_times() {

@@ -35,10 +35,27 @@ pub fn check_film_size(x: u32, y: u32, crop: [f32; 4]) -> Result<(), String> {
     if pixels <= MAX_FILM_PIXELS {
         return Ok(());
     }
-    let bytes = pixels * FILM_BYTES_PER_PIXEL;
+    // In u128: (2^32 - 1)^2 pixels times the bytes of one does not fit in u64.
+    let bytes = u128::from(pixels) * u128::from(FILM_BYTES_PER_PIXEL);
     Err(format!(
         "expected a film of at most {MAX_FILM_PIXELS} pixels (e.g. 8192 x 4096), found {x} x {y} \
          ({pixels} pixels rendered), which would need {bytes} bytes ({:.1} GiB) for the film alone",
         bytes as f64 / (1u64 << 30) as f64
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn film_sizes_are_checked_without_overflow() {
+        assert!(check_film_size(8192, 4096, [0.0, 1.0, 0.0, 1.0]).is_ok());
+        assert!(check_film_size(8192, 4097, [0.0, 1.0, 0.0, 1.0]).is_err());
+        let e = check_film_size(u32::MAX, u32::MAX, [0.0, 1.0, 0.0, 1.0]).unwrap_err();
+        assert!(e.contains("would need"), "{e}");
+        // Only the crop window is rendered.
+        assert!(check_film_size(u32::MAX, u32::MAX, [0.0, 1e-9, 0.0, 1e-9]).is_ok());
+        assert_eq!(crop_pixels(10, 10, [0.25, 0.75, 0.0, 0.5]), 5 * 5);
+    }
 }
