@@ -8,8 +8,11 @@
 //! ```
 //! [`parse_file`] and [`parse_str`] read such text into a [`Scene`]: shapes with their transforms and
 //! material indices, materials in one vocabulary for both pbrt versions, lights, camera and settings.
-//! Malformed input is a [`SceneError`] (`file:line:col: expected ..., found ...`); anything unknown or
-//! unsupported is a [`Warning`] in [`Scene::warnings`] saying what is used instead.
+//! As in pbrt-v4, malformed input is a [`SceneError`] (`file:line:col: expected ..., found ...`):
+//! syntax and structural errors, unknown directives, directives in the wrong block, out-of-range
+//! values, sizes beyond [`limits`], and input that is not text. What can be read in a known way with
+//! something left out (an unknown parameter, an unsupported shape or material type) is a [`Warning`]
+//! in [`Scene::warnings`] saying what is used instead. docs/scene-input.md has the whole list.
 
 #![warn(missing_docs)]
 
