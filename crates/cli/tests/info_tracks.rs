@@ -1,4 +1,4 @@
-//! `cherenkov info` prints the warnings of the scene build, such as straight tracks that outrun their
+//! `cherenkov info` lists the warnings of the scene build with the parser's, such as straight tracks that outrun their
 //! particle's CSDA range in scenes/cornell-beam.pbrt, and `cherenkov render` prints the same warning.
 
 use std::path::Path;
@@ -19,7 +19,7 @@ fn info_reports_straight_tracks_that_outrun_their_range() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     let line = stdout
         .lines()
-        .find(|l| l.starts_with("warning: ") && l.contains("straight tracks keep beta"))
+        .find(|l| l.contains("straight tracks keep beta"))
         .unwrap_or_else(|| panic!("no range warning in\n{stdout}"));
     for part in [
         "cornell-beam.pbrt:20:",
