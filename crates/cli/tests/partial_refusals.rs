@@ -176,3 +176,60 @@ fn render_refuses_what_cannot_be_split_or_resumed() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A 196-byte partial with a valid checksum whose header claims 2^60 pixels (and holds none): the
+/// pixel byte count 2^60 * 112 wraps to 0 in 64 bits, so an unchecked reader allocates 2^60 pixels.
+fn crafted_huge_partial() -> Vec<u8> {
+    use cherenkov_film::PixelBounds;
+    use cherenkov_render::partial::identity::sha256;
+    use cherenkov_render::partial::{IterationSet, Partial, RenderIdentity};
+    let side = 1u32 << 30;
+    let p = Partial {
+        identity: RenderIdentity {
+            scene_hash: [1; 32],
+            settings: String::new(),
+        },
+        seed: 1,
+        total_iterations: 1,
+        photons_per_iteration: 1,
+        photons: 0,
+        iterations: IterationSet::new(),
+        rejected: 0,
+        render_seconds: 0.0,
+        full: (side, side),
+        bounds: PixelBounds {
+            x0: 0,
+            y0: 0,
+            x1: side,
+            y1: side,
+        },
+        sums: Vec::new(),
+    };
+    let mut b = p.encode();
+    b.truncate(b.len() - 32);
+    let at = b.len() - 8;
+    b[at..].copy_from_slice(&(1u64 << 60).to_le_bytes());
+    let digest = sha256(&b);
+    b.extend_from_slice(&digest);
+    assert_eq!(b.len(), 196);
+    b
+}
+
+#[test]
+fn merge_refuses_a_crafted_pixel_count_cleanly() {
+    let dir = scratch("huge-count");
+    std::fs::write(dir.join("huge.partial"), crafted_huge_partial()).unwrap();
+    for out in ["m.exr", "m.partial"] {
+        let o = merge(&dir, &["huge.partial", "-o", out]);
+        let err = stderr(&o);
+        assert!(!o.status.success(), "merge accepted the crafted file");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(
+            err.contains("huge.partial") && err.contains("0 bytes of pixel data"),
+            "{err}"
+        );
+        assert!(err.contains("nothing was written"), "{err}");
+        assert!(!dir.join(out).exists());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -46,7 +46,10 @@ pub fn load_image_encoded(path: &Path, srgb: bool) -> Result<RgbImage, String> {
         "pfm" => load_pfm(path),
         _ => load_integer(path, srgb),
     }?;
-    if img.width == 0 || img.height == 0 || img.pixels.len() != (img.width * img.height) as usize {
+    if img.width == 0
+        || img.height == 0
+        || img.pixels.len() as u64 != u64::from(img.width) * u64::from(img.height)
+    {
         return Err(format!("{}: empty or malformed image", path.display()));
     }
     Ok(img)
@@ -125,9 +128,14 @@ pub fn parse_pfm(bytes: &[u8]) -> Result<RgbImage, String> {
         .checked_mul(h)
         .and_then(|v| v.checked_mul(channels))
         .ok_or("PFM too large")?;
-    if w == 0 || h == 0 || bytes.len() < pos + 4 * n {
+    // Sizes from the file, checked against its length without overflow (4 * 2^62 wraps to 0).
+    let end = n.checked_mul(4).and_then(|b| b.checked_add(pos));
+    if w == 0 || h == 0 || end.map_or(true, |end| bytes.len() < end) {
         return Err("truncated PFM data".into());
     }
+    let (Ok(width), Ok(height)) = (u32::try_from(w), u32::try_from(h)) else {
+        return Err("PFM too large".into());
+    };
     let little = scale < 0.0;
     let data = &bytes[pos..pos + 4 * n];
     let val = |i: usize| {
@@ -161,8 +169,8 @@ pub fn parse_pfm(bytes: &[u8]) -> Result<RgbImage, String> {
         }
     }
     Ok(RgbImage {
-        width: w as u32,
-        height: h as u32,
+        width,
+        height,
         pixels,
     })
 }
@@ -189,6 +197,11 @@ mod tests {
         assert_eq!(img.pixels[2], [1.0, 0.0, 0.0]);
         assert!(parse_pfm(b"PF\n2 2\n-1.0\n").is_err());
         assert!(parse_pfm(b"P6\n").is_err());
+        // Sizes whose byte count wraps (4 * 2^62 = 0 in 64 bits) or exceeds u32 are refused, not
+        // allocated.
+        assert!(parse_pfm(b"Pf\n4611686018427387904 1\n-1.0\n").is_err());
+        assert!(parse_pfm(b"Pf\n1 4611686018427387904\n-1.0\n").is_err());
+        assert!(parse_pfm(b"PF\n1537228672809129302 2\n-1.0\n").is_err());
     }
 
     #[test]

@@ -287,14 +287,19 @@ impl Partial {
                 full.0, full.1
             ));
         }
-        if r.remaining() != n_pixels as usize * PIXEL_BYTES {
+        // The pixel count comes from the file: check it against the bytes really there, in checked
+        // arithmetic (2^60 pixels times 112 bytes wraps to 0), before allocating anything.
+        let pixel_bytes = usize::try_from(n_pixels)
+            .ok()
+            .and_then(|n| n.checked_mul(PIXEL_BYTES));
+        if pixel_bytes != Some(r.remaining()) {
             return Err(format!(
-                "{} bytes of pixel data, expected {}",
+                "{} bytes of pixel data, but {n_pixels} pixels need {}",
                 r.remaining(),
-                n_pixels as usize * PIXEL_BYTES
+                u128::from(n_pixels) * PIXEL_BYTES as u128
             ));
         }
-        let mut sums = Vec::with_capacity(n_pixels as usize);
+        let mut sums = Vec::with_capacity(r.remaining() / PIXEL_BYTES);
         for _ in 0..n_pixels {
             let mut v = [0i128; 7];
             for x in &mut v {
@@ -467,6 +472,51 @@ mod tests {
         assert!(Partial::decode(&p.encode())
             .unwrap_err()
             .contains("do not fit"));
+    }
+
+    /// A well-formed, correctly checksummed file claiming `bounds` and `n_pixels` pixels with no
+    /// pixel data: 196 bytes (empty settings text, no iteration ranges).
+    pub(crate) fn crafted(full: (u32, u32), bounds: PixelBounds, n_pixels: u64) -> Vec<u8> {
+        let mut p = sample();
+        p.identity.settings = String::new();
+        p.iterations = IterationSet::new();
+        p.full = full;
+        p.bounds = bounds;
+        p.sums = Vec::new();
+        let mut b = p.encode();
+        let at = b.len() - 32 - 8;
+        b.truncate(b.len() - 32);
+        b[at..].copy_from_slice(&n_pixels.to_le_bytes());
+        let digest = sha256(&b);
+        b.extend_from_slice(&digest);
+        b
+    }
+
+    #[test]
+    fn a_pixel_count_the_file_cannot_hold_is_refused_without_allocating() {
+        // 2^60 pixels of 112 bytes: the byte count wraps to 0 in usize, matching the empty pixel data.
+        let side = 1u32 << 30;
+        let bounds = PixelBounds {
+            x0: 0,
+            y0: 0,
+            x1: side,
+            y1: side,
+        };
+        let b = crafted((side, side), bounds, 1 << 60);
+        assert_eq!(b.len(), 196);
+        let e = Partial::decode(&b).unwrap_err();
+        assert!(e.contains("0 bytes of pixel data"), "{e}");
+        // Counts that fit in usize but not in the file, and the largest bounds, are refused too.
+        let full = (u32::MAX, u32::MAX);
+        let all = PixelBounds {
+            x0: 0,
+            y0: 0,
+            x1: u32::MAX,
+            y1: u32::MAX,
+        };
+        let e = Partial::decode(&crafted(full, all, all.area() as u64)).unwrap_err();
+        assert!(e.contains("pixels need"), "{e}");
+        assert!(Partial::decode(&crafted((4, 2), sample().bounds, 4)).is_err());
     }
 
     #[test]
