@@ -533,7 +533,7 @@ pub fn render_sppm(
     let start = Instant::now();
     let b = film.bounds();
     let (bw, bh) = (b.x1 - b.x0, b.y1 - b.y0);
-    let npix = b.area();
+    let npix = bw as usize * bh as usize;
     let r0 = settings
         .radius
         .filter(|r| *r > 0.0 && r.is_finite())
