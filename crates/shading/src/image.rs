@@ -130,7 +130,8 @@ pub fn parse_pfm(bytes: &[u8]) -> Result<RgbImage, String> {
         .ok_or("PFM too large")?;
     // Sizes from the file, checked against its length without overflow (4 * 2^62 wraps to 0).
     let end = n.checked_mul(4).and_then(|b| b.checked_add(pos));
-    if w == 0 || h == 0 || end.map_or(true, |end| bytes.len() < end) {
+    let fits = matches!(end, Some(end) if end <= bytes.len());
+    if w == 0 || h == 0 || !fits {
         return Err("truncated PFM data".into());
     }
     let (Ok(width), Ok(height)) = (u32::try_from(w), u32::try_from(h)) else {
