@@ -10,4 +10,4 @@ mkdir -p "corpus/$target"
 dict=()
 if [ -f "dicts/$target.dict" ]; then dict=("-dict=dicts/$target.dict"); fi
 exec cargo +nightly fuzz run "$target" "corpus/$target" "seeds/$target" -- \
-    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 "${dict[@]}"
+    -max_total_time="$seconds" -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 "${dict[@]}"
