@@ -77,24 +77,32 @@ fn path_tracer_matches_pbrt_v3_block_by_block_on_the_coffee_scene() {
     }
 }
 
-/// SPPM is only held to 8 % on the image mean here: with glossy visible points its density estimate
-/// misses most of the floor's near-specular coat (pbrt `substrate`, alpha 0.001: photons almost never
-/// arrive inside so narrow a lobe), so blocks showing the floor's reflections come out 15-24 % too dark
-/// while our path tracer matches pbrt there to 2 % (the test above). The radius does not matter (the same
-/// at 0.02 and 0.005) and the two seeds agree to about 1 % per block: a bias, not noise. Once SPPM handles
-/// sharp glossy lobes, `compare` applies to it as to the path tracer.
+/// SPPM block by block, as the path tracer above. The floor and the orange plastic are pbrt `substrate`
+/// with alpha 0.001: with visible points there, photons almost never arrived inside so narrow a lobe
+/// and the floor's reflections came out 15-24 % too dark (a bias: two seeds agreed to 1 % per block);
+/// SPPM now samples lobes sharper than `SHARP_GLOSSY_ALPHA` instead of making visible points on them.
 #[test]
-fn sppm_renders_the_all_glossy_coffee_scene() {
+fn sppm_matches_pbrt_v3_block_by_block_on_the_all_glossy_coffee_scene() {
     let scene = coffee();
-    let img = sppm(&scene, &sppm_settings(6, 60_000, 0.02, 17, 4));
-    // Finite everywhere (channels may dip below zero: out-of-gamut spectral colours in linear sRGB).
-    assert!(img.pixels.iter().all(|p| p.iter().all(|v| v.is_finite())));
-    let r = reference();
-    let ours = mean_lum(&img, 0, 0, img.width, img.height);
-    let theirs = r.iter().sum::<f64>() / r.len() as f64;
-    eprintln!("coffee SPPM mean luminance {ours:.4}, pbrt-v3 path reference {theirs:.4}");
-    assert!(
-        (ours / theirs - 1.0).abs() < 0.08,
-        "ours {ours} vs pbrt {theirs}"
+    let (a, b) = (
+        sppm(&scene, &sppm_settings(48, 30_000, 0.02, 17, 4)),
+        sppm(&scene, &sppm_settings(48, 30_000, 0.02, 17, 5)),
     );
+    // Finite everywhere (channels may dip below zero: out-of-gamut spectral colours in linear sRGB).
+    assert!(a.pixels.iter().all(|p| p.iter().all(|v| v.is_finite())));
+    let r = reference();
+    let res = compare(&blocks(&a, 1, 8), &blocks(&b, 1, 8), &r);
+    let worst = res.iter().map(|(e, t)| e.abs() / t).fold(0.0, f64::max);
+    let mean_err = res.iter().map(|(e, _)| e.abs()).sum::<f64>() / res.len() as f64;
+    eprintln!(
+        "coffee SPPM 64x80 2x48x30k: mean |block error| {:.2} %, worst block at {:.2} of its tolerance",
+        mean_err * 100.0,
+        worst
+    );
+    for (i, (e, t)) in res.iter().enumerate() {
+        assert!(
+            e.abs() < *t,
+            "block {i}: relative error {e:+.4}, tolerance {t:.4}"
+        );
+    }
 }

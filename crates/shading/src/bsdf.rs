@@ -6,7 +6,8 @@ use crate::bxdf::conductor::ConductorBxdf;
 use crate::bxdf::dielectric::{DielectricBxdf, ThinDielectricBxdf};
 use crate::bxdf::diffuse::{DiffuseBxdf, DiffuseTransmissionBxdf};
 use crate::bxdf::layered::CoatedDiffuseBxdf;
-use crate::bxdf::lobes::Lobes;
+use crate::bxdf::lobes::{Lobe, Lobes};
+use crate::bxdf::microfacet::TrowbridgeReitz;
 use crate::bxdf::{BsdfFlags, BsdfSample, TransportMode};
 use cherenkov_core::math::{Frame, Vec2, Vec3};
 use cherenkov_core::spectrum::SampledSpectrum;
@@ -32,6 +33,30 @@ pub enum Bxdf {
 }
 
 impl Bxdf {
+    /// The narrowest glossy microfacet lobe's alpha (larger of its two), if it has one that is not
+    /// effectively smooth: how sharp a glossy highlight is, for integrators that must decide whether a
+    /// density estimate can resolve it.
+    pub fn sharpest_glossy_alpha(&self) -> Option<f32> {
+        let glossy =
+            |d: &TrowbridgeReitz| (!d.effectively_smooth()).then_some(d.alpha_x.max(d.alpha_y));
+        match self {
+            Bxdf::Diffuse(_) | Bxdf::DiffuseTransmission(_) | Bxdf::ThinDielectric(_) => None,
+            Bxdf::Conductor(b) => glossy(&b.distrib),
+            Bxdf::Dielectric(b) => glossy(&b.distrib),
+            Bxdf::CoatedDiffuse(b) => glossy(&b.top.distrib),
+            Bxdf::Lobes(b) => b
+                .lobes()
+                .iter()
+                .filter_map(|l| match l {
+                    Lobe::MicrofacetReflection { distrib, .. }
+                    | Lobe::MicrofacetTransmission { distrib, .. }
+                    | Lobe::FresnelBlend { distrib, .. } => glossy(distrib),
+                    _ => None,
+                })
+                .reduce(f32::min),
+        }
+    }
+
     /// Value in the local frame.
     pub fn f(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> SampledSpectrum {
         match self {
@@ -206,5 +231,10 @@ impl Bsdf {
     /// Lobes present.
     pub fn flags(&self) -> BsdfFlags {
         self.bxdf.flags()
+    }
+
+    /// See [`Bxdf::sharpest_glossy_alpha`].
+    pub fn sharpest_glossy_alpha(&self) -> Option<f32> {
+        self.bxdf.sharpest_glossy_alpha()
     }
 }

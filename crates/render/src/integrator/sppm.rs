@@ -333,6 +333,11 @@ fn direct_light(
     ld
 }
 
+/// Glossy lobes narrower than this (microfacet alpha) make no visible point: photons would have to arrive
+/// inside the lobe to be seen there, which they practically never do (a `substrate` floor of alpha 0.001
+/// came out 15-24 % too dark), so the camera path samples them instead.
+pub const SHARP_GLOSSY_ALPHA: f32 = 0.01;
+
 /// Camera pass for one pixel: the direct estimate and the visible point, if any.
 fn camera_path(
     scene: &RenderScene,
@@ -358,9 +363,12 @@ fn camera_path(
     let mut specular = true;
     loop {
         let Some(hit) = scene.intersect_surface(&ray) else {
-            // Only reached through specular chains (a visible point ends the path), so no MIS.
-            for &i in &scene.infinite_lights {
-                ld += beta * scene.lights[i].le_escaped(ray.d, w);
+            // After a specular chain the full emission counts; after a sharp glossy bounce its
+            // direct light (MIS over light and BSDF samples) already holds it.
+            if specular {
+                for &i in &scene.infinite_lights {
+                    ld += beta * scene.lights[i].le_escaped(ray.d, w);
+                }
             }
             break;
         };
@@ -376,7 +384,16 @@ fn camera_path(
         depth += 1;
         let u = sampler.get_1d();
         let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut beta, u);
-        if bsdf.flags().has_non_specular() {
+        // A glossy lobe too sharp for a density estimate to resolve is followed like a specular one
+        // (after its direct light), as pbrt-v3's SPPM follows glossy surfaces; at the last bounce
+        // the visible point is made anyway.
+        let sharp = depth < settings.max_depth
+            && bsdf
+                .sharpest_glossy_alpha()
+                .is_some_and(|a| a < SHARP_GLOSSY_ALPHA);
+        if sharp {
+            ld += beta * direct_light(scene, &hit, wo, &bsdf, w, &mut sampler);
+        } else if bsdf.flags().has_non_specular() {
             ld += beta * direct_light(scene, &hit, wo, &bsdf, w, &mut sampler);
             let n_face = if hit.ng.dot(wo) >= 0.0 {
                 hit.ng
