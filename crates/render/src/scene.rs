@@ -70,6 +70,20 @@ fn alpha_hash(p: Vec3) -> f32 {
     (h >> 40) as f32 / (1u64 << 24) as f32
 }
 
+/// The rest of `ray` beyond `hit` (a cut-out point or an interface), along the same line and ending
+/// where `ray` ends; `None` if nothing is left.
+#[inline]
+fn continue_past(ray: &Ray, hit: &SurfaceHit) -> Option<Ray> {
+    let o = offset_origin(hit.p, hit.ng, ray.d);
+    let travelled = (o - ray.o).dot(ray.d) / ray.d.length_squared();
+    let r = Ray {
+        o,
+        d: ray.d,
+        t_max: ray.t_max - travelled,
+    };
+    (r.t_max > 0.0).then_some(r)
+}
+
 impl RenderScene {
     /// Closest surface along `ray` that is not cut out by its shape's alpha (pbrt's stochastic alpha
     /// test: a point with alpha a stops the ray with probability a).
@@ -84,17 +98,7 @@ impl RenderScene {
             if !self.cut_out(&hit) {
                 return Some(hit);
             }
-            // Continue past the cut-out point along the same line.
-            let o = offset_origin(hit.p, hit.ng, r.d);
-            let travelled = (o - r.o).dot(r.d) / r.d.length_squared();
-            r = Ray {
-                o,
-                d: r.d,
-                t_max: r.t_max - travelled,
-            };
-            if !(r.t_max > 0.0) {
-                return None;
-            }
+            r = continue_past(&r, &hit)?;
         }
         None
     }
@@ -122,16 +126,7 @@ impl RenderScene {
             if !self.has_interfaces || !self.materials.is_interface(hit.material) {
                 return Some(hit);
             }
-            let o = offset_origin(hit.p, hit.ng, r.d);
-            let travelled = (o - r.o).dot(r.d) / r.d.length_squared();
-            r = Ray {
-                o,
-                d: r.d,
-                t_max: r.t_max - travelled,
-            };
-            if !(r.t_max > 0.0) {
-                return None;
-            }
+            r = continue_past(&r, &hit)?;
         }
         None
     }

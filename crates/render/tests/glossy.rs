@@ -56,25 +56,29 @@ fn compare(a: &[f64], b: &[f64], r: &[f64]) -> Vec<(f64, f64)> {
         .collect()
 }
 
-#[test]
-fn path_tracer_matches_pbrt_v3_block_by_block_on_the_coffee_scene() {
-    let scene = coffee();
-    let (a, b) = (path(&scene, 64, 17, 9), path(&scene, 64, 17, 10));
-    let r = reference();
-    let res = compare(&blocks(&a, 1, 8), &blocks(&b, 1, 8), &r);
+/// Asserts that the mean of renders `a` and `b` matches pbrt's reference block by block (`compare`).
+fn assert_blocks_match(name: &str, a: &Image, b: &Image) {
+    let res = compare(&blocks(a, 1, 8), &blocks(b, 1, 8), &reference());
     let worst = res.iter().map(|(e, t)| e.abs() / t).fold(0.0, f64::max);
     let mean_err = res.iter().map(|(e, _)| e.abs()).sum::<f64>() / res.len() as f64;
     eprintln!(
-        "coffee path 64x80 2x64 spp: mean |block error| {:.2} %, worst block at {:.2} of its tolerance",
+        "coffee {name}: mean |block error| {:.2} %, worst block at {:.2} of its tolerance",
         mean_err * 100.0,
         worst
     );
     for (i, (e, t)) in res.iter().enumerate() {
         assert!(
             e.abs() < *t,
-            "block {i}: relative error {e:+.4}, tolerance {t:.4}"
+            "{name}, block {i}: relative error {e:+.4}, tolerance {t:.4}"
         );
     }
+}
+
+#[test]
+fn path_tracer_matches_pbrt_v3_block_by_block_on_the_coffee_scene() {
+    let scene = coffee();
+    let (a, b) = (path(&scene, 64, 17, 9), path(&scene, 64, 17, 10));
+    assert_blocks_match("path 64x80 2x64 spp", &a, &b);
 }
 
 /// SPPM block by block, as the path tracer above. The floor and the orange plastic are pbrt `substrate`
@@ -90,19 +94,5 @@ fn sppm_matches_pbrt_v3_block_by_block_on_the_all_glossy_coffee_scene() {
     );
     // Finite everywhere (channels may dip below zero: out-of-gamut spectral colours in linear sRGB).
     assert!(a.pixels.iter().all(|p| p.iter().all(|v| v.is_finite())));
-    let r = reference();
-    let res = compare(&blocks(&a, 1, 8), &blocks(&b, 1, 8), &r);
-    let worst = res.iter().map(|(e, t)| e.abs() / t).fold(0.0, f64::max);
-    let mean_err = res.iter().map(|(e, _)| e.abs()).sum::<f64>() / res.len() as f64;
-    eprintln!(
-        "coffee SPPM 64x80 2x48x30k: mean |block error| {:.2} %, worst block at {:.2} of its tolerance",
-        mean_err * 100.0,
-        worst
-    );
-    for (i, (e, t)) in res.iter().enumerate() {
-        assert!(
-            e.abs() < *t,
-            "block {i}: relative error {e:+.4}, tolerance {t:.4}"
-        );
-    }
+    assert_blocks_match("SPPM 64x80 2x48x30k", &a, &b);
 }
