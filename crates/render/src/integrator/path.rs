@@ -5,12 +5,12 @@
 //! Russian roulette starts after the first bounce, as in pbrt-v4. Interfaces (`Material ""`) are passed
 //! through without counting a bounce. Non-finite estimates are discarded, never written.
 
-use crate::light::{Light, LightContext};
+use crate::light::sampling::{emitted_at_hit, escaped, sample_ld, BsdfRay, ShadingPoint};
+use crate::light::LightContext;
 use crate::sampler::Sampler;
 use crate::scene::RenderScene;
 use cherenkov_core::interaction::NONE;
-use cherenkov_core::ray::{spawn_ray, spawn_ray_to, Ray};
-use cherenkov_core::sampling::power_heuristic;
+use cherenkov_core::ray::{spawn_ray, Ray};
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
 use cherenkov_shading::TransportMode;
 
@@ -36,11 +36,14 @@ pub fn li(
     let mut l = SampledSpectrum::zero();
     let mut beta = SampledSpectrum::one();
     let mut depth = 0u32;
-    let mut specular_bounce = true;
-    let mut prev_bsdf_pdf = 1.0f32;
-    let mut prev_ctx = LightContext {
-        p: ray.o,
-        ng: ray.d,
+    // How the current ray was sampled (a camera ray counts as specular: emitters it sees count fully).
+    let mut prev = BsdfRay {
+        from: LightContext {
+            p: ray.o,
+            ng: ray.d,
+        },
+        pdf: 1.0,
+        specular: true,
     };
     let mut eta_scale = 1.0f32;
     let mut interface_crossings = 0u32;
@@ -48,19 +51,8 @@ pub fn li(
     loop {
         stats.rays += 1;
         let Some(hit) = scene.intersect(&ray) else {
-            for &i in &scene.infinite_lights {
-                let light = &scene.lights[i];
-                let le = light.le_escaped(ray.d, w);
-                if le.is_black() {
-                    continue;
-                }
-                if specular_bounce {
-                    l += beta * le;
-                } else {
-                    let light_pdf = scene.light_sampler.pmf(i)
-                        * light.pdf_li(&scene.geometry, &prev_ctx, ray.d, ray.o, ray.d);
-                    l += beta * le * power_heuristic(prev_bsdf_pdf, light_pdf);
-                }
+            for (le, weight) in escaped(scene, ray.d, w, &prev) {
+                l += beta * le * weight;
             }
             break;
         };
@@ -75,21 +67,8 @@ pub fn li(
             continue;
         }
 
-        if hit.light != NONE {
-            if let Light::Area(area) = &scene.lights[hit.light as usize] {
-                let le = area.l(hit.ng, wo, w);
-                if !le.is_black() {
-                    if specular_bounce {
-                        l += beta * le;
-                    } else {
-                        let light_pdf = scene.light_sampler.pmf(hit.light as usize)
-                            * scene
-                                .geometry
-                                .pdf_toward(hit.prim, prev_ctx.p, hit.p, hit.ng);
-                        l += beta * le * power_heuristic(prev_bsdf_pdf, light_pdf);
-                    }
-                }
-            }
+        if let Some((le, weight)) = emitted_at_hit(scene, &hit, wo, w, &prev) {
+            l += beta * le * weight;
         }
 
         if depth == max_depth {
@@ -99,35 +78,25 @@ pub fn li(
 
         let u_mat = sampler.get_1d();
         let bsdf = scene.materials.bsdf(hit.material, &hit, w, u_mat);
-        let flags = bsdf.flags();
-        let ctx = LightContext {
-            p: hit.p,
-            ng: hit.ng,
+        let sp = ShadingPoint {
+            hit: &hit,
+            wo,
+            bsdf: &bsdf,
         };
 
         // Next-event estimation (always draw the numbers so later dimensions stay aligned).
         let u_light = sampler.get_1d();
         let u_light2 = sampler.get_2d();
-        if flags.has_non_specular() {
-            if let Some((li_idx, pmf)) = scene.light_sampler.sample(u_light) {
-                let light = &scene.lights[li_idx];
-                if let Some(ls) = light.sample_li(&scene.geometry, &ctx, u_light2, w) {
-                    let f = bsdf.f(wo, ls.wi, TransportMode::Radiance) * ls.wi.dot(hit.ns).abs();
-                    if !f.is_black() {
-                        stats.shadow_rays += 1;
-                        let shadow = spawn_ray_to(hit.p, hit.ng, ls.p_light);
-                        if !scene.occluded(&shadow) {
-                            let weight = if ls.delta {
-                                1.0
-                            } else {
-                                let bsdf_pdf = bsdf.pdf(wo, ls.wi, TransportMode::Radiance);
-                                power_heuristic(pmf * ls.pdf, bsdf_pdf)
-                            };
-                            l += beta * f * ls.l * (weight / (pmf * ls.pdf));
-                        }
-                    }
-                }
-            }
+        if let Some(ld) = sample_ld(
+            scene,
+            &sp,
+            beta,
+            u_light,
+            u_light2,
+            w,
+            &mut stats.shadow_rays,
+        ) {
+            l += ld;
         }
 
         let uc = sampler.get_1d();
@@ -142,16 +111,18 @@ pub fn li(
         if beta.has_non_finite() {
             break;
         }
-        specular_bounce = bs.flags.is_specular();
-        prev_bsdf_pdf = if bs.pdf_is_proportional {
-            bsdf.pdf(wo, bs.wi, TransportMode::Radiance)
-        } else {
-            bs.pdf
+        prev = BsdfRay {
+            from: sp.light_context(),
+            pdf: if bs.pdf_is_proportional {
+                bsdf.pdf(wo, bs.wi, TransportMode::Radiance)
+            } else {
+                bs.pdf
+            },
+            specular: bs.flags.is_specular(),
         };
         if bs.flags.is_transmissive() {
             eta_scale *= bs.eta * bs.eta;
         }
-        prev_ctx = ctx;
         ray = spawn_ray(hit.p, hit.ng, bs.wi);
 
         // Russian roulette on the throughput, with the radiance-scale of refraction removed.

@@ -35,14 +35,14 @@
 
 use super::grid::VisiblePointGrid;
 use super::radius::radius_squared;
-use crate::light::{Light, LightContext, LightSampler};
+use crate::light::sampling::{estimate_direct, ShadingPoint};
+use crate::light::{Light, LightSampler};
 use crate::sampler::Sampler;
 use crate::scene::RenderScene;
 use cherenkov_core::interaction::NONE;
 use cherenkov_core::math::{Vec2, Vec3, PI};
-use cherenkov_core::ray::{spawn_ray, spawn_ray_to, Ray};
+use cherenkov_core::ray::{spawn_ray, Ray};
 use cherenkov_core::rng::hash_key;
-use cherenkov_core::sampling::power_heuristic;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
 use cherenkov_core::SurfaceHit;
 use cherenkov_film::Film;
@@ -250,89 +250,6 @@ fn bsdf_at(
     bsdf
 }
 
-/// Direct light at a visible point: one light sample and one BSDF sample, combined by MIS.
-fn direct_light(
-    scene: &RenderScene,
-    hit: &SurfaceHit,
-    wo: Vec3,
-    bsdf: &Bsdf,
-    w: &SampledWavelengths,
-    sampler: &mut Sampler,
-) -> SampledSpectrum {
-    let mut ld = SampledSpectrum::zero();
-    let ctx = LightContext {
-        p: hit.p,
-        ng: hit.ng,
-    };
-    let (u_l, u_l2) = (sampler.get_1d(), sampler.get_2d());
-    if let Some((idx, pmf)) = scene.light_sampler.sample(u_l) {
-        let light = &scene.lights[idx];
-        if light.reachable_by_nee() {
-            if let Some(ls) = light.sample_li(&scene.geometry, &ctx, u_l2, w) {
-                let f = bsdf.f(wo, ls.wi, TransportMode::Radiance) * ls.wi.dot(hit.ns).abs();
-                if !f.is_black() && !scene.occluded(&spawn_ray_to(hit.p, hit.ng, ls.p_light)) {
-                    let weight = if ls.delta {
-                        1.0
-                    } else {
-                        power_heuristic(pmf * ls.pdf, bsdf.pdf(wo, ls.wi, TransportMode::Radiance))
-                    };
-                    ld += f * ls.l * (weight / (pmf * ls.pdf));
-                }
-            }
-        }
-    }
-    // BSDF sampling: the hit light's share of the MIS.
-    let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
-    if let Some(bs) = bsdf.sample_f(wo, uc, u2, TransportMode::Radiance) {
-        if bs.pdf > 0.0 && !bs.f.is_black() {
-            let f = bs.f * (bs.wi.dot(hit.ns).abs() / bs.pdf);
-            let specular = bs.flags.is_specular();
-            let bsdf_pdf = if bs.pdf_is_proportional {
-                bsdf.pdf(wo, bs.wi, TransportMode::Radiance)
-            } else {
-                bs.pdf
-            };
-            let ray = spawn_ray(hit.p, hit.ng, bs.wi);
-            match scene.intersect_surface(&ray) {
-                Some(lh) if lh.light != NONE => {
-                    if let Light::Area(area) = &scene.lights[lh.light as usize] {
-                        let le = area.l(lh.ng, -bs.wi, w);
-                        if !le.is_black() {
-                            let weight = if specular {
-                                1.0
-                            } else {
-                                let lp = scene.light_sampler.pmf(lh.light as usize)
-                                    * scene.geometry.pdf_toward(lh.prim, hit.p, lh.p, lh.ng);
-                                power_heuristic(bsdf_pdf, lp)
-                            };
-                            ld += f * le * weight;
-                        }
-                    }
-                }
-                Some(_) => {}
-                None => {
-                    for &i in &scene.infinite_lights {
-                        let light = &scene.lights[i];
-                        let le = light.le_escaped(bs.wi, w);
-                        if le.is_black() {
-                            continue;
-                        }
-                        let weight = if specular {
-                            1.0
-                        } else {
-                            let lp = scene.light_sampler.pmf(i)
-                                * light.pdf_li(&scene.geometry, &ctx, bs.wi, hit.p, bs.wi);
-                            power_heuristic(bsdf_pdf, lp)
-                        };
-                        ld += f * le * weight;
-                    }
-                }
-            }
-        }
-    }
-    ld
-}
-
 /// Glossy lobes narrower than this (microfacet alpha) make no visible point: photons would have to arrive
 /// inside the lobe to be seen there, which they practically never do (a `substrate` floor of alpha 0.001
 /// came out 15-24 % too dark), so the camera path samples them instead.
@@ -391,10 +308,15 @@ fn camera_path(
             && bsdf
                 .sharpest_glossy_alpha()
                 .is_some_and(|a| a < SHARP_GLOSSY_ALPHA);
+        let sp = ShadingPoint {
+            hit: &hit,
+            wo,
+            bsdf: &bsdf,
+        };
         if sharp {
-            ld += beta * direct_light(scene, &hit, wo, &bsdf, w, &mut sampler);
+            ld += beta * estimate_direct(scene, &sp, w, &mut sampler);
         } else if bsdf.flags().has_non_specular() {
-            ld += beta * direct_light(scene, &hit, wo, &bsdf, w, &mut sampler);
+            ld += beta * estimate_direct(scene, &sp, w, &mut sampler);
             let n_face = if hit.ng.dot(wo) >= 0.0 {
                 hit.ng
             } else {

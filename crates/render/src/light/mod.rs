@@ -5,12 +5,15 @@
 //! it has ([`Light::power`], for choosing among lights). Whether next-event estimation can reach a light
 //! is a property of the light ([`Light::reachable_by_nee`]): SPPM deposits photons of reachable lights
 //! from their second bounce on and those of other lights (a Cherenkov cone) from their first hit.
+//!
+//! How the integrators light a point from these lights (light choice, next-event estimation, MIS
+//! weights) is in [`sampling`], shared by the path tracer and SPPM.
 
 mod area;
 mod distant;
 mod infinite;
 mod point;
-mod sampler;
+pub mod sampling;
 mod spot;
 
 pub use area::AreaLight;
@@ -18,7 +21,7 @@ pub use distant::DistantLight;
 pub use infinite::EnvironmentMap;
 pub use infinite::InfiniteLight;
 pub use point::PointLight;
-pub use sampler::LightSampler;
+pub use sampling::LightSampler;
 pub use spot::SpotLight;
 
 use crate::cherenkov::CherenkovLight;

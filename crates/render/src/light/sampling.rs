@@ -1,0 +1,261 @@
+//! Light sampling shared by the integrators: which light to sample ([`LightSampler`]), the light-sample
+//! half of next-event estimation with its MIS weight ([`sample_ld`]), and the MIS weight of a
+//! BSDF-sampled ray that finds an emitter ([`emitted_at_hit`] for area lights, [`escaped`] for infinite
+//! lights). The path tracer calls these at every vertex; SPPM's camera pass combines one sample of each
+//! kind at its visible points ([`estimate_direct`]). Other ways of lighting a point (a connection to a
+//! Cherenkov cone) belong here too.
+//!
+//! Every function takes its random numbers as arguments or draws them in a documented order, so the
+//! callers' sample sequences stay fixed. MIS uses the power heuristic.
+
+use super::{Light, LightContext};
+use crate::distribution::Distribution1D;
+use crate::sampler::Sampler;
+use crate::scene::RenderScene;
+use cherenkov_core::interaction::NONE;
+use cherenkov_core::math::{Vec2, Vec3};
+use cherenkov_core::ray::{spawn_ray, spawn_ray_to};
+use cherenkov_core::sampling::power_heuristic;
+use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
+use cherenkov_core::SurfaceHit;
+use cherenkov_geometry::Geometry;
+use cherenkov_shading::{Bsdf, TransportMode};
+
+/// A power-proportional discrete distribution over the scene's lights.
+#[derive(Clone, Debug)]
+pub struct LightSampler {
+    distribution: Distribution1D,
+    count: usize,
+}
+
+impl LightSampler {
+    /// Builds from the lights' powers (lights of zero power are never chosen, unless all are zero).
+    pub fn new(lights: &[Light], geometry: &Geometry) -> LightSampler {
+        let powers: Vec<f32> = lights.iter().map(|l| l.power(geometry)).collect();
+        LightSampler {
+            distribution: Distribution1D::new(&powers),
+            count: lights.len(),
+        }
+    }
+
+    /// Builds from the lights' powers at the wavelengths `w` (SPPM: once per iteration).
+    pub fn for_wavelengths(
+        lights: &[Light],
+        geometry: &Geometry,
+        w: &SampledWavelengths,
+    ) -> LightSampler {
+        let powers: Vec<f32> = lights.iter().map(|l| l.power_at(geometry, w)).collect();
+        LightSampler {
+            distribution: Distribution1D::new(&powers),
+            count: lights.len(),
+        }
+    }
+
+    /// Chooses a light: (index, probability); `None` if there are no lights.
+    #[inline]
+    pub fn sample(&self, u: f32) -> Option<(usize, f32)> {
+        if self.count == 0 {
+            return None;
+        }
+        let (i, pmf, _) = self.distribution.sample_discrete(u);
+        (pmf > 0.0).then_some((i, pmf))
+    }
+
+    /// Probability of choosing light `i`.
+    #[inline]
+    pub fn pmf(&self, i: usize) -> f32 {
+        if self.count == 0 {
+            0.0
+        } else {
+            self.distribution.pmf(i)
+        }
+    }
+}
+
+/// A scattering point to be lit: the surface hit, the direction towards the viewer (unit) and the BSDF.
+#[derive(Clone, Copy)]
+pub struct ShadingPoint<'a> {
+    /// The surface point.
+    pub hit: &'a SurfaceHit,
+    /// Unit direction back along the arriving path.
+    pub wo: Vec3,
+    /// The BSDF at the point.
+    pub bsdf: &'a Bsdf,
+}
+
+impl ShadingPoint<'_> {
+    /// The point as lights see it (position and geometric normal).
+    #[inline]
+    pub fn light_context(&self) -> LightContext {
+        LightContext {
+            p: self.hit.p,
+            ng: self.hit.ng,
+        }
+    }
+}
+
+/// How a ray left its last scattering point, for the MIS weight if it finds an emitter.
+#[derive(Clone, Copy, Debug)]
+pub struct BsdfRay {
+    /// The scattering point the ray left (the camera's position for a camera ray).
+    pub from: LightContext,
+    /// Solid-angle density of the ray's direction under BSDF sampling.
+    pub pdf: f32,
+    /// The direction came from a specular lobe (or the camera): the emitter counts with weight 1,
+    /// since light sampling cannot produce it.
+    pub specular: bool,
+}
+
+/// The light-sample half of next-event estimation at `sp`: chooses a light with `u_light`, samples a
+/// point on it with `u_light2` and traces a shadow ray (counted in `shadow_rays`). Returns
+/// `beta * f * L * weight / pdf` with the power-heuristic weight against BSDF sampling (1 for delta
+/// lights), or `None` if nothing arrives. BSDFs without a non-specular lobe get no light sample.
+#[inline]
+pub fn sample_ld(
+    scene: &RenderScene,
+    sp: &ShadingPoint,
+    beta: SampledSpectrum,
+    u_light: f32,
+    u_light2: Vec2,
+    w: &SampledWavelengths,
+    shadow_rays: &mut u64,
+) -> Option<SampledSpectrum> {
+    if !sp.bsdf.flags().has_non_specular() {
+        return None;
+    }
+    let (idx, pmf) = scene.light_sampler.sample(u_light)?;
+    let light = &scene.lights[idx];
+    if !light.reachable_by_nee() {
+        return None;
+    }
+    let ls = light.sample_li(&scene.geometry, &sp.light_context(), u_light2, w)?;
+    let f = sp.bsdf.f(sp.wo, ls.wi, TransportMode::Radiance) * ls.wi.dot(sp.hit.ns).abs();
+    if f.is_black() {
+        return None;
+    }
+    *shadow_rays += 1;
+    if scene.occluded(&spawn_ray_to(sp.hit.p, sp.hit.ng, ls.p_light)) {
+        return None;
+    }
+    let weight = if ls.delta {
+        1.0
+    } else {
+        let bsdf_pdf = sp.bsdf.pdf(sp.wo, ls.wi, TransportMode::Radiance);
+        power_heuristic(pmf * ls.pdf, bsdf_pdf)
+    };
+    Some(beta * f * ls.l * (weight / (pmf * ls.pdf)))
+}
+
+/// Radiance emitted towards `wo` by the area light at `hit` (if the hit is on one) and its MIS weight
+/// for a ray sampled as `ray` says: (radiance, weight), or `None` if nothing is emitted.
+#[inline]
+pub fn emitted_at_hit(
+    scene: &RenderScene,
+    hit: &SurfaceHit,
+    wo: Vec3,
+    w: &SampledWavelengths,
+    ray: &BsdfRay,
+) -> Option<(SampledSpectrum, f32)> {
+    if hit.light == NONE {
+        return None;
+    }
+    let Light::Area(area) = &scene.lights[hit.light as usize] else {
+        return None;
+    };
+    let le = area.l(hit.ng, wo, w);
+    if le.is_black() {
+        return None;
+    }
+    let weight = if ray.specular {
+        1.0
+    } else {
+        let light_pdf = scene.light_sampler.pmf(hit.light as usize)
+            * scene
+                .geometry
+                .pdf_toward(hit.prim, ray.from.p, hit.p, hit.ng);
+        power_heuristic(ray.pdf, light_pdf)
+    };
+    Some((le, weight))
+}
+
+/// Radiance of each infinite light along a ray (direction `dir`, sampled as `ray` says) that left the
+/// scene, with its MIS weight: (radiance, weight) per light that emits along `dir`, in light order.
+#[inline]
+pub fn escaped<'a>(
+    scene: &'a RenderScene,
+    dir: Vec3,
+    w: &'a SampledWavelengths,
+    ray: &'a BsdfRay,
+) -> impl Iterator<Item = (SampledSpectrum, f32)> + 'a {
+    scene.infinite_lights.iter().filter_map(move |&i| {
+        let light = &scene.lights[i];
+        let le = light.le_escaped(dir, w);
+        if le.is_black() {
+            return None;
+        }
+        let weight = if ray.specular {
+            1.0
+        } else {
+            let light_pdf = scene.light_sampler.pmf(i)
+                * light.pdf_li(&scene.geometry, &ray.from, dir, ray.from.p, dir);
+            power_heuristic(ray.pdf, light_pdf)
+        };
+        Some((le, weight))
+    })
+}
+
+/// Direct light at `sp` from one light sample and one BSDF sample combined by MIS (the reflected
+/// radiance, not yet multiplied by the path throughput). Draws, in order, `get_1d` and `get_2d` for
+/// the light sample, then `get_1d` and `get_2d` for the BSDF sample, whatever happens.
+pub fn estimate_direct(
+    scene: &RenderScene,
+    sp: &ShadingPoint,
+    w: &SampledWavelengths,
+    sampler: &mut Sampler,
+) -> SampledSpectrum {
+    let mut ld = SampledSpectrum::zero();
+    let (u_l, u_l2) = (sampler.get_1d(), sampler.get_2d());
+    let mut shadow_rays = 0;
+    if let Some(l) = sample_ld(
+        scene,
+        sp,
+        SampledSpectrum::one(),
+        u_l,
+        u_l2,
+        w,
+        &mut shadow_rays,
+    ) {
+        ld += l;
+    }
+    // BSDF sampling: the hit light's share of the MIS.
+    let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
+    let Some(bs) = sp.bsdf.sample_f(sp.wo, uc, u2, TransportMode::Radiance) else {
+        return ld;
+    };
+    if !(bs.pdf > 0.0) || bs.f.is_black() {
+        return ld;
+    }
+    let f = bs.f * (bs.wi.dot(sp.hit.ns).abs() / bs.pdf);
+    let ray = BsdfRay {
+        from: sp.light_context(),
+        pdf: if bs.pdf_is_proportional {
+            sp.bsdf.pdf(sp.wo, bs.wi, TransportMode::Radiance)
+        } else {
+            bs.pdf
+        },
+        specular: bs.flags.is_specular(),
+    };
+    match scene.intersect_surface(&spawn_ray(sp.hit.p, sp.hit.ng, bs.wi)) {
+        Some(lh) => {
+            if let Some((le, weight)) = emitted_at_hit(scene, &lh, -bs.wi, w, &ray) {
+                ld += f * le * weight;
+            }
+        }
+        None => {
+            for (le, weight) in escaped(scene, bs.wi, w, &ray) {
+                ld += f * le * weight;
+            }
+        }
+    }
+    ld
+}
