@@ -1,9 +1,10 @@
 //! Uniform random numbers for the random walk and the samplers.
 //!
 //! The physics crate does not pick a generator for its callers: everything random takes a
-//! [`UniformSource`], which any `FnMut() -> f64` closure returning numbers in [0, 1) already is, so the
-//! renderer passes its own generator (`&mut || pcg.uniform()`). [`SplitMix64`] is a small deterministic
-//! generator for tests and the command line.
+//! [`UniformSource`], which any `FnMut() -> f64` closure returning numbers in [0, 1) already is (a
+//! caller may pass its own generator as `&mut || rng.uniform()`). [`SplitMix64`] is a small deterministic
+//! generator: the tests, the command line and the renderer's random walk of Cherenkov tracks (one stream
+//! per light, seeded from the light's seed and key) use it.
 
 /// A source of independent uniform numbers in [0, 1).
 pub trait UniformSource {
