@@ -16,6 +16,7 @@ use cherenkov_render::partial::{
 };
 use cherenkov_render::render::{render_path, PathSettings, Progress};
 use cherenkov_render::scene::RenderScene;
+use cherenkov_render::settings::{IntegratorSettings, Overrides, RenderSettings};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -240,27 +241,20 @@ fn render(args: &Args) -> Result<(), String> {
         cherenkov_scene::limits::check_film_size(w, h, scene.film.crop_window)
             .map_err(|m| format!("--resolution: {m}"))?;
     }
-    let integrator = args
-        .integrator
-        .clone()
-        .unwrap_or_else(|| scene.integrator.name.clone());
-    let integrator = match integrator.as_str() {
-        "path" | "volpath" | "bdpt" | "mlt" | "ambientocclusion" | "directlighting" | "whitted" => {
-            if integrator != "path" && args.integrator.is_none() {
-                warnings.push(format!(
-                    "{}: integrator \"{integrator}\" is rendered with the path tracer",
-                    scene.integrator.loc
-                ));
-            }
-            "path"
-        }
-        "sppm" => "sppm",
-        other => {
-            return Err(format!(
-                "unknown integrator '{other}' (expected path or sppm)"
-            ))
-        }
+    let overrides = Overrides {
+        integrator: args.integrator.clone(),
+        spp: args.spp,
+        iterations: args.iterations,
+        photons: args.photons,
+        radius: args.radius,
+        max_depth: args.maxdepth,
+        seed: Some(args.seed),
+        time_limit: args.time_limit.map(Duration::from_secs_f64),
+        threads: args.threads,
     };
+    let settings = RenderSettings::from_scene(&scene, &overrides)?;
+    warnings.extend(settings.warnings.iter().cloned());
+    let integrator = settings.integrator.name();
     let outputs = output_paths(args, &scene);
     for o in &outputs {
         match o
@@ -285,7 +279,7 @@ fn render(args: &Args) -> Result<(), String> {
         );
     }
 
-    if let Some(n) = args.threads {
+    if let Some(n) = settings.threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))
             .build_global()
@@ -304,14 +298,22 @@ fn render(args: &Args) -> Result<(), String> {
         }
     }
     let built = built?;
-    let (image, metadata, summary, rejected) = if integrator == "sppm" {
-        match render_sppm_cmd(args, &scene, &built, &scene_name, &outputs, source_hash)? {
-            Some(r) => r,
-            // Interrupted: the checkpoint is written and the message printed.
-            None => return Ok(()),
+    let (image, metadata, summary, rejected) = match &settings.integrator {
+        IntegratorSettings::Sppm(s) => {
+            let job = SppmJob {
+                settings: s,
+                write_every: settings.image_write_every,
+                scene_name: &scene_name,
+                outputs: &outputs,
+                source_hash,
+            };
+            match render_sppm_cmd(args, &built, &job)? {
+                Some(r) => r,
+                // Interrupted: the checkpoint is written and the message printed.
+                None => return Ok(()),
+            }
         }
-    } else {
-        render_path_cmd(args, &scene, &built, &scene_name)
+        IntegratorSettings::Path(s) => render_path_cmd(args, s, &built, &scene_name),
     };
     for o in outputs.iter().filter(|o| !is_partial_path(o)) {
         let meta: Vec<(&str, String)> = metadata.iter().map(|(k, v)| (*k, v.clone())).collect();
@@ -372,23 +374,17 @@ fn common_metadata(
 
 fn render_path_cmd(
     args: &Args,
-    scene: &cherenkov_scene::Scene,
+    settings: &PathSettings,
     built: &RenderScene,
     scene_name: &str,
 ) -> Rendered {
-    let settings = PathSettings {
-        spp: args.spp.unwrap_or(scene.sampler.pixel_samples).max(1),
-        max_depth: args.maxdepth.unwrap_or(scene.integrator.max_depth),
-        seed: args.seed,
-        time_limit: args.time_limit.map(Duration::from_secs_f64),
-    };
     let bar = progress_bar(args.quiet, settings.spp as u64, "spp");
     let report = |p: Progress| {
         bar.set_position(p.spp_done as u64);
         let secs = p.elapsed.as_secs_f64().max(1e-9);
         bar.set_message(format!("{:.2} Mrays/s", p.rays as f64 / secs / 1e6));
     };
-    let out = render_path(built, &settings, &report);
+    let out = render_path(built, settings, &report);
     bar.finish_and_clear();
     let secs = out.elapsed.as_secs_f64();
     let total_rays = out.rays + out.shadow_rays;
@@ -407,61 +403,13 @@ fn render_path_cmd(
     )
 }
 
-/// SPPM settings from the flags and the scene's integrator, and its `imagewritefrequency`.
-fn sppm_settings(
-    args: &Args,
-    scene: &cherenkov_scene::Scene,
-) -> Result<(SppmSettings, Option<u32>), String> {
-    let p = &scene.integrator.params;
-    let iterations = args
-        .iterations
-        .or(args.spp)
-        .or_else(|| {
-            p.int("iterations")
-                .or_else(|| p.int("numiterations"))
-                .map(|v| v.max(1) as u32)
-        })
-        .unwrap_or(scene.sampler.pixel_samples.max(1));
-    let photons = args
-        .photons
-        .or_else(|| {
-            p.int("photonsperiteration")
-                .filter(|&v| v > 0)
-                .map(|v| v as u64)
-        })
-        .unwrap_or((scene.film.x_resolution as u64 * scene.film.y_resolution as u64).max(1));
-    let radius_update = match p.string("radiusupdate").unwrap_or("global") {
-        "global" => RadiusUpdate::Global,
-        "pixel" => RadiusUpdate::Pixel,
-        other => {
-            return Err(format!(
-                "{}: unknown radiusupdate '{other}' (expected global or pixel)",
-                scene.integrator.loc
-            ))
-        }
-    };
-    let alpha = p.float("alpha").unwrap_or(2.0 / 3.0);
-    if !(alpha > 0.0 && alpha <= 1.0) {
-        return Err(format!(
-            "{}: alpha must be in (0, 1], found {alpha}",
-            scene.integrator.loc
-        ));
-    }
-    let settings = SppmSettings {
-        iterations,
-        photons_per_iteration: photons,
-        radius: args.radius.or_else(|| p.float("radius").map(|r| r as f32)),
-        alpha,
-        max_depth: args.maxdepth.unwrap_or(scene.integrator.max_depth),
-        seed: args.seed,
-        radius_update,
-        time_limit: args.time_limit.map(Duration::from_secs_f64),
-    };
-    let write_every = p
-        .int("imagewritefrequency")
-        .filter(|&v| v > 0)
-        .map(|v| v.min(u32::MAX as i64) as u32);
-    Ok((settings, write_every))
+/// An SPPM render as the CLI runs it: the settings and where its parts go.
+struct SppmJob<'a> {
+    settings: &'a SppmSettings,
+    write_every: Option<u32>,
+    scene_name: &'a str,
+    outputs: &'a [PathBuf],
+    source_hash: Option<[u8; 32]>,
 }
 
 /// Sets a flag on the first Ctrl-C or SIGTERM; a second one ends the process at once.
@@ -501,13 +449,16 @@ fn partial_of<'a>(
 /// Renders SPPM; `None` if a signal stopped it (the checkpoint then holds the progress).
 fn render_sppm_cmd(
     args: &Args,
-    scene: &cherenkov_scene::Scene,
     built: &RenderScene,
-    scene_name: &str,
-    outputs: &[PathBuf],
-    source_hash: Option<[u8; 32]>,
+    job: &SppmJob,
 ) -> Result<Option<Rendered>, String> {
-    let (settings, write_every) = sppm_settings(args, scene)?;
+    let SppmJob {
+        settings,
+        write_every,
+        scene_name,
+        outputs,
+        source_hash,
+    } = *job;
     let iterations = settings.iterations;
     let photons = settings.photons_per_iteration;
     let film = Film::new(&built.film);
@@ -522,7 +473,7 @@ fn render_sppm_cmd(
             }
             Some(RenderIdentity {
                 scene_hash,
-                settings: sppm_settings_text(&settings, film.full_resolution(), film.bounds()),
+                settings: sppm_settings_text(settings, film.full_resolution(), film.bounds()),
             })
         }
         None => None,
@@ -626,7 +577,7 @@ fn render_sppm_cmd(
                 Cadence::Time(d) => last_checkpoint.0.elapsed() >= d,
             };
             if due {
-                partial_of(identity, &settings, st).write(path)?;
+                partial_of(identity, settings, st).write(path)?;
                 last_checkpoint = (Instant::now(), st.done.len());
             }
         }
@@ -642,7 +593,7 @@ fn render_sppm_cmd(
     };
     let end = render_session(
         built,
-        &settings,
+        settings,
         &target,
         &mut state,
         pauses,
@@ -653,7 +604,7 @@ fn render_sppm_cmd(
     bar.finish_and_clear();
     // The checkpoint ends up holding everything rendered, however the session ended.
     if let (Some(path), Some(identity)) = (&args.checkpoint, &identity) {
-        partial_of(identity, &settings, &state.pause_state()).write(path)?;
+        partial_of(identity, settings, &state.pause_state()).write(path)?;
     }
     if end.stopped {
         if let Some(path) = &args.checkpoint {
@@ -667,7 +618,7 @@ fn render_sppm_cmd(
         return Ok(None);
     }
     if let Some(identity) = &identity {
-        let partial = partial_of(identity, &settings, &state.pause_state());
+        let partial = partial_of(identity, settings, &state.pause_state());
         for o in outputs.iter().filter(|o| is_partial_path(o)) {
             partial.write(o)?;
         }

@@ -13,3 +13,4 @@ pub mod partial;
 pub mod render;
 pub mod sampler;
 pub mod scene;
+pub mod settings;

@@ -1,0 +1,82 @@
+//! `RenderSettings::from_scene` reads a scene's own settings and applies overrides over them, and
+//! `render(scene, settings)` gives the image the integrators give when driven directly.
+
+mod common;
+use cherenkov_render::settings::{render, IntegratorSettings, Overrides, RenderSettings};
+use common::*;
+use std::path::Path;
+
+const SCENE: &str = r#"
+Integrator "sppm" "integer maxdepth" [ 3 ] "integer iterations" [ 3 ] "integer photonsperiteration" [ 2000 ]
+    "float radius" [ 0.2 ]
+Sampler "independent" "integer pixelsamples" [ 4 ]
+Film "rgb" "integer xresolution" [ 8 ] "integer yresolution" [ 6 ]
+LookAt 0 0 3  0 0 0  0 1 0
+Camera "perspective" "float fov" [ 45 ]
+WorldBegin
+LightSource "point" "point3 from" [ 0 1 2 ] "rgb I" [ 2 2 2 ]
+Material "diffuse" "rgb reflectance" [ 0.5 0.5 0.5 ]
+Shape "sphere" "float radius" [ 1 ]
+"#;
+
+#[test]
+fn the_scene_s_settings_are_read_and_overrides_win() {
+    let desc = scene_from_str(SCENE, Path::new("."));
+    let s = RenderSettings::from_scene(&desc, &Overrides::default()).unwrap();
+    let IntegratorSettings::Sppm(sppm) = &s.integrator else {
+        panic!("the scene asks for SPPM: {:?}", s.integrator)
+    };
+    assert_eq!(
+        (
+            sppm.iterations,
+            sppm.photons_per_iteration,
+            sppm.radius,
+            sppm.max_depth,
+            sppm.seed
+        ),
+        (3, 2000, Some(0.2), 3, 0)
+    );
+    let o = Overrides {
+        integrator: Some("path".into()),
+        spp: Some(9),
+        max_depth: Some(5),
+        seed: Some(11),
+        ..Default::default()
+    };
+    let s = RenderSettings::from_scene(&desc, &o).unwrap();
+    let IntegratorSettings::Path(p) = &s.integrator else {
+        panic!("overridden to the path tracer: {:?}", s.integrator)
+    };
+    assert_eq!((p.spp, p.max_depth, p.seed), (9, 5, 11));
+    let bad = Overrides {
+        integrator: Some("photon".into()),
+        ..Default::default()
+    };
+    assert!(RenderSettings::from_scene(&desc, &bad).is_err());
+}
+
+#[test]
+fn render_gives_the_integrators_own_images() {
+    let desc = scene_from_str(SCENE, Path::new("."));
+    let scene = build(&desc);
+    let s = RenderSettings::from_scene(&desc, &Overrides::default()).unwrap();
+    let IntegratorSettings::Sppm(sppm_s) = &s.integrator else {
+        unreachable!()
+    };
+    let (film, _) = render(&scene, &s, &|_| {}, &|| false).unwrap();
+    assert_eq!(film.image(0.0).pixels, sppm(&scene, sppm_s).pixels);
+
+    let o = Overrides {
+        integrator: Some("path".into()),
+        threads: Some(1),
+        ..Default::default()
+    };
+    let s = RenderSettings::from_scene(&desc, &o).unwrap();
+    let (film, _) = render(&scene, &s, &|_| {}, &|| false).unwrap();
+    let direct = path(&scene, 4, 3, 0);
+    assert_eq!(film.image(0.0).pixels, direct.pixels);
+    assert!(
+        direct.pixels.iter().any(|p| p[0] > 0.0),
+        "the sphere is lit"
+    );
+}
