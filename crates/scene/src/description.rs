@@ -215,7 +215,8 @@ pub enum AreaLightDesc {
         /// Total power in watts (pbrt-v4 `power`); when set, it replaces the radiance scale.
         power: Option<f32>,
     },
-    /// `AreaLightSource "cherenkov"`: particles leave the surface of the shape (DESIGN.md section 5).
+    /// `AreaLightSource "cherenkov"`: particles leave the surface of the shape
+    /// (docs/cherenkov-light.md, "Scene syntax").
     Cherenkov(ParamList),
 }
 
@@ -535,7 +536,8 @@ pub enum LightKind {
         /// Illuminance (v4), replaces the scale when set.
         illuminance: Option<f32>,
     },
-    /// `LightSource "cherenkov"` (DESIGN.md section 5): the raw parameters, read by the Cherenkov light.
+    /// `LightSource "cherenkov"` (docs/cherenkov-light.md, "Scene syntax"): the raw parameters, read by
+    /// the Cherenkov light.
     Cherenkov(ParamList),
 }
 

@@ -1,5 +1,5 @@
 //! Lights: `point spot distant infinite` (v3 and v4 parameters), `diffuse` area lights and the
-//! `cherenkov` light and area light (kept as raw parameters, DESIGN.md section 5).
+//! `cherenkov` light and area light (kept as raw parameters; docs/cherenkov-light.md, "Scene syntax").
 //!
 //! A pbrt-v3 `"blackbody" [T scale]` folds its scale into the light's `scale`.
 

@@ -1,5 +1,5 @@
-//! The Cherenkov light: photons emitted along particle tracks (the paper's light source, DESIGN.md
-//! section 5).
+//! The Cherenkov light: photons emitted along particle tracks (the paper's light source;
+//! docs/cherenkov-light.md, "Emission").
 //!
 //! Default (`"string sampling" "yield"`): a photon of the iteration's first wavelength lambda picks a
 //! medium in proportion to its track length times the Frank-Tamm yield d2N/(dx dlambda) there, a segment

@@ -1,4 +1,4 @@
-//! Charged-particle tracks as a light source (*Rendering Cherenkov Radiation*, DESIGN.md section 5).
+//! Charged-particle tracks as a light source (*Rendering Cherenkov Radiation*; docs/cherenkov-light.md).
 //!
 //! ```text
 //! LightSource "cherenkov" "string particle" "electron" "float energy" [ 2 ]

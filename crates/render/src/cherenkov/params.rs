@@ -1,5 +1,5 @@
-//! The parameters of `LightSource "cherenkov"` and `AreaLightSource "cherenkov"` (DESIGN.md section 5),
-//! read from the scene description's raw parameter list, with defaults and validation.
+//! The parameters of `LightSource "cherenkov"` and `AreaLightSource "cherenkov"` (docs/cherenkov-light.md,
+//! "Scene syntax"), read from the scene description's raw parameter list, with defaults and validation.
 //!
 //! ```text
 //! LightSource "cherenkov" "string particle" "electron" "float energy" [ 2 ]
