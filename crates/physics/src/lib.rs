@@ -38,7 +38,7 @@ pub mod vector;
 pub mod wavelength_sampler;
 pub mod yield_table;
 
-pub use band::Band;
+pub use band::{Band, BandGrid};
 pub use density_effect::DensityEffect;
 pub use material::Material;
 pub use medium::Medium;

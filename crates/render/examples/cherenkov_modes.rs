@@ -11,7 +11,7 @@
 
 use cherenkov_core::math::Vec2;
 use cherenkov_core::rng::Pcg32;
-use cherenkov_core::spectrum::SampledWavelengths;
+use cherenkov_core::spectrum::{SampledWavelengths, LAMBDA_MAX, LAMBDA_MIN};
 use cherenkov_film::Film;
 use cherenkov_render::integrator::sppm::{render_sppm, RadiusUpdate, SppmSettings};
 use cherenkov_render::light::Light;
@@ -97,7 +97,7 @@ fn emission_variance(scene: &RenderScene, n: u32) -> (f64, f64, f64) {
     let (mut sum, mut sum2) = (0.0f64, 0.0f64);
     let t = Instant::now();
     for _ in 0..n {
-        let w = SampledWavelengths::sample_uniform(rng.next_f32(), 360.0, 830.0);
+        let w = SampledWavelengths::sample_uniform(rng.next_f32(), LAMBDA_MIN, LAMBDA_MAX);
         let u1 = Vec2::new(rng.next_f32(), rng.next_f32());
         let u2 = Vec2::new(rng.next_f32(), rng.next_f32());
         if let Some(le) = light.sample_le(u1, u2, &w) {

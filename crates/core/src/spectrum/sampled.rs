@@ -11,7 +11,9 @@ use std::ops::{Add, AddAssign, Div, DivAssign, Index, IndexMut, Mul, MulAssign, 
 pub const N_WAVELENGTHS: usize = 4;
 /// Shortest wavelength rendered, nm.
 pub const LAMBDA_MIN: f32 = 360.0;
-/// Longest wavelength rendered, nm.
+/// Longest wavelength rendered, nm. [`LAMBDA_MIN`, `LAMBDA_MAX`] is the visible band; the physics
+/// crate's `Band::VISIBLE` and `BandGrid::VISIBLE` (5 nm steps) are the same band (checked by a test of
+/// the render crate, which sees both).
 pub const LAMBDA_MAX: f32 = 830.0;
 
 /// Spectral values at the path's wavelengths (radiance, throughput, reflectance...).
@@ -298,11 +300,14 @@ mod tests {
 
     #[test]
     fn terminate_secondary_keeps_the_estimate_unbiased() {
-        let mut w = SampledWavelengths::sample_uniform(0.25, 360.0, 830.0);
+        let mut w = SampledWavelengths::sample_uniform(0.25, LAMBDA_MIN, LAMBDA_MAX);
         let p0 = w.pdf[0];
         w.terminate_secondary();
         assert!(w.secondary_terminated());
         assert!((w.pdf[0] - p0 / 4.0).abs() < 1e-9);
-        assert!(w.lambda.iter().all(|l| (360.0..=830.0).contains(l)));
+        assert!(w
+            .lambda
+            .iter()
+            .all(|l| (LAMBDA_MIN..=LAMBDA_MAX).contains(l)));
     }
 }

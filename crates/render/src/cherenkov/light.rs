@@ -28,7 +28,7 @@ use cherenkov_core::ray::Ray;
 use cherenkov_core::sampling::sample_uniform_sphere;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
 use cherenkov_physics::constants::{FINE_STRUCTURE, HC_EV_NM, NM_PER_CM};
-use cherenkov_physics::{csda, frank_tamm, Band, Medium, Particle, RefractiveIndex};
+use cherenkov_physics::{csda, frank_tamm, Band, BandGrid, Medium, Particle, RefractiveIndex};
 use std::sync::Arc;
 
 use crate::light::LightLeSample;
@@ -180,15 +180,14 @@ impl CherenkovLight {
             .collect();
         let mpu = params.meters_per_unit;
         let per = file.as_ref().map_or(tracks.tracks as usize, |f| f.events);
-        let band = Band::VISIBLE;
+        let grid = BandGrid::VISIBLE;
+        let band = grid.band;
         let n_range = match slowing {
             Some(_) => media
                 .indices
                 .iter()
                 .map(|n| {
-                    let min = (0..=94)
-                        .map(|i| n.n(band.from_nm + 5.0 * i as f64))
-                        .fold(f64::INFINITY, f64::min);
+                    let min = grid.points().map(|l| n.n(l)).fold(f64::INFINITY, f64::min);
                     (min, n.max_n_in(band.from_nm, band.to_nm))
                 })
                 .collect(),
@@ -213,11 +212,11 @@ impl CherenkovLight {
             file,
             n_range,
         };
-        let steps = 94;
-        let mean = (0..steps)
-            .map(|i| inner.spectral_power(360.0 + 470.0 * (i as f64 + 0.5) / steps as f64))
+        let mean = grid
+            .midpoints()
+            .map(|l| inner.spectral_power(l))
             .sum::<f64>()
-            / steps as f64;
+            / grid.steps as f64;
         inner.mean_power = mean as f32;
         CherenkovLight {
             inner: Arc::new(inner),
@@ -285,8 +284,7 @@ impl CherenkovLight {
             photons += frank_tamm::photons_per_cm(s.charge_e, s.beta, &m.index, band)
                 * m.length
                 * s.cm_per_unit;
-            for i in 0..=94 {
-                let l = band.from_nm + 5.0 * i as f64;
+            for l in BandGrid::VISIBLE.points() {
                 if let Some(a) = frank_tamm::angle_rad(s.beta, m.index.n(l)) {
                     let a = a.to_degrees();
                     angles = Some(angles.map_or((a, a), |(lo, hi)| (lo.min(a), hi.max(a))));

@@ -17,7 +17,7 @@ use cherenkov_core::math::Vec3;
 use cherenkov_core::ray::{spawn_ray, Ray};
 use cherenkov_geometry::Geometry;
 use cherenkov_physics::vector::Vec3 as Vec3d;
-use cherenkov_physics::{Material, MediumLookup, RefractiveIndex};
+use cherenkov_physics::{BandGrid, Material, MediumLookup, RefractiveIndex};
 use cherenkov_scene::{MaterialKind, Scene, SpectrumDesc};
 use cherenkov_shading::{Spectrum, SpectrumUsage};
 use std::cell::RefCell;
@@ -75,14 +75,13 @@ fn index_of(desc: &SpectrumDesc) -> Result<(RefractiveIndex, String), String> {
     }
 }
 
-/// Any other index spectrum, tabulated every 5 nm over 360-830 nm.
+/// Any other index spectrum, tabulated on the visible grid ([`BandGrid::VISIBLE`], every 5 nm over
+/// 360-830 nm).
 fn tabulated(desc: &SpectrumDesc, name: String) -> Result<(RefractiveIndex, String), String> {
     let s = Spectrum::from_desc(desc, SpectrumUsage::Unbounded)?;
-    let pairs: Vec<(f64, f64)> = (0..=94)
-        .map(|i| {
-            let l = 360.0 + 5.0 * i as f64;
-            (l, s.eval(l as f32) as f64)
-        })
+    let pairs: Vec<(f64, f64)> = BandGrid::VISIBLE
+        .points()
+        .map(|l| (l, s.eval(l as f32) as f64))
         .collect();
     if pairs.iter().any(|&(_, n)| !(n > 0.0 && n.is_finite())) {
         return Err(format!("eta '{name}' is not a positive index"));
@@ -376,6 +375,17 @@ impl MediumLookup for Tracker<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_physics_visible_band_is_the_rendered_band() {
+        use cherenkov_core::spectrum::{LAMBDA_MAX, LAMBDA_MIN};
+        let band = BandGrid::VISIBLE.band;
+        assert_eq!(band, cherenkov_physics::Band::VISIBLE);
+        assert_eq!(
+            (band.from_nm, band.to_nm),
+            (LAMBDA_MIN as f64, LAMBDA_MAX as f64)
+        );
+    }
     use cherenkov_physics::{transport, Particle, SplitMix64, TrackEnd, TransportSettings};
     use std::path::Path;
 

@@ -301,7 +301,7 @@ mod tests {
             5.0,
             1e-6,
         );
-        let n = water.max_n_in(360.0, 830.0);
+        let n = water.max_n_in(Band::VISIBLE.from_nm, Band::VISIBLE.to_nm);
         assert_eq!(
             only_water.cutoff_kinetic_energy_mev,
             e.threshold_kinetic_energy_mev(n)
