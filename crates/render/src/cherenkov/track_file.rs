@@ -13,7 +13,8 @@
 //! the same event and track ids are one track; a track of N rows is N - 1 straight steps, the energy
 //! falling from one row's value to the next. A change of either id starts a new track (track ids may
 //! repeat later, as Geant4's do from one event to the next). The JSON Lines form has one object per line
-//! with the keys `event` (optional), `track`, `particle`, `x`, `y`, `z`, `energy`, `time`.
+//! with the keys `event` (optional), `track`, `particle`, `x`, `y`, `z`, `energy`, `time`, read by
+//! serde_json into a derived row type whose values stay JSON text until they are read like CSV fields.
 //!
 //! The light's `rate` is events per second: the file's light is divided by its number of distinct event
 //! ids, and a file without the event column is one event (docs/track-files.md says why).
@@ -181,7 +182,7 @@ pub fn parse(text: &str, format: TrackFormat) -> Result<Vec<TrackStep>, TrackFil
                 (f.iter().map(|s| s.to_string()).collect::<Vec<_>>(), event)
             }
             TrackFormat::JsonLines => {
-                let (fields, event) = json_fields(row).map_err(|m| err(line, m))?;
+                let (fields, event) = json_fields(raw).map_err(|m| err(line, m))?;
                 let has = *with_event.get_or_insert(event.is_some());
                 if has != event.is_some() {
                     let m = if has {
@@ -332,75 +333,100 @@ fn step(f: &[String], event: Option<&str>, line: usize) -> Result<TrackStep, Tra
     })
 }
 
-/// The values of the seven keys of one flat JSON object, as text in [`COLUMNS`] order, and that of the
-/// optional `event` key.
-fn json_fields(row: &str) -> Result<(Vec<String>, Option<String>), String> {
-    let mut out: Vec<Option<String>> = vec![None; COLUMNS.len()];
-    let mut event: Option<String> = None;
-    let mut rest = row
-        .strip_prefix('{')
-        .and_then(|r| r.strip_suffix('}'))
-        .ok_or("expected one JSON object {...}")?
-        .trim();
-    while !rest.is_empty() {
-        let (key, r) = json_string(rest)?;
-        let r = r
-            .trim_start()
-            .strip_prefix(':')
-            .ok_or("expected ':'")?
-            .trim_start();
-        let (value, r) = if r.starts_with('"') {
-            json_string(r)?
-        } else {
-            let end = r.find(',').unwrap_or(r.len());
-            (r[..end].trim().to_string(), &r[end..])
-        };
-        let slot = if key == EVENT_COLUMN {
-            &mut event
-        } else {
-            match COLUMNS.iter().position(|c| *c == key) {
-                Some(k) => &mut out[k],
-                None => return Err(format!("unknown key \"{key}\"")),
-            }
-        };
-        if slot.is_some() {
-            return Err(format!("key \"{key}\" given twice"));
-        }
-        *slot = Some(value);
-        rest = r.trim_start();
-        if let Some(r) = rest.strip_prefix(',') {
-            rest = r.trim_start();
-            if rest.is_empty() {
-                return Err("trailing ','".into());
-            }
-        } else if !rest.is_empty() {
-            return Err("expected ',' between members".into());
-        }
-    }
-    let fields = out
-        .into_iter()
-        .zip(COLUMNS)
-        .map(|(v, c)| v.ok_or_else(|| format!("missing key \"{c}\"")))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok((fields, event))
+/// One line of a JSON Lines track file as serde reads it: every key optional here (a missing one is
+/// reported by [`json_fields`], naming the first in [`COLUMNS`] order), unknown and repeated keys
+/// refused by serde. Values are kept as their JSON text and read like CSV fields, so a number means
+/// the same in both formats, to the bit.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JsonRow<'a> {
+    #[serde(default, borrow)]
+    event: JsonValue<'a>,
+    #[serde(default, borrow)]
+    track: JsonValue<'a>,
+    #[serde(default, borrow)]
+    particle: JsonValue<'a>,
+    #[serde(default, borrow)]
+    x: JsonValue<'a>,
+    #[serde(default, borrow)]
+    y: JsonValue<'a>,
+    #[serde(default, borrow)]
+    z: JsonValue<'a>,
+    #[serde(default, borrow)]
+    energy: JsonValue<'a>,
+    #[serde(default, borrow)]
+    time: JsonValue<'a>,
 }
 
-/// A JSON string at the start of `s` (simple escapes only) and the text after it.
-fn json_string(s: &str) -> Result<(String, &str), String> {
-    let body = s.strip_prefix('"').ok_or("expected a string")?;
-    let mut out = String::new();
-    let mut chars = body.char_indices();
-    while let Some((i, c)) = chars.next() {
-        match c {
-            '"' => return Ok((out, &body[i + 1..])),
-            '\\' => match chars.next() {
-                Some((_, e @ ('"' | '\\' | '/'))) => out.push(e),
-                _ => return Err("unsupported escape in a string".into()),
-            },
-            c => out.push(c),
-        }
+/// The JSON text of one value of a [`JsonRow`] (`null` included), `None` when its key is absent.
+#[derive(Clone, Copy, Default)]
+struct JsonValue<'a>(Option<&'a serde_json::value::RawValue>);
+
+impl<'de: 'a, 'a> serde::Deserialize<'de> for JsonValue<'a> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        <&'a serde_json::value::RawValue>::deserialize(d).map(|v| JsonValue(Some(v)))
     }
-    Err("unterminated string".into())
+}
+
+impl JsonValue<'_> {
+    /// The value as field text: a string's contents, any other value's JSON text.
+    fn text(self) -> Option<Result<String, String>> {
+        let raw = self.0?.get();
+        Some(if raw.starts_with('"') {
+            serde_json::from_str::<String>(raw).map_err(|e| e.to_string())
+        } else {
+            Ok(raw.to_string())
+        })
+    }
+}
+
+/// The values of the seven keys of the JSON object on `row`, as text in [`COLUMNS`] order, and that
+/// of the optional `event` key.
+fn json_fields(row: &str) -> Result<(Vec<String>, Option<String>), String> {
+    if !row.trim_start().starts_with('{') {
+        // serde would also read a struct from an array of its values: refused here.
+        return Err("expected one JSON object {...}".into());
+    }
+    let r: JsonRow = serde_json::from_str(row).map_err(|e| json_error(&e, row))?;
+    let values = [r.track, r.particle, r.x, r.y, r.z, r.energy, r.time];
+    let mut fields = Vec::with_capacity(COLUMNS.len());
+    for (v, c) in values.into_iter().zip(COLUMNS) {
+        fields.push(v.text().ok_or_else(|| format!("missing key \"{c}\""))??);
+    }
+    Ok((fields, r.event.text().transpose()?))
+}
+
+/// What a serde_json error on the line `row` says, in the words of the CSV errors, with the column
+/// (in characters) where serde stopped.
+fn json_error(e: &serde_json::Error, row: &str) -> String {
+    let full = e.to_string();
+    let at = format!(" at line {} column {}", e.line(), e.column());
+    let what = full.strip_suffix(&at).unwrap_or(&full);
+    let key = |prefix: &str| {
+        what.strip_prefix(prefix)
+            .and_then(|r| r.split('`').next())
+            .map(str::to_string)
+    };
+    let what = if let Some(k) = key("duplicate field `") {
+        format!("key \"{k}\" given twice")
+    } else if let Some(k) = key("unknown field `") {
+        format!(
+            "unknown key \"{k}\" (the keys are {})",
+            COLUMNS_WITH_EVENT.join(", ")
+        )
+    } else if e.classify() == serde_json::error::Category::Eof {
+        format!("unterminated JSON ({what})")
+    } else {
+        what.to_string()
+    };
+    // serde counts columns in bytes.
+    let byte = e.column().saturating_sub(1).min(row.len());
+    match row.get(..byte) {
+        Some(before) if e.column() > 0 => {
+            format!("{what} at column {}", before.chars().count() + 1)
+        }
+        _ => what,
+    }
 }
 
 /// Turns rows into tracks through the media of `lookup` (whose lengths are cm; rows are in scene units
@@ -726,6 +752,41 @@ mod tests {
             assert_eq!(e.line, line, "{text}");
             assert!(e.to_string().contains(what), "{text}: {e}");
         }
+    }
+
+    #[test]
+    fn json_lines_are_json() {
+        let row = |particle: &str, x: &str| {
+            format!(
+                "{{\"track\":1,\"particle\":{particle},\"x\":{x},\"y\":0,\"z\":0,\"energy\":2,\"time\":0}}\n"
+            )
+        };
+        // Any JSON escape (the hand-written reader knew only \" \\ \/).
+        let r = parse(&row("\"e\\u002d\"", "0.1"), TrackFormat::JsonLines).unwrap();
+        assert_eq!(r[0].particle, Particle::named("e-").unwrap());
+        // A number as a string, and a long one, read to the same bits as in CSV.
+        let x = "0.30000000000000004441";
+        let csv = parse(&format!("1,e-,{x},0,0,2,0\n"), TrackFormat::Csv).unwrap();
+        for v in [x.to_string(), format!("\"{x}\"")] {
+            let j = parse(&row("\"e-\"", &v), TrackFormat::JsonLines).unwrap();
+            assert_eq!(
+                j[0].position[0].to_bits(),
+                csv[0].position[0].to_bits(),
+                "{v}"
+            );
+        }
+        // What is not JSON is refused, at its column (the hand-written reader took these).
+        for (particle, x, column) in [("e-", "0", 23), ("\"e-\"", ".5", 32), ("\"e-\"", "01", 33)] {
+            let e = parse(&format!("\n{}", row(particle, x)), TrackFormat::JsonLines).unwrap_err();
+            assert_eq!(e.line, 2);
+            assert!(
+                e.message.ends_with(&format!("at column {column}")),
+                "{x}: {e}"
+            );
+        }
+        // An array of the values is not an object, though serde could read a struct from it.
+        let e = parse("[1,\"e-\",0,0,0,2,0]\n", TrackFormat::JsonLines).unwrap_err();
+        assert!(e.message.contains("JSON object"), "{e}");
     }
 
     #[test]
