@@ -195,20 +195,9 @@ pub fn restricted_energy_after_mev(
     path_cm: f64,
     cut_mev: f64,
 ) -> f64 {
-    let loss = |t: f64| restricted_mev_per_cm(material, particle, t.max(0.0), cut_mev);
-    let mut t = kinetic_energy_mev;
-    let mut left = path_cm;
-    while left > 0.0 && t > 0.0 {
-        let s0 = loss(t);
-        let h = left.min(0.02 * t / s0).max(left.min(1e-12));
-        let k1 = -s0;
-        let k2 = -loss(t + 0.5 * h * k1);
-        let k3 = -loss(t + 0.5 * h * k2);
-        let k4 = -loss(t + h * k3);
-        t += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        left -= h;
-    }
-    t.max(0.0)
+    crate::stopping_power::energy_after_mev(kinetic_energy_mev, path_cm, |t| {
+        restricted_mev_per_cm(material, particle, t.max(0.0), cut_mev)
+    })
 }
 
 #[cfg(test)]

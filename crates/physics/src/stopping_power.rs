@@ -114,9 +114,21 @@ pub fn kinetic_energy_after_mev(
     kinetic_energy_mev: f64,
     path_cm: f64,
 ) -> f64 {
+    energy_after_mev(kinetic_energy_mev, path_cm, |t| {
+        total_mev_per_cm(material, particle, t.max(0.0))
+    })
+}
+
+/// Kinetic energy (MeV) after `path_cm` under the loss `loss(T)` (MeV/cm), by classical fourth-order
+/// Runge-Kutta in sub-steps that each lose at most about 2 % of the energy; never negative. Shared by
+/// the total and the restricted (delta-ray) losses.
+pub(crate) fn energy_after_mev(
+    kinetic_energy_mev: f64,
+    path_cm: f64,
+    loss: impl Fn(f64) -> f64,
+) -> f64 {
     let mut t = kinetic_energy_mev;
     let mut left = path_cm;
-    let loss = |t: f64| total_mev_per_cm(material, particle, t.max(0.0));
     while left > 0.0 && t > 0.0 {
         let s0 = loss(t);
         let h = left.min(0.02 * t / s0).max(left.min(1e-12));

@@ -5,8 +5,8 @@
 //! [--iterations 16] [--photons 100000] SCENE.pbrt...`
 //! prints, per scene, the mean linear sRGB and luminance (W m^-2 sr^-1 nm^-1 for Cherenkov scenes).
 
-use cherenkov_render::integrator::sppm::{render_sppm, RadiusUpdate, SppmSettings};
 use cherenkov_render::scene::RenderScene;
+use cherenkov_render::settings::{render, Overrides, RenderSettings};
 use std::path::Path;
 
 fn main() {
@@ -47,25 +47,21 @@ fn main() {
                 std::process::exit(1);
             }
         };
-        let settings = SppmSettings {
-            iterations,
-            photons_per_iteration: photons,
-            radius: desc.integrator.params.float("radius").map(|r| r as f32),
-            alpha: 2.0 / 3.0,
-            max_depth: desc.integrator.max_depth,
-            seed: 0,
-            radius_update: RadiusUpdate::Global,
-            time_limit: None,
+        let overrides = Overrides {
+            integrator: Some("sppm".into()),
+            iterations: Some(iterations),
+            photons: Some(photons),
+            ..Default::default()
         };
-        let mut film = cherenkov_film::Film::new(&scene.film);
-        render_sppm(
-            &scene,
-            &settings,
-            0..iterations,
-            &mut film,
-            &|_| {},
-            &|| false,
-        );
+        let settings = match RenderSettings::from_scene(&desc, &overrides) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("{e}");
+                std::process::exit(1);
+            }
+        };
+        let (film, _) =
+            render(&scene, &settings, &|_| {}, &|| false).unwrap_or_else(|e| panic!("{e}"));
         let img = film.image(0.0);
         let n = img.pixels.len() as f64;
         let mut m = [0.0f64; 3];
