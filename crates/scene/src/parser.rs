@@ -255,6 +255,7 @@ impl Parser {
         }
     }
 
+    /// Reads one directive: checks that it belongs in the current block, then reads it by group.
     fn directive(
         &mut self,
         lx: &mut Lexer,
@@ -263,6 +264,48 @@ impl Parser {
         loc: Loc,
     ) -> Result<(), SceneError> {
         self.check_block(lx, t, &loc)?;
+        match t.text {
+            b"Camera" | b"Film" | b"Sampler" | b"PixelFilter" | b"Integrator" | b"Accelerator"
+            | b"ColorSpace" | b"Option" | b"WorldBegin" | b"WorldEnd" => {
+                self.options_directive(lx, base, t, loc)
+            }
+            b"Identity"
+            | b"Translate"
+            | b"Scale"
+            | b"Rotate"
+            | b"LookAt"
+            | b"Transform"
+            | b"ConcatTransform"
+            | b"CoordinateSystem"
+            | b"CoordSysTransform"
+            | b"ReverseOrientation"
+            | b"TransformTimes"
+            | b"ActiveTransform" => self.transform_directive(lx, t, loc),
+            b"AttributeBegin" | b"TransformBegin" | b"AttributeEnd" | b"TransformEnd"
+            | b"Attribute" => self.block_directive(lx, base, t, loc),
+            b"Material" | b"MakeNamedMaterial" | b"NamedMaterial" | b"Texture" => {
+                self.material_directive(lx, base, t, loc)
+            }
+            b"LightSource" | b"AreaLightSource" => self.light_directive(lx, base, t, loc),
+            b"Shape" => self.shape(lx, base, loc),
+            b"MakeNamedMedium" | b"MediumInterface" => self.medium_directive(lx, base, t, loc),
+            b"ObjectBegin" | b"ObjectEnd" | b"ObjectInstance" => self.object_directive(lx, t, loc),
+            b"Include" | b"Import" => {
+                let (name, nloc) = string_arg(lx, "a file name")?;
+                self.include(&base.join(&name), nloc)
+            }
+            // `check_block` refused every other word.
+            _ => Err(err_at(lx, Some(t), "a directive")),
+        }
+    }
+
+    /// Reads a transform directive: the CTM, named coordinate systems, orientation, motion times.
+    fn transform_directive(
+        &mut self,
+        lx: &mut Lexer,
+        t: &Token,
+        loc: Loc,
+    ) -> Result<(), SceneError> {
         match t.text {
             b"Identity" => self.set_ctm(Some(Transform::IDENTITY), loc, "Identity"),
             b"Translate" => {
@@ -323,6 +366,21 @@ impl Parser {
                     _ => return Err(err_at(lx, a.as_ref(), "StartTime, EndTime or All")),
                 };
             }
+            // `directive` sends only this group's words here.
+            _ => return Err(err_at(lx, Some(t), "a directive")),
+        }
+        Ok(())
+    }
+
+    /// Reads an options directive (camera, film, sampler, integrator, ...) or `WorldBegin`/`WorldEnd`.
+    fn options_directive(
+        &mut self,
+        lx: &mut Lexer,
+        base: &Path,
+        t: &Token,
+        loc: Loc,
+    ) -> Result<(), SceneError> {
+        match t.text {
             b"Camera" => self.camera(lx, base, loc)?,
             b"Film" => {
                 let (name, _) = string_arg(lx, "a film type")?;
@@ -387,6 +445,21 @@ impl Parser {
                 self.named_coords.insert("world".into(), self.state.ctm);
             }
             b"WorldEnd" => self.phase = Phase::Ended,
+            // `directive` sends only this group's words here.
+            _ => return Err(err_at(lx, Some(t), "a directive")),
+        }
+        Ok(())
+    }
+
+    /// Reads the begin or end of an attribute or transform block, or an `Attribute` default.
+    fn block_directive(
+        &mut self,
+        lx: &mut Lexer,
+        base: &Path,
+        t: &Token,
+        loc: Loc,
+    ) -> Result<(), SceneError> {
+        match t.text {
             b"AttributeBegin" => self.push(Block::Attribute, loc)?,
             b"TransformBegin" => self.push(Block::Transform, loc)?,
             b"AttributeEnd" => self.pop(Block::Attribute, loc)?,
@@ -417,7 +490,21 @@ impl Parser {
                     list.push(param);
                 }
             }
-            b"Shape" => self.shape(lx, base, loc)?,
+            // `directive` sends only this group's words here.
+            _ => return Err(err_at(lx, Some(t), "a directive")),
+        }
+        Ok(())
+    }
+
+    /// Reads a material or texture directive: anonymous and named materials, their use, textures.
+    fn material_directive(
+        &mut self,
+        lx: &mut Lexer,
+        base: &Path,
+        t: &Token,
+        loc: Loc,
+    ) -> Result<(), SceneError> {
+        match t.text {
             b"Material" => {
                 let (ty, _) = string_arg(lx, "a material type")?;
                 let mut p = parse_params(lx, base)?;
@@ -457,43 +544,64 @@ impl Parser {
                     }
                 }
             }
-            b"Texture" => {
-                let (name, _) = string_arg(lx, "a texture name")?;
-                let (value, vloc) = string_arg(lx, "a texture value type (float or spectrum)")?;
-                let (class, _) = string_arg(lx, "a texture class (imagemap, constant, ...)")?;
-                let mut p = parse_params(lx, base)?;
-                p.add_defaults(&self.state.attributes.texture);
-                let value = match value.as_str() {
-                    "float" => TextureValue::Float,
-                    "spectrum" | "color" | "rgb" => TextureValue::Spectrum,
-                    _ => {
-                        return Err(SceneError::new(
-                            vloc,
-                            format!("expected \"float\" or \"spectrum\" as the texture type, found \"{value}\""),
-                        ))
-                    }
-                };
-                let desc = textures::build(
-                    name.clone(),
-                    value,
-                    &class,
-                    &mut p,
-                    loc,
-                    base,
-                    &self.tables,
-                    &mut self.scene.warnings,
-                );
-                p.report_unused(
-                    &format!("Texture \"{name}\" (\"{class}\")"),
-                    &mut self.scene.warnings,
-                );
-                let idx = self.scene.textures.len() as u32;
-                self.scene.textures.push(desc);
-                match value {
-                    TextureValue::Float => self.tables.float_textures.insert(name, idx),
-                    TextureValue::Spectrum => self.tables.spectrum_textures.insert(name, idx),
-                };
+            b"Texture" => self.texture(lx, base, loc)?,
+            // `directive` sends only this group's words here.
+            _ => return Err(err_at(lx, Some(t), "a directive")),
+        }
+        Ok(())
+    }
+
+    /// Reads a `Texture`: its name, value type and class, and the texture they describe.
+    fn texture(&mut self, lx: &mut Lexer, base: &Path, loc: Loc) -> Result<(), SceneError> {
+        let (name, _) = string_arg(lx, "a texture name")?;
+        let (value, vloc) = string_arg(lx, "a texture value type (float or spectrum)")?;
+        let (class, _) = string_arg(lx, "a texture class (imagemap, constant, ...)")?;
+        let mut p = parse_params(lx, base)?;
+        p.add_defaults(&self.state.attributes.texture);
+        let value = match value.as_str() {
+            "float" => TextureValue::Float,
+            "spectrum" | "color" | "rgb" => TextureValue::Spectrum,
+            _ => {
+                return Err(SceneError::new(
+                    vloc,
+                    format!(
+                        "expected \"float\" or \"spectrum\" as the texture type, found \"{value}\""
+                    ),
+                ))
             }
+        };
+        let desc = textures::build(
+            name.clone(),
+            value,
+            &class,
+            &mut p,
+            loc,
+            base,
+            &self.tables,
+            &mut self.scene.warnings,
+        );
+        p.report_unused(
+            &format!("Texture \"{name}\" (\"{class}\")"),
+            &mut self.scene.warnings,
+        );
+        let idx = self.scene.textures.len() as u32;
+        self.scene.textures.push(desc);
+        match value {
+            TextureValue::Float => self.tables.float_textures.insert(name, idx),
+            TextureValue::Spectrum => self.tables.spectrum_textures.insert(name, idx),
+        };
+        Ok(())
+    }
+
+    /// Reads a light: a `LightSource`, or the `AreaLightSource` of the shapes that follow.
+    fn light_directive(
+        &mut self,
+        lx: &mut Lexer,
+        base: &Path,
+        t: &Token,
+        loc: Loc,
+    ) -> Result<(), SceneError> {
+        match t.text {
             b"LightSource" => {
                 if self.current_object.is_some() {
                     return Err(SceneError::new(
@@ -527,6 +635,21 @@ impl Parser {
                     &mut self.scene.warnings,
                 );
             }
+            // `directive` sends only this group's words here.
+            _ => return Err(err_at(lx, Some(t), "a directive")),
+        }
+        Ok(())
+    }
+
+    /// Reads a medium directive: a named medium, or the medium interface of what follows.
+    fn medium_directive(
+        &mut self,
+        lx: &mut Lexer,
+        base: &Path,
+        t: &Token,
+        loc: Loc,
+    ) -> Result<(), SceneError> {
+        match t.text {
             b"MakeNamedMedium" => {
                 let (name, _) = string_arg(lx, "a medium name")?;
                 let mut p = parse_params(lx, base)?;
@@ -558,6 +681,15 @@ impl Parser {
                 };
                 self.state.media = Some((inside, outside));
             }
+            // `directive` sends only this group's words here.
+            _ => return Err(err_at(lx, Some(t), "a directive")),
+        }
+        Ok(())
+    }
+
+    /// Reads an object directive: the begin or end of an object prototype, or an instance of one.
+    fn object_directive(&mut self, lx: &mut Lexer, t: &Token, loc: Loc) -> Result<(), SceneError> {
+        match t.text {
             b"ObjectBegin" => {
                 let (name, nloc) = string_arg(lx, "an object name")?;
                 if self.current_object.is_some() {
@@ -612,11 +744,7 @@ impl Parser {
                     }
                 }
             }
-            b"Include" | b"Import" => {
-                let (name, nloc) = string_arg(lx, "a file name")?;
-                self.include(&base.join(&name), nloc)?;
-            }
-            // `check_block` refused every other word.
+            // `directive` sends only this group's words here.
             _ => return Err(err_at(lx, Some(t), "a directive")),
         }
         Ok(())
