@@ -18,9 +18,13 @@ use cherenkov_core::rng::hash_key;
 use cherenkov_core::SurfaceHit;
 use cherenkov_film::{Camera, Filter};
 use cherenkov_geometry::Geometry;
-use cherenkov_scene::{AreaLightDesc, FloatTex, LightKind, Scene, SpectrumDesc, Transform};
+use cherenkov_scene::{
+    AreaLightDesc, FloatTex, LightDesc, LightKind, ParamList, Scene, ShapeDesc, SpectrumDesc,
+    Transform,
+};
 use cherenkov_shading::texture::TexInput;
 use cherenkov_shading::{Materials, Spectrum, SpectrumUsage};
+use std::path::Path;
 
 /// Everything the integrators need, built once per render.
 pub struct RenderScene {
@@ -192,7 +196,6 @@ fn illuminant(desc: &SpectrumDesc) -> Result<(Spectrum, f32), String> {
     Ok((s, norm))
 }
 
-/// Per world primitive, the alpha input of its shape (partial or textured alpha only).
 /// `message` located at `loc`, unless it already starts with a location (`file:line:col: `) of its
 /// own, which is more precise (a parameter, or a line of a file the directive reads): one location
 /// per message.
@@ -211,6 +214,7 @@ fn located(loc: &cherenkov_scene::Loc, message: String) -> String {
     }
 }
 
+/// Per world primitive, the alpha input of its shape (partial or textured alpha only).
 fn alpha_table(scene: &Scene, geometry: &Geometry) -> (Vec<u32>, Vec<TexInput>) {
     let mut inputs = Vec::new();
     let mut table = Vec::new();
@@ -255,188 +259,40 @@ impl RenderScene {
         let mut geometry = Geometry::from_scene(scene).map_err(|e| e.to_string())?;
         let materials = Materials::from_scene(scene)?;
         warnings.extend(materials.warnings().iter().cloned());
-        let (lo, hi) = geometry.bounds();
-        let (scene_center, scene_radius) = if lo.x <= hi.x {
-            ((lo + hi) * 0.5, ((hi - lo) * 0.5).length().max(1e-3))
-        } else {
-            (Vec3::ZERO, 1.0)
+        let (scene_center, scene_radius) = bounding_sphere(&geometry);
+        let mut builder = LightBuilder {
+            scene,
+            geometry: &mut geometry,
+            warnings: &mut warnings,
+            lights: Vec::new(),
+            cherenkov_media: None,
         };
-
-        let mut lights = Vec::new();
-        // The scene's media for particle tracking, made when the first Cherenkov light needs them.
-        let mut cherenkov_media: Option<SceneMedia> = None;
         for (shape_index, shape) in scene.shapes.iter().enumerate() {
-            let Some(area) = &shape.area_light else {
-                continue;
-            };
-            match area {
-                AreaLightDesc::Diffuse {
-                    l,
-                    two_sided,
-                    scale,
-                    power,
-                } => {
-                    let (spectrum, norm) = illuminant(l).map_err(|e| located(&shape.loc, e))?;
-                    let mut k = scale * norm;
-                    let prims = geometry.shape_primitives(shape_index);
-                    if let Some(phi) = power {
-                        let area: f32 = prims.clone().map(|p| geometry.primitive_area(p)).sum();
-                        let sides = if *two_sided { 2.0 } else { 1.0 };
-                        let k_e = area * PI * sides;
-                        if k_e > 0.0 {
-                            k *= phi / k_e;
-                        }
-                    }
-                    for prim in prims {
-                        let id = lights.len() as u32;
-                        geometry.set_primitive_light(prim, id);
-                        lights.push(Light::Area(AreaLight {
-                            prim,
-                            l: spectrum.clone(),
-                            scale: k,
-                            two_sided: *two_sided,
-                        }));
-                    }
-                }
-                AreaLightDesc::Cherenkov(params) => {
-                    let media = cherenkov_media
-                        .get_or_insert_with(|| SceneMedia::new(scene, &geometry, &mut warnings));
-                    let prims = geometry.shape_primitives(shape_index);
-                    let key = 1 << 32 | shape_index as u64;
-                    let light = surface_light(params, prims, media, &geometry, key, &mut warnings)
-                        .map_err(|e| located(&shape.loc, e))?;
-                    lights.push(Light::Cherenkov(light));
-                }
-            }
+            builder.shape_lights(shape_index, shape)?;
         }
-
         for (index, light) in scene.lights.iter().enumerate() {
-            let t = &light.transform;
-            let err = |e: String| located(&light.loc, e);
-            match &light.kind {
-                LightKind::Point {
-                    from,
-                    intensity,
-                    scale,
-                    power,
-                } => {
-                    let (i, norm) = illuminant(intensity).map_err(err)?;
-                    let mut k = scale * norm;
-                    if let Some(phi) = power {
-                        k *= phi / (4.0 * PI);
-                    }
-                    lights.push(Light::Point(PointLight {
-                        position: v3(t.point(p3(*from))),
-                        i,
-                        scale: k,
-                    }));
-                }
-                LightKind::Spot {
-                    from,
-                    to,
-                    cone_angle,
-                    cone_delta,
-                    intensity,
-                    scale,
-                    power,
-                } => {
-                    let (i, norm) = illuminant(intensity).map_err(err)?;
-                    let pos = v3(t.point(p3(*from)));
-                    let axis = (v3(t.point(p3(*to))) - pos).normalize_or_zero();
-                    if axis == Vec3::ZERO {
-                        return Err(format!("{}: spot light with from == to", light.loc));
-                    }
-                    let cos_total_width = cone_angle.to_radians().cos();
-                    let cos_falloff_start = (cone_angle - cone_delta).max(0.0).to_radians().cos();
-                    let mut k = scale * norm;
-                    if let Some(phi) = power {
-                        let solid = 2.0
-                            * PI
-                            * ((1.0 - cos_falloff_start)
-                                + (cos_falloff_start - cos_total_width) / 2.0);
-                        k *= phi / solid;
-                    }
-                    lights.push(Light::Spot(SpotLight {
-                        position: pos,
-                        frame: Frame::from_normal(axis),
-                        i,
-                        scale: k,
-                        cos_falloff_start,
-                        cos_total_width,
-                    }));
-                }
-                LightKind::Distant {
-                    from,
-                    to,
-                    radiance,
-                    scale,
-                    illuminance,
-                } => {
-                    let (l, norm) = illuminant(radiance).map_err(err)?;
-                    let w = v3(t.vector([
-                        (from[0] - to[0]) as f64,
-                        (from[1] - to[1]) as f64,
-                        (from[2] - to[2]) as f64,
-                    ]));
-                    if w.length_squared() == 0.0 {
-                        return Err(format!("{}: distant light with from == to", light.loc));
-                    }
-                    let k = match illuminance {
-                        Some(e) => scale * norm * e,
-                        None => scale * norm,
-                    };
-                    lights.push(Light::Distant(DistantLight::new(w, l, k)));
-                }
-                LightKind::Infinite {
-                    radiance,
-                    filename,
-                    equal_area,
-                    scale,
-                    illuminance,
-                } => {
-                    if illuminance.is_some() {
-                        warnings.push(format!(
-                            "{}: infinite light 'illuminance' is not supported; using 'scale'",
-                            light.loc
-                        ));
-                    }
-                    match filename {
-                        Some(path) => {
-                            if *equal_area {
-                                warnings.push(format!(
-                                    "{}: equal-area environment maps are read as equirectangular",
-                                    light.loc
-                                ));
-                            }
-                            let img = cherenkov_shading::load_image(path).map_err(err)?;
-                            let map = crate::light::EnvironmentMap::new(
-                                img.width, img.height, img.pixels,
-                            );
-                            let mut k = *scale;
-                            if let Some(SpectrumDesc::Rgb(rgb)) = radiance {
-                                // pbrt-v3 multiplies the map by L.
-                                k *= (rgb[0] + rgb[1] + rgb[2]) / 3.0;
-                            }
-                            lights.push(Light::Infinite(InfiniteLight::image(map, k, rotation(t))));
-                        }
-                        None => {
-                            let desc = radiance
-                                .clone()
-                                .unwrap_or(SpectrumDesc::Rgb([1.0, 1.0, 1.0]));
-                            let (l, norm) = illuminant(&desc).map_err(err)?;
-                            lights.push(Light::Infinite(InfiniteLight::constant(l, scale * norm)));
-                        }
-                    }
-                }
-                LightKind::Cherenkov(params) => {
-                    let media = cherenkov_media
-                        .get_or_insert_with(|| SceneMedia::new(scene, &geometry, &mut warnings));
-                    let l = beam_light(params, t, media, &geometry, index as u64, &mut warnings)
-                        .map_err(err)?;
-                    lights.push(Light::Cherenkov(l));
-                }
-            }
+            builder.light_source(index, light)?;
         }
+        let lights = builder.lights;
+        Self::assemble(
+            scene,
+            geometry,
+            materials,
+            lights,
+            (scene_center, scene_radius),
+            warnings,
+        )
+    }
+
+    /// The final assembly: light preprocessing and sampling, alpha, interfaces, media, camera.
+    fn assemble(
+        scene: &Scene,
+        geometry: Geometry,
+        materials: Materials,
+        mut lights: Vec<Light>,
+        (scene_center, scene_radius): (Vec3, f32),
+        mut warnings: Vec<String>,
+    ) -> Result<RenderScene, String> {
         for l in &mut lights {
             l.preprocess(scene_center, scene_radius);
         }
@@ -478,5 +334,269 @@ impl RenderScene {
             alpha_inputs,
             has_interfaces,
         })
+    }
+}
+
+/// Centre and radius of the geometry's bounding sphere (the origin and 1 for an empty scene).
+fn bounding_sphere(geometry: &Geometry) -> (Vec3, f32) {
+    let (lo, hi) = geometry.bounds();
+    if lo.x <= hi.x {
+        ((lo + hi) * 0.5, ((hi - lo) * 0.5).length().max(1e-3))
+    } else {
+        (Vec3::ZERO, 1.0)
+    }
+}
+
+/// The scene's lights while they are built: area lights first, then `LightSource` lights.
+struct LightBuilder<'a> {
+    scene: &'a Scene,
+    geometry: &'a mut Geometry,
+    warnings: &'a mut Vec<String>,
+    lights: Vec<Light>,
+    /// The scene's media for particle tracking, made when the first Cherenkov light needs them.
+    cherenkov_media: Option<SceneMedia>,
+}
+
+impl LightBuilder<'_> {
+    /// Adds the lights of one shape's area light, if it has one.
+    fn shape_lights(&mut self, shape_index: usize, shape: &ShapeDesc) -> Result<(), String> {
+        let Some(area) = &shape.area_light else {
+            return Ok(());
+        };
+        match area {
+            AreaLightDesc::Diffuse {
+                l,
+                two_sided,
+                scale,
+                power,
+            } => self.area_lights(shape_index, shape, l, *two_sided, *scale, *power),
+            AreaLightDesc::Cherenkov(params) => self.surface_light(shape_index, shape, params),
+        }
+    }
+
+    /// Adds a diffuse area light: one light per primitive of the shape, `power` shared by area.
+    fn area_lights(
+        &mut self,
+        shape_index: usize,
+        shape: &ShapeDesc,
+        l: &SpectrumDesc,
+        two_sided: bool,
+        scale: f32,
+        power: Option<f32>,
+    ) -> Result<(), String> {
+        let geometry = &mut *self.geometry;
+        let (spectrum, norm) = illuminant(l).map_err(|e| located(&shape.loc, e))?;
+        let mut k = scale * norm;
+        let prims = geometry.shape_primitives(shape_index);
+        if let Some(phi) = power {
+            let area: f32 = prims.clone().map(|p| geometry.primitive_area(p)).sum();
+            let sides = if two_sided { 2.0 } else { 1.0 };
+            let k_e = area * PI * sides;
+            if k_e > 0.0 {
+                k *= phi / k_e;
+            }
+        }
+        for prim in prims {
+            let id = self.lights.len() as u32;
+            geometry.set_primitive_light(prim, id);
+            self.lights.push(Light::Area(AreaLight {
+                prim,
+                l: spectrum.clone(),
+                scale: k,
+                two_sided,
+            }));
+        }
+        Ok(())
+    }
+
+    /// Adds a Cherenkov surface light: particles leaving the shape's surface.
+    fn surface_light(
+        &mut self,
+        shape_index: usize,
+        shape: &ShapeDesc,
+        params: &ParamList,
+    ) -> Result<(), String> {
+        let (scene, geometry) = (self.scene, &*self.geometry);
+        let warnings = &mut *self.warnings;
+        let media = self
+            .cherenkov_media
+            .get_or_insert_with(|| SceneMedia::new(scene, geometry, warnings));
+        let prims = geometry.shape_primitives(shape_index);
+        let key = 1 << 32 | shape_index as u64;
+        let light = surface_light(params, prims, media, geometry, key, warnings)
+            .map_err(|e| located(&shape.loc, e))?;
+        self.lights.push(Light::Cherenkov(light));
+        Ok(())
+    }
+
+    /// Adds the light of one `LightSource` directive (`index` keys a Cherenkov beam's particles).
+    fn light_source(&mut self, index: usize, light: &LightDesc) -> Result<(), String> {
+        let built = match &light.kind {
+            LightKind::Point { .. } | LightKind::Spot { .. } | LightKind::Distant { .. } => {
+                analytic_light(light)?
+            }
+            LightKind::Infinite {
+                radiance,
+                filename,
+                equal_area,
+                scale,
+                illuminance,
+            } => infinite_light(
+                light,
+                radiance.as_ref(),
+                filename.as_deref(),
+                *equal_area,
+                *scale,
+                *illuminance,
+                self.warnings,
+            )?,
+            LightKind::Cherenkov(params) => {
+                let (scene, geometry) = (self.scene, &*self.geometry);
+                let warnings = &mut *self.warnings;
+                let media = self
+                    .cherenkov_media
+                    .get_or_insert_with(|| SceneMedia::new(scene, geometry, warnings));
+                let t = &light.transform;
+                let l = beam_light(params, t, media, geometry, index as u64, warnings)
+                    .map_err(|e| located(&light.loc, e))?;
+                Light::Cherenkov(l)
+            }
+        };
+        self.lights.push(built);
+        Ok(())
+    }
+}
+
+/// A point, spot or distant light, placed by the light's transform (any other kind is a caller's
+/// mistake, reported as an error).
+fn analytic_light(light: &LightDesc) -> Result<Light, String> {
+    let t = &light.transform;
+    let err = |e: String| located(&light.loc, e);
+    match &light.kind {
+        LightKind::Point {
+            from,
+            intensity,
+            scale,
+            power,
+        } => {
+            let (i, norm) = illuminant(intensity).map_err(err)?;
+            let mut k = scale * norm;
+            if let Some(phi) = power {
+                k *= phi / (4.0 * PI);
+            }
+            Ok(Light::Point(PointLight {
+                position: v3(t.point(p3(*from))),
+                i,
+                scale: k,
+            }))
+        }
+        LightKind::Spot {
+            from,
+            to,
+            cone_angle,
+            cone_delta,
+            intensity,
+            scale,
+            power,
+        } => {
+            let (i, norm) = illuminant(intensity).map_err(err)?;
+            let pos = v3(t.point(p3(*from)));
+            let axis = (v3(t.point(p3(*to))) - pos).normalize_or_zero();
+            if axis == Vec3::ZERO {
+                return Err(format!("{}: spot light with from == to", light.loc));
+            }
+            let cos_total_width = cone_angle.to_radians().cos();
+            let cos_falloff_start = (cone_angle - cone_delta).max(0.0).to_radians().cos();
+            let mut k = scale * norm;
+            if let Some(phi) = power {
+                let solid = 2.0
+                    * PI
+                    * ((1.0 - cos_falloff_start) + (cos_falloff_start - cos_total_width) / 2.0);
+                k *= phi / solid;
+            }
+            Ok(Light::Spot(SpotLight {
+                position: pos,
+                frame: Frame::from_normal(axis),
+                i,
+                scale: k,
+                cos_falloff_start,
+                cos_total_width,
+            }))
+        }
+        LightKind::Distant {
+            from,
+            to,
+            radiance,
+            scale,
+            illuminance,
+        } => {
+            let (l, norm) = illuminant(radiance).map_err(err)?;
+            let w = v3(t.vector([
+                (from[0] - to[0]) as f64,
+                (from[1] - to[1]) as f64,
+                (from[2] - to[2]) as f64,
+            ]));
+            if w.length_squared() == 0.0 {
+                return Err(format!("{}: distant light with from == to", light.loc));
+            }
+            let k = match illuminance {
+                Some(e) => scale * norm * e,
+                None => scale * norm,
+            };
+            Ok(Light::Distant(DistantLight::new(w, l, k)))
+        }
+        LightKind::Infinite { .. } | LightKind::Cherenkov(_) => Err(format!(
+            "{}: expected a point, spot or distant light",
+            light.loc
+        )),
+    }
+}
+
+/// An infinite light: an environment image (scaled by an RGB `L`, as pbrt-v3 does) or a constant
+/// radiance.
+fn infinite_light(
+    light: &LightDesc,
+    radiance: Option<&SpectrumDesc>,
+    filename: Option<&Path>,
+    equal_area: bool,
+    scale: f32,
+    illuminance: Option<f32>,
+    warnings: &mut Vec<String>,
+) -> Result<Light, String> {
+    let err = |e: String| located(&light.loc, e);
+    if illuminance.is_some() {
+        warnings.push(format!(
+            "{}: infinite light 'illuminance' is not supported; using 'scale'",
+            light.loc
+        ));
+    }
+    match filename {
+        Some(path) => {
+            if equal_area {
+                warnings.push(format!(
+                    "{}: equal-area environment maps are read as equirectangular",
+                    light.loc
+                ));
+            }
+            let img = cherenkov_shading::load_image(path).map_err(err)?;
+            let map = crate::light::EnvironmentMap::new(img.width, img.height, img.pixels);
+            let mut k = scale;
+            if let Some(SpectrumDesc::Rgb(rgb)) = radiance {
+                // pbrt-v3 multiplies the map by L.
+                k *= (rgb[0] + rgb[1] + rgb[2]) / 3.0;
+            }
+            Ok(Light::Infinite(InfiniteLight::image(
+                map,
+                k,
+                rotation(&light.transform),
+            )))
+        }
+        None => {
+            let desc = radiance
+                .cloned()
+                .unwrap_or(SpectrumDesc::Rgb([1.0, 1.0, 1.0]));
+            let (l, norm) = illuminant(&desc).map_err(err)?;
+            Ok(Light::Infinite(InfiniteLight::constant(l, scale * norm)))
+        }
     }
 }
