@@ -1,0 +1,239 @@
+//! The camera pass: one camera path per pixel, its direct light and its visible point (the first vertex
+//! whose BSDF has a non-specular part), and the compact keys and grid the photon pass searches.
+
+use super::wavelengths::bsdf_at;
+use super::Iteration;
+use crate::integrator::grid::VisiblePointGrid;
+use crate::light::sampling::{estimate_direct, ShadingPoint};
+use crate::light::Light;
+use crate::sampler::Sampler;
+use cherenkov_core::interaction::NONE;
+use cherenkov_core::math::{Vec2, Vec3};
+use cherenkov_core::ray::{spawn_ray, Ray};
+use cherenkov_core::spectrum::SampledSpectrum;
+use cherenkov_film::PixelBounds;
+use cherenkov_shading::{Bsdf, TransportMode};
+use rayon::prelude::*;
+
+/// Pixels per parallel task of the camera pass (at least): a camera path is short work, so tasks of a
+/// few dozen pixels keep rayon's scheduling cost small. Any value gives the same image.
+const CAMERA_PIXELS_PER_TASK: usize = 64;
+
+/// A camera path's first non-specular vertex.
+#[derive(Clone, Debug)]
+pub(super) struct VisiblePoint {
+    pub(super) p: Vec3,
+    /// Geometric normal facing the camera side.
+    pub(super) n_face: Vec3,
+    pub(super) wo: Vec3,
+    pub(super) bsdf: Bsdf,
+    pub(super) beta: SampledSpectrum,
+    /// Camera-path vertex index of this point (1 = first hit).
+    pub(super) depth: u32,
+}
+
+/// What a photon needs to know of a visible point before evaluating its BSDF: compact (64 bytes), so
+/// the candidate loop of the photon pass touches little memory. Most visible points are Lambertian,
+/// and for them the key holds the BSDF's value too, so the full visible point is never touched.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct VisiblePointKey {
+    pub(super) p: Vec3,
+    /// Squared search radius; 0 where the pixel has no visible point.
+    pub(super) r2: f32,
+    pub(super) n_face: Vec3,
+    pub(super) depth: u32,
+    /// Shading normal turned to the camera's side (Lambertian points only).
+    pub(super) ns_face: Vec3,
+    /// The BSDF is Lambertian with value `f`.
+    pub(super) lambertian: bool,
+    /// The BSDF transmits: photons arriving from the far side of the surface count.
+    pub(super) transmits: bool,
+    pub(super) f: SampledSpectrum,
+}
+
+/// The key of a pixel without a visible point: photons never deposit there.
+pub(super) const NO_VISIBLE_POINT: VisiblePointKey = VisiblePointKey {
+    p: Vec3::ZERO,
+    r2: 0.0,
+    n_face: Vec3::ZERO,
+    depth: u32::MAX / 2,
+    ns_face: Vec3::ZERO,
+    lambertian: false,
+    transmits: false,
+    f: SampledSpectrum::zero(),
+};
+
+/// The camera pass's output that the photon pass reads: per pixel the visible point (if any) and its
+/// key, and the grid over the keys. Allocated once per render and refilled by every iteration.
+pub(super) struct VisiblePoints {
+    /// Per pixel, the visible point of this iteration's camera path.
+    pub(super) vps: Vec<Option<VisiblePoint>>,
+    /// Per pixel, the visible point's key ([`NO_VISIBLE_POINT`] where there is none).
+    pub(super) keys: Vec<VisiblePointKey>,
+    /// Grid over the keys' search spheres.
+    pub(super) grid: VisiblePointGrid,
+}
+
+impl VisiblePoints {
+    /// Buffers for `npix` pixels.
+    pub(super) fn new(npix: usize) -> Self {
+        VisiblePoints {
+            vps: vec![None; npix],
+            keys: vec![NO_VISIBLE_POINT; npix],
+            grid: VisiblePointGrid::default(),
+        }
+    }
+
+    /// Makes the keys of this iteration's visible points, pixel `i`'s with squared radius `r2_of(i)`,
+    /// and rebuilds the grid over them; returns the grid's entry count.
+    pub(super) fn rebuild(&mut self, r2_of: impl Fn(usize) -> f32) -> usize {
+        for (i, (k, v)) in self.keys.iter_mut().zip(&self.vps).enumerate() {
+            *k = match v {
+                Some(v) => key_of(v, r2_of(i)),
+                None => NO_VISIBLE_POINT,
+            };
+        }
+        let keys = &self.keys;
+        self.grid
+            .rebuild(keys.len(), |i| (keys[i].p, keys[i].r2.sqrt()));
+        self.grid.entry_count()
+    }
+}
+
+/// The key of visible point `v` with squared search radius `r2`.
+fn key_of(v: &VisiblePoint, r2: f32) -> VisiblePointKey {
+    let lambert = v.bsdf.lambertian();
+    let (f, ns) = lambert.unwrap_or((SampledSpectrum::zero(), Vec3::ZERO));
+    // Lambertian only if the shading normal's and the geometric normal's sides agree
+    // for wo (otherwise the general path decides).
+    let ns_face = if ns.dot(v.wo) >= 0.0 { ns } else { -ns };
+    let lambertian = lambert.is_some() && v.bsdf.geometric_normal().dot(v.wo) != 0.0;
+    VisiblePointKey {
+        p: v.p,
+        r2,
+        n_face: v.n_face,
+        depth: v.depth,
+        ns_face,
+        lambertian,
+        transmits: v.bsdf.flags().is_transmissive(),
+        f,
+    }
+}
+
+/// Camera pass over the pixels of `b` in parallel: pixel `i` (row-major) gets its direct estimate in
+/// `lds[i]` and its visible point in `vps[i]`.
+pub(super) fn camera_pass(
+    ctx: &Iteration,
+    b: PixelBounds,
+    lds: &mut [SampledSpectrum],
+    vps: &mut [Option<VisiblePoint>],
+) {
+    lds.par_iter_mut()
+        .zip(vps.par_iter_mut())
+        .enumerate()
+        .with_min_len(CAMERA_PIXELS_PER_TASK)
+        .for_each(|(i, (ld, vp))| {
+            let (x, y) = super::pixel_at(b, i);
+            (*ld, *vp) = camera_path(ctx, x, y);
+        });
+}
+
+/// Glossy lobes narrower than this (microfacet alpha) make no visible point: photons would have to arrive
+/// inside the lobe to be seen there, which they practically never do (a `substrate` floor of alpha 0.001
+/// came out 15-24 % too dark), so the camera path samples them instead.
+pub const SHARP_GLOSSY_ALPHA: f32 = 0.01;
+
+/// Camera pass for one pixel: the direct estimate and the visible point, if any.
+fn camera_path(ctx: &Iteration, x: u32, y: u32) -> (SampledSpectrum, Option<VisiblePoint>) {
+    let Iteration {
+        scene,
+        settings,
+        w,
+        index: iteration,
+    } = *ctx;
+    let mut sampler = Sampler::for_key(&[
+        settings.seed,
+        iteration as u64,
+        ((y as u64) << 32) | x as u64,
+        1,
+    ]);
+    let fs = scene.filter.sample(sampler.get_2d());
+    let p_raster = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + fs.offset;
+    let mut ray: Ray = scene.camera.generate_ray(p_raster, sampler.get_2d());
+    let mut beta = SampledSpectrum::splat(fs.weight);
+    let mut ld = SampledSpectrum::zero();
+    let mut single = false;
+    let mut depth = 0u32;
+    let mut specular = true;
+    loop {
+        let Some(hit) = scene.intersect_surface(&ray) else {
+            // After a specular chain the full emission counts; after a sharp glossy bounce its
+            // direct light (MIS over light and BSDF samples) already holds it.
+            if specular {
+                for &i in &scene.infinite_lights {
+                    ld += beta * scene.lights[i].le_escaped(ray.d, w);
+                }
+            }
+            break;
+        };
+        let wo = -ray.d.normalize();
+        if hit.light != NONE && specular {
+            if let Light::Area(area) = &scene.lights[hit.light as usize] {
+                ld += beta * area.l(hit.ng, wo, w);
+            }
+        }
+        if depth == settings.max_depth {
+            break;
+        }
+        depth += 1;
+        let u = sampler.get_1d();
+        let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut beta, u);
+        // A glossy lobe too sharp for a density estimate to resolve is followed like a specular one
+        // (after its direct light), as pbrt-v3's SPPM follows glossy surfaces; at the last bounce
+        // the visible point is made anyway.
+        let sharp = depth < settings.max_depth
+            && bsdf
+                .sharpest_glossy_alpha()
+                .is_some_and(|a| a < SHARP_GLOSSY_ALPHA);
+        let sp = ShadingPoint {
+            hit: &hit,
+            wo,
+            bsdf: &bsdf,
+        };
+        if sharp {
+            ld += beta * estimate_direct(scene, &sp, w, &mut sampler);
+        } else if bsdf.flags().has_non_specular() {
+            ld += beta * estimate_direct(scene, &sp, w, &mut sampler);
+            let n_face = if hit.ng.dot(wo) >= 0.0 {
+                hit.ng
+            } else {
+                -hit.ng
+            };
+            return (
+                ld,
+                Some(VisiblePoint {
+                    p: hit.p,
+                    n_face,
+                    wo,
+                    bsdf,
+                    beta,
+                    depth,
+                }),
+            );
+        }
+        let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
+        let Some(bs) = bsdf.sample_f(wo, uc, u2, TransportMode::Radiance) else {
+            break;
+        };
+        if !(bs.pdf > 0.0) || bs.f.is_black() {
+            break;
+        }
+        beta *= bs.f * (bs.wi.dot(hit.ns).abs() / bs.pdf);
+        if beta.has_non_finite() || beta.is_black() {
+            break;
+        }
+        specular = bs.flags.is_specular();
+        ray = spawn_ray(hit.p, hit.ng, bs.wi);
+    }
+    (ld, None)
+}

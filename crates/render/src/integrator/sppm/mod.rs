@@ -1,0 +1,263 @@
+//! Spectral stochastic progressive photon mapping (Hachisuka & Jensen 2009) whose iterations merge
+//! exactly.
+//!
+//! Iteration i is a pure function of (scene, settings, seed, i):
+//! - its wavelengths: four wavelengths stratified over iterations ([`iteration_wavelengths`]), shared
+//!   by the camera pass and the photon pass, so a photon and the visible point it lands on agree on
+//!   lambda. A wavelength-dependent event (dispersion, a Cherenkov cone) keeps one wavelength and
+//!   scales its throughput by 4 instead of changing the iteration's pdfs, so earlier contributions keep
+//!   all four. The camera sub-path keeps slot 0; photon j keeps slot j mod 4 ([`photon_hero_slot`]:
+//!   it traces the wavelengths rotated to that slot). Where both sub-paths kept one wavelength they
+//!   meet only if they kept the same slot (a quarter of such photons), and then with 4 x 4: the mean
+//!   over photons is the unbiased 4 x (camera x photon) at slot 0, the estimate of one path that
+//!   kept one wavelength (docs/sppm.md, "Wavelengths");
+//! - its radius: Knaus & Zwicker's global schedule ([`super::radius`]);
+//! - its random numbers: streams keyed by (seed, i, pixel) and (seed, i, photon).
+//!
+//! The film receives one sample of weight 1 per pixel and iteration (the iteration's estimate), so a
+//! render of iterations [a, b) is a sum that adds exactly to any other range (up to float summation
+//! order of the film's f64 sums). pbrt-v3's per-pixel radius update is kept as an option
+//! ([`RadiusUpdate::Pixel`]) for comparison with pbrt; it ties iterations together and cannot be split.
+//!
+//! Visible points are made at the first vertex of the camera path whose BSDF has a non-specular part
+//! (diffuse or glossy): glossy surfaces make visible points too, so an all-glossy scene (pbrt-v3's SPPM
+//! aborts on the coffee scene) renders; the density estimate uses the full BSDF there.
+//!
+//! `max_depth` counts bounces of the whole light path, as the path tracer does: a photon's j-th hit
+//! may deposit at a visible point made at camera vertex d only if j + d - 1 <= max_depth, and direct
+//! light at visible points (next-event estimation with MIS over light and BSDF sampling) counts as
+//! d bounces. So SPPM and the path tracer converge to the same image, through glass too. (pbrt-v3's SPPM
+//! caps the camera and photon sub-paths separately, which lets paths through the glass sphere grow
+//! longer than its path tracer's; see docs.)
+//!
+//! Photons of lights that next-event estimation reaches deposit from their second hit on; photons of
+//! other lights ([`crate::light::Light::reachable_by_nee`] false) from their first hit.
+
+mod camera;
+mod estimate;
+mod photons;
+mod wavelengths;
+
+pub use camera::SHARP_GLOSSY_ALPHA;
+pub use wavelengths::{iteration_wavelengths, photon_hero_slot};
+
+use super::radius::radius_squared;
+use crate::scene::RenderScene;
+use camera::{camera_pass, VisiblePoints};
+use cherenkov_core::math::Vec2;
+use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
+use cherenkov_film::{Film, PixelBounds};
+use estimate::{
+    add_global_estimate, add_pixel_estimate, density_scale, update_pixel_radii, PixelRadius,
+};
+use photons::{photon_pass, PhotonSums};
+use std::ops::Range;
+use std::time::{Duration, Instant};
+
+/// How the search radius shrinks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RadiusUpdate {
+    /// One radius per iteration (Knaus & Zwicker 2011): mergeable.
+    Global,
+    /// pbrt-v3's per-pixel update from photon statistics: not mergeable.
+    Pixel,
+}
+
+/// SPPM settings (pbrt's `Integrator "sppm"` parameters plus ours).
+#[derive(Clone, Debug)]
+pub struct SppmSettings {
+    /// Total iterations of the render (the radius schedule and shard ranges refer to these).
+    pub iterations: u32,
+    /// Photons traced per iteration.
+    pub photons_per_iteration: u64,
+    /// Initial radius; `None` picks one from the pixel footprint ([`auto_radius`]).
+    pub radius: Option<f32>,
+    /// Radius shrink parameter (Knaus & Zwicker alpha; pbrt's gamma = 2/3 by default).
+    pub alpha: f64,
+    /// Bounces of the whole light path.
+    pub max_depth: u32,
+    /// Seed.
+    pub seed: u64,
+    /// Radius schedule.
+    pub radius_update: RadiusUpdate,
+    /// Stop after the last whole iteration that ends within this time.
+    pub time_limit: Option<Duration>,
+}
+
+/// Progress of an SPPM render.
+#[derive(Clone, Copy, Debug)]
+pub struct SppmProgress {
+    /// Iterations finished in this run.
+    pub iterations_done: u32,
+    /// Iterations this run was asked for.
+    pub iterations_total: u32,
+    /// Photons traced so far in this run.
+    pub photons: u64,
+    /// Time since the start.
+    pub elapsed: Duration,
+}
+
+/// What rendering a range of iterations did (the image went into the caller's film).
+#[derive(Clone, Debug)]
+pub struct SppmStats {
+    /// The iterations actually rendered.
+    pub iterations: Range<u32>,
+    /// Photons traced.
+    pub photons: u64,
+    /// The initial radius used.
+    pub initial_radius: f32,
+    /// Time in camera passes.
+    pub camera_time: Duration,
+    /// Time in photon passes (tracing and deposit).
+    pub photon_time: Duration,
+    /// Peak number of visible-point grid entries (memory: 4 bytes each).
+    pub grid_entries: usize,
+}
+
+/// Initial radius from the pixel footprint: three times the median footprint of a pixel at the first
+/// surface seen, over a sparse grid of pixels (a function of the scene and the film only).
+pub fn auto_radius(scene: &RenderScene) -> f32 {
+    let (w, h) = (
+        scene.film.x_resolution.max(1),
+        scene.film.y_resolution.max(1),
+    );
+    let step = (w.max(h) / 32).max(1);
+    let mut footprints = Vec::new();
+    for y in (0..h).step_by(step as usize) {
+        for x in (0..w).step_by(step as usize) {
+            let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+            let r0 = scene.camera.generate_ray(c, Vec2::splat(0.5));
+            let r1 = scene.camera.generate_ray(c + Vec2::X, Vec2::splat(0.5));
+            if let Some(hit) = scene.intersect(&r0) {
+                let angle =
+                    r0.d.normalize()
+                        .dot(r1.d.normalize())
+                        .clamp(-1.0, 1.0)
+                        .acos();
+                let dist = (hit.p - r0.o).length();
+                let f = dist * angle.max((r0.o - r1.o).length() / dist.max(1e-6));
+                if f.is_finite() && f > 0.0 {
+                    footprints.push(f);
+                }
+            }
+        }
+    }
+    if footprints.is_empty() {
+        return (scene.scene_radius * 1e-3).max(1e-4);
+    }
+    footprints.sort_by(|a, b| a.total_cmp(b));
+    3.0 * footprints[footprints.len() / 2]
+}
+
+/// What every pass of one iteration reads: the scene, the settings, the iteration and its wavelengths.
+#[derive(Clone, Copy)]
+struct Iteration<'a> {
+    scene: &'a RenderScene,
+    settings: &'a SppmSettings,
+    index: u32,
+    w: &'a SampledWavelengths,
+}
+
+/// The pixel at row-major index `i` of `b`.
+#[inline]
+fn pixel_at(b: PixelBounds, i: usize) -> (u32, u32) {
+    let bw = b.x1 - b.x0;
+    (b.x0 + (i as u32 % bw), b.y0 + (i as u32 / bw))
+}
+
+/// Renders iterations `range` (clipped to `settings.iterations`) of SPPM into `film`, adding one
+/// sample of weight 1 per pixel and iteration, in iteration order. `should_stop` is asked between
+/// iterations (Ctrl-C, a time budget): the iterations before it are complete, the rest are not started.
+pub fn render_sppm(
+    scene: &RenderScene,
+    settings: &SppmSettings,
+    range: Range<u32>,
+    film: &mut Film,
+    progress: &(dyn Fn(SppmProgress) + Sync),
+    should_stop: &(dyn Fn() -> bool + Sync),
+) -> SppmStats {
+    let start = Instant::now();
+    let b = film.bounds();
+    let npix = (b.x1 - b.x0) as usize * (b.y1 - b.y0) as usize;
+    let r0 = settings
+        .radius
+        .filter(|r| *r > 0.0 && r.is_finite())
+        .unwrap_or_else(|| auto_radius(scene));
+    let range = range.start.min(settings.iterations)..range.end.min(settings.iterations);
+    let per_pixel = settings.radius_update == RadiusUpdate::Pixel;
+    let photons_per = settings.photons_per_iteration.max(1);
+    let mut stats = SppmStats {
+        iterations: range.start..range.start,
+        photons: 0,
+        initial_radius: r0,
+        camera_time: Duration::ZERO,
+        photon_time: Duration::ZERO,
+        grid_entries: 0,
+    };
+    let mut last_iteration = Duration::ZERO;
+
+    // Buffers reused by every iteration (no per-iteration allocation or page faults).
+    let mut pixel_state = vec![PixelRadius::new(r0); npix];
+    let mut lds = vec![SampledSpectrum::zero(); npix];
+    let mut vis = VisiblePoints::new(npix);
+    let mut sums = PhotonSums::new(npix, per_pixel);
+    let mut rgb = vec![[0.0f32; 3]; npix];
+
+    for it in range.clone() {
+        if should_stop() {
+            break;
+        }
+        if let Some(limit) = settings.time_limit {
+            if it > range.start && start.elapsed() + last_iteration > limit {
+                break;
+            }
+        }
+        let it_start = Instant::now();
+        let w = iteration_wavelengths(settings.seed, it);
+        let ctx = Iteration {
+            scene,
+            settings,
+            index: it,
+            w: &w,
+        };
+        let global_r2 = radius_squared(r0 as f64, settings.alpha, it) as f32;
+
+        let t0 = Instant::now();
+        camera_pass(&ctx, b, &mut lds, &mut vis.vps);
+        stats.camera_time += t0.elapsed();
+
+        let t1 = Instant::now();
+        let entries = vis.rebuild(|i| {
+            if per_pixel {
+                pixel_state[i].r2()
+            } else {
+                global_r2
+            }
+        });
+        stats.grid_entries = stats.grid_entries.max(entries);
+        photon_pass(&ctx, photons_per, &vis, &mut sums);
+        stats.photons += photons_per;
+        stats.photon_time += t1.elapsed();
+
+        if per_pixel {
+            update_pixel_radii(&mut pixel_state, &w, &lds, &vis.vps, &sums, settings.alpha);
+        } else {
+            let scale = density_scale(photons_per, global_r2);
+            add_global_estimate(film, &w, &lds, &vis.vps, &sums, scale, &mut rgb);
+        }
+        stats.iterations.end = it + 1;
+        last_iteration = it_start.elapsed();
+        progress(SppmProgress {
+            iterations_done: stats.iterations.len() as u32,
+            iterations_total: range.end - range.start,
+            photons: stats.photons,
+            elapsed: start.elapsed(),
+        });
+    }
+
+    if per_pixel {
+        let iters = stats.iterations.len().max(1) as f64;
+        add_pixel_estimate(film, &pixel_state, iters, photons_per);
+    }
+    stats
+}

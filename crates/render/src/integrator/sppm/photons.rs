@@ -1,0 +1,196 @@
+//! The photon pass: photons traced from the lights in fixed chunks, in parallel, their deposits at the
+//! visible points reduced in chunk order (so the sums never depend on the thread count).
+
+use super::camera::VisiblePoints;
+use super::wavelengths::{bsdf_at, keep_hero_wavelength, photon_hero_slot};
+use super::Iteration;
+use crate::light::LightSampler;
+use crate::sampler::Sampler;
+use cherenkov_core::math::Vec3;
+use cherenkov_core::ray::spawn_ray;
+use cherenkov_core::spectrum::{SampledSpectrum, N_WAVELENGTHS};
+use cherenkov_shading::TransportMode;
+use rayon::prelude::*;
+
+/// Photons per parallel work chunk: fixed, so results never depend on the thread count.
+const PHOTON_CHUNK: u64 = 4096;
+/// Chunks traced before their deposits are reduced (bounds the memory of deposit lists).
+const CHUNKS_PER_WAVE: u64 = 16;
+
+/// Traces photons `photons` and appends their deposits (visible point, flux) in order.
+fn trace_photons(
+    ctx: &Iteration,
+    photons: std::ops::Range<u64>,
+    vis: &VisiblePoints,
+    light_sampler: &LightSampler,
+    deposits: &mut Vec<(u32, SampledSpectrum)>,
+) {
+    let Iteration {
+        scene,
+        settings,
+        w,
+        index: iteration,
+    } = *ctx;
+    let (vps, grid, keys) = (&vis.vps, &vis.grid, &vis.keys);
+    for j in photons {
+        let mut sampler = Sampler::for_key(&[settings.seed, iteration as u64, j, 2]);
+        let Some((li, pmf)) = light_sampler.sample(sampler.get_1d()) else {
+            return;
+        };
+        let light = &scene.lights[li];
+        // The photon carries the iteration's wavelengths rotated to its hero slot; its throughput is
+        // rotated back (`unrotated`) where it meets a visible point.
+        let hero = photon_hero_slot(j);
+        let wr = w.rotated(hero);
+        let w = &wr;
+        let (u1, u2) = (sampler.get_2d(), sampler.get_2d());
+        let Some(le) = light.sample_le(&scene.geometry, u1, u2, w) else {
+            continue;
+        };
+        let denom = pmf * le.pdf_pos * le.pdf_dir;
+        if !(denom > 0.0) || le.l.is_black() {
+            continue;
+        }
+        let cos = if le.n == Vec3::ZERO {
+            1.0
+        } else {
+            le.n.dot(le.ray.d.normalize()).abs()
+        };
+        let mut beta = le.l * (cos / denom);
+        let first_deposit = if light.reachable_by_nee() { 2 } else { 1 };
+        let mut ray = le.ray;
+        let mut hits = 0u32;
+        // A photon whose direction depends on its wavelength (a Cherenkov cone) carries the first only.
+        let mut single = light.emits_one_wavelength();
+        if single {
+            keep_hero_wavelength(&mut beta);
+        }
+        while let Some(hit) = scene.intersect_surface(&ray) {
+            hits += 1;
+            let wi = -ray.d.normalize();
+            if hits >= first_deposit {
+                let n_face = if hit.ng.dot(wi) >= 0.0 {
+                    hit.ng
+                } else {
+                    -hit.ng
+                };
+                // The photon's throughput in the iteration's wavelength order.
+                let flux = beta.unrotated(hero);
+                for &v in grid.candidates(hit.p) {
+                    let k = &keys[v as usize];
+                    // Photons from the far side count only where the BSDF transmits.
+                    if (k.p - hit.p).length_squared() > k.r2
+                        || (!k.transmits && k.n_face.dot(n_face) <= 0.0)
+                        || hits + k.depth > settings.max_depth + 1
+                    {
+                        continue;
+                    }
+                    let f = if k.lambertian {
+                        // What Bsdf::f does for a Lambertian lobe: both directions on the camera's side
+                        // of the shading and the geometric normal.
+                        if wi.dot(k.ns_face) > 0.0 && wi.dot(k.n_face) > 0.0 {
+                            k.f
+                        } else {
+                            SampledSpectrum::zero()
+                        }
+                    } else {
+                        let Some(vp) = &vps[v as usize] else { continue };
+                        vp.bsdf.f(vp.wo, wi, TransportMode::Radiance)
+                    };
+                    if !f.is_black() {
+                        deposits.push((v, flux * f));
+                    }
+                }
+            }
+            if hits >= settings.max_depth {
+                break;
+            }
+            let u = sampler.get_1d();
+            let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut beta, u);
+            let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
+            let Some(bs) = bsdf.sample_f(wi, uc, u2, TransportMode::Importance) else {
+                break;
+            };
+            if !(bs.pdf > 0.0) || bs.f.is_black() {
+                break;
+            }
+            let new_beta = beta * bs.f * (bs.wi.dot(hit.ns).abs() / bs.pdf);
+            // Russian roulette on the change in throughput (pbrt-v3's rule).
+            let old = beta.max_value();
+            if !(old > 0.0) {
+                break;
+            }
+            let q = (1.0 - new_beta.max_value() / old).max(0.0);
+            if sampler.get_1d() < q {
+                break;
+            }
+            beta = new_beta / (1.0 - q);
+            if beta.has_non_finite() || beta.is_black() {
+                break;
+            }
+            ray = spawn_ray(hit.p, hit.ng, bs.wi);
+        }
+    }
+}
+
+/// Per-pixel photon sums of one iteration, and the deposit lists of one wave of chunks: allocated once
+/// per render and refilled by every iteration.
+pub(super) struct PhotonSums {
+    /// Per pixel, the flux arriving at its visible point (times the BSDF), in the iteration's
+    /// wavelength order.
+    pub(super) phi: Vec<[f64; N_WAVELENGTHS]>,
+    /// Per pixel, the photons that arrived (only for pbrt-v3's per-pixel radius update; else empty).
+    pub(super) counts: Vec<u32>,
+    /// Deposit lists, one per chunk of a wave.
+    lists: Vec<Vec<(u32, SampledSpectrum)>>,
+}
+
+impl PhotonSums {
+    /// Sums for `npix` pixels, with photon counts if `count_photons`.
+    pub(super) fn new(npix: usize, count_photons: bool) -> Self {
+        PhotonSums {
+            phi: vec![[0.0f64; N_WAVELENGTHS]; npix],
+            counts: vec![0u32; if count_photons { npix } else { 0 }],
+            lists: (0..CHUNKS_PER_WAVE).map(|_| Vec::new()).collect(),
+        }
+    }
+}
+
+/// Photon pass: traces the iteration's `photons` photons in chunks of [`PHOTON_CHUNK`], a wave of
+/// [`CHUNKS_PER_WAVE`] chunks in parallel, and adds their deposits to `sums` in chunk order.
+pub(super) fn photon_pass(
+    ctx: &Iteration,
+    photons: u64,
+    vis: &VisiblePoints,
+    sums: &mut PhotonSums,
+) {
+    let light_sampler =
+        LightSampler::for_wavelengths(&ctx.scene.lights, &ctx.scene.geometry, ctx.w);
+    let PhotonSums { phi, counts, lists } = sums;
+    phi.fill([0.0; N_WAVELENGTHS]);
+    counts.fill(0);
+    let chunks = photons.div_ceil(PHOTON_CHUNK);
+    let mut c0 = 0u64;
+    while c0 < chunks {
+        let c1 = (c0 + CHUNKS_PER_WAVE).min(chunks);
+        let wave = &mut lists[..(c1 - c0) as usize];
+        wave.par_iter_mut().enumerate().for_each(|(k, deposits)| {
+            let first = (c0 + k as u64) * PHOTON_CHUNK;
+            let count = PHOTON_CHUNK.min(photons - first);
+            deposits.clear();
+            trace_photons(ctx, first..first + count, vis, &light_sampler, deposits);
+        });
+        for list in &lists[..(c1 - c0) as usize] {
+            for (v, f) in list {
+                let acc = &mut phi[*v as usize];
+                for k in 0..N_WAVELENGTHS {
+                    acc[k] += f[k] as f64;
+                }
+                if let Some(c) = counts.get_mut(*v as usize) {
+                    *c += 1;
+                }
+            }
+        }
+        c0 = c1;
+    }
+}
