@@ -9,6 +9,7 @@ use crate::sampler::Sampler;
 use cherenkov_core::math::Vec3;
 use cherenkov_core::ray::spawn_ray;
 use cherenkov_core::spectrum::{SampledSpectrum, N_WAVELENGTHS};
+use cherenkov_core::SurfaceHit;
 use cherenkov_shading::TransportMode;
 use rayon::prelude::*;
 
@@ -31,7 +32,6 @@ fn trace_photons(
         w,
         index: iteration,
     } = *ctx;
-    let (vps, grid, keys) = (&vis.vps, &vis.grid, &vis.keys);
     for j in photons {
         let mut sampler = Sampler::for_key(&[settings.seed, iteration as u64, j, 2]);
         let Some((li, pmf)) = light_sampler.sample(sampler.get_1d()) else {
@@ -69,38 +69,9 @@ fn trace_photons(
             hits += 1;
             let wi = -ray.d.normalize();
             if hits >= first_deposit {
-                let n_face = if hit.ng.dot(wi) >= 0.0 {
-                    hit.ng
-                } else {
-                    -hit.ng
-                };
                 // The photon's throughput in the iteration's wavelength order.
                 let flux = beta.unrotated(hero);
-                for &v in grid.candidates(hit.p) {
-                    let k = &keys[v as usize];
-                    // Photons from the far side count only where the BSDF transmits.
-                    if (k.p - hit.p).length_squared() > k.r2
-                        || (!k.transmits && k.n_face.dot(n_face) <= 0.0)
-                        || hits + k.depth > settings.max_depth + 1
-                    {
-                        continue;
-                    }
-                    let f = if k.lambertian {
-                        // What Bsdf::f does for a Lambertian lobe: both directions on the camera's side
-                        // of the shading and the geometric normal.
-                        if wi.dot(k.ns_face) > 0.0 && wi.dot(k.n_face) > 0.0 {
-                            k.f
-                        } else {
-                            SampledSpectrum::zero()
-                        }
-                    } else {
-                        let Some(vp) = &vps[v as usize] else { continue };
-                        vp.bsdf.f(vp.wo, wi, TransportMode::Radiance)
-                    };
-                    if !f.is_black() {
-                        deposits.push((v, flux * f));
-                    }
-                }
+                deposit(settings.max_depth, vis, &hit, wi, hits, flux, deposits);
             }
             if hits >= settings.max_depth {
                 break;
@@ -129,6 +100,51 @@ fn trace_photons(
                 break;
             }
             ray = spawn_ray(hit.p, hit.ng, bs.wi);
+        }
+    }
+}
+
+/// Deposits a photon of throughput `flux` (in the iteration's wavelength order), arrived from `wi` at
+/// `hit` as its `hits`-th hit, at every visible point whose search sphere holds the hit.
+#[inline]
+fn deposit(
+    max_depth: u32,
+    vis: &VisiblePoints,
+    hit: &SurfaceHit,
+    wi: Vec3,
+    hits: u32,
+    flux: SampledSpectrum,
+    deposits: &mut Vec<(u32, SampledSpectrum)>,
+) {
+    let (vps, grid, keys) = (&vis.vps, &vis.grid, &vis.keys);
+    let n_face = if hit.ng.dot(wi) >= 0.0 {
+        hit.ng
+    } else {
+        -hit.ng
+    };
+    for &v in grid.candidates(hit.p) {
+        let k = &keys[v as usize];
+        // Photons from the far side count only where the BSDF transmits.
+        if (k.p - hit.p).length_squared() > k.r2
+            || (!k.transmits && k.n_face.dot(n_face) <= 0.0)
+            || hits + k.depth > max_depth + 1
+        {
+            continue;
+        }
+        let f = if k.lambertian {
+            // What Bsdf::f does for a Lambertian lobe: both directions on the camera's side
+            // of the shading and the geometric normal.
+            if wi.dot(k.ns_face) > 0.0 && wi.dot(k.n_face) > 0.0 {
+                k.f
+            } else {
+                SampledSpectrum::zero()
+            }
+        } else {
+            let Some(vp) = &vps[v as usize] else { continue };
+            vp.bsdf.f(vp.wo, wi, TransportMode::Radiance)
+        };
+        if !f.is_black() {
+            deposits.push((v, flux * f));
         }
     }
 }
