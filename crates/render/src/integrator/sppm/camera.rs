@@ -2,7 +2,7 @@
 //! whose BSDF has a non-specular part), and the compact keys and grid the photon pass searches.
 
 use super::wavelengths::bsdf_at;
-use super::Iteration;
+use super::{Iteration, CAMERA_STREAM};
 use crate::integrator::grid::VisiblePointGrid;
 use crate::light::sampling::{estimate_direct, ShadingPoint};
 use crate::light::Light;
@@ -155,7 +155,7 @@ fn camera_path(ctx: &Iteration, x: u32, y: u32) -> (SampledSpectrum, Option<Visi
         settings.seed,
         iteration as u64,
         ((y as u64) << 32) | x as u64,
-        1,
+        CAMERA_STREAM,
     ]);
     let fs = scene.filter.sample(sampler.get_2d());
     let p_raster = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + fs.offset;

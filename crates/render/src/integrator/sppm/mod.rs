@@ -121,7 +121,7 @@ pub fn auto_radius(scene: &RenderScene) -> f32 {
         scene.film.x_resolution.max(1),
         scene.film.y_resolution.max(1),
     );
-    let step = (w.max(h) / 32).max(1);
+    let step = (w.max(h) / AUTO_RADIUS_SAMPLES).max(1);
     let mut footprints = Vec::new();
     for y in (0..h).step_by(step as usize) {
         for x in (0..w).step_by(step as usize) {
@@ -143,11 +143,27 @@ pub fn auto_radius(scene: &RenderScene) -> f32 {
         }
     }
     if footprints.is_empty() {
-        return (scene.scene_radius * 1e-3).max(1e-4);
+        return (scene.scene_radius * AUTO_RADIUS_OF_SCENE).max(AUTO_RADIUS_MIN);
     }
     footprints.sort_by(|a, b| a.total_cmp(b));
-    3.0 * footprints[footprints.len() / 2]
+    AUTO_RADIUS_FOOTPRINTS * footprints[footprints.len() / 2]
 }
+
+/// Last word of the random-number key of a pixel's camera path, (seed, iteration, pixel, this): keeps
+/// the camera streams apart from the photon streams.
+const CAMERA_STREAM: u64 = 1;
+/// Last word of the random-number key of a photon, (seed, iteration, photon index, this).
+const PHOTON_STREAM: u64 = 2;
+
+/// [`auto_radius`] looks at a grid of at most this many pixels along the film's longer side.
+const AUTO_RADIUS_SAMPLES: u32 = 32;
+/// [`auto_radius`]'s radius in pixel footprints (of the median footprint).
+const AUTO_RADIUS_FOOTPRINTS: f32 = 3.0;
+/// [`auto_radius`] where no pixel sees a surface: this fraction of the scene's radius, but at least
+/// [`AUTO_RADIUS_MIN`].
+const AUTO_RADIUS_OF_SCENE: f32 = 1e-3;
+/// Smallest radius [`auto_radius`] returns where no pixel sees a surface.
+const AUTO_RADIUS_MIN: f32 = 1e-4;
 
 /// What every pass of one iteration reads: the scene, the settings, the iteration and its wavelengths.
 #[derive(Clone, Copy)]

@@ -3,7 +3,7 @@
 
 use super::camera::VisiblePoints;
 use super::wavelengths::{bsdf_at, keep_hero_wavelength, photon_hero_slot};
-use super::Iteration;
+use super::{Iteration, PHOTON_STREAM};
 use crate::light::LightSampler;
 use crate::sampler::Sampler;
 use cherenkov_core::math::Vec3;
@@ -33,7 +33,7 @@ fn trace_photons(
         index: iteration,
     } = *ctx;
     for j in photons {
-        let mut sampler = Sampler::for_key(&[settings.seed, iteration as u64, j, 2]);
+        let mut sampler = Sampler::for_key(&[settings.seed, iteration as u64, j, PHOTON_STREAM]);
         let Some((li, pmf)) = light_sampler.sample(sampler.get_1d()) else {
             return;
         };

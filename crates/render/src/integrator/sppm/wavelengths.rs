@@ -7,6 +7,9 @@ use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTH
 use cherenkov_core::SurfaceHit;
 use cherenkov_shading::Bsdf;
 
+/// Second word of the key of the wavelength scramble's hash, (seed, this): "SPPM" in ASCII.
+const WAVELENGTH_SCRAMBLE_KEY: u64 = 0x5350_504d;
+
 /// The iteration's wavelengths, stratified over iterations. The four wavelengths of iteration i sit a
 /// quarter of the visible distribution apart (cumulative probabilities `u + k/4`). The 32 bits of `u`
 /// are: on top, which quarter the first wavelength falls in (the sum of i's base-4 digits mod 4), then
@@ -23,7 +26,7 @@ pub fn iteration_wavelengths(seed: u64, iteration: u32) -> SampledWavelengths {
         rest >>= 2;
     }
     let bits = ((digits & 3) << 30) | (iteration.reverse_bits() >> 2);
-    let scramble = (hash_key(&[seed, 0x5350_504d]) >> 32) as u32;
+    let scramble = (hash_key(&[seed, WAVELENGTH_SCRAMBLE_KEY]) >> 32) as u32;
     let u = (bits ^ scramble) as f64 / 4_294_967_296.0;
     // The f32 rounding of u may reach 1.0; keep it in [0, 1).
     let u = (u as f32).min(1.0 - f32::EPSILON / 2.0);
