@@ -92,6 +92,25 @@ fn mean_over_centre(img: &cherenkov_film::Image) -> f64 {
     mean_lum(img, w / 4, h / 4, 3 * w / 4, 3 * h / 4)
 }
 
+/// The central quarters of a path-traced and an SPPM render agree within `tol` (relative), and the
+/// path tracer's is above `lit` (the light gets there at all).
+fn assert_centres_agree(
+    label: &str,
+    path_img: &cherenkov_film::Image,
+    sppm_img: &cherenkov_film::Image,
+    lit: f64,
+    tol: f64,
+) {
+    let (p, s) = (mean_over_centre(path_img), mean_over_centre(sppm_img));
+    assert!(p > lit, "{label}: the light reaches the centre: {p}");
+    let ratio = s / p;
+    eprintln!("{label}: SPPM {s:.5}, path {p:.5}, ratio {ratio:.4}");
+    assert!(
+        (ratio - 1.0).abs() < tol,
+        "{label}: SPPM {s:.5} vs path {p:.5}: ratio {ratio:.4}"
+    );
+}
+
 /// SPPM vs the path tracer through dispersive glass on both sub-paths (the bug: SPPM/path = 4.2).
 #[test]
 fn sppm_matches_the_path_tracer_through_dispersive_glass_on_both_sub_paths() {
@@ -99,14 +118,7 @@ fn sppm_matches_the_path_tracer_through_dispersive_glass_on_both_sub_paths() {
         let scene = build(&scene_from_str(&slab_scene(eta), Path::new(".")));
         let path_img = path(&scene, 256, 8, 1);
         let sppm_img = sppm(&scene, &sppm_settings(128, 10_000, 0.05, 8, 1));
-        let (p, s) = (mean_over_centre(&path_img), mean_over_centre(&sppm_img));
-        assert!(p > 0.05, "{eta}: the floor is lit through the slab: {p}");
-        let ratio = s / p;
-        eprintln!("{eta}: SPPM {s:.5}, path {p:.5}, ratio {ratio:.4}");
-        assert!(
-            (ratio - 1.0).abs() < 0.05,
-            "{eta}: SPPM {s:.5} vs path {p:.5}: ratio {ratio:.4}"
-        );
+        assert_centres_agree(eta, &path_img, &sppm_img, 0.05, 0.05);
     }
 }
 
@@ -140,17 +152,7 @@ Shape "trianglemesh" "point3 P" [ -4 -4 -2  4 -4 -2  4 4 -2  -4 4 -2 ] "integer 
         let scene = build(&scene_from_str(&text, Path::new(".")));
         let path_img = path(&scene, 256, 5, 2);
         let sppm_img = sppm(&scene, &sppm_settings(32, 40_000, 0.06, 5, 2));
-        let (p, s) = (mean_over_centre(&path_img), mean_over_centre(&sppm_img));
-        assert!(
-            p > 0.01,
-            "{material}: light reaches the sheet from behind: {p}"
-        );
-        let ratio = s / p;
-        eprintln!("{material}: SPPM {s:.5}, path {p:.5}, ratio {ratio:.4}");
-        assert!(
-            (ratio - 1.0).abs() < 0.06,
-            "{material}: SPPM {s:.5} vs path {p:.5}: ratio {ratio:.4}"
-        );
+        assert_centres_agree(material, &path_img, &sppm_img, 0.01, 0.06);
     }
 }
 
