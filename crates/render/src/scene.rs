@@ -112,7 +112,7 @@ impl RenderScene {
     #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
         if self.has_interfaces {
-            return self.intersect_surface(ray).is_some();
+            return self.intersect_past_interfaces(ray).is_some();
         }
         if self.prim_alpha.is_empty() {
             return self.geometry.occluded(ray);
@@ -122,12 +122,22 @@ impl RenderScene {
 
     /// Closest hit along `ray` that scatters: interfaces (surfaces that only bound media) are passed
     /// along the same line, at most [`MAX_INTERFACE_CROSSINGS`] of them.
-    #[inline]
+    #[inline(always)]
     pub fn intersect_surface(&self, ray: &Ray) -> Option<SurfaceHit> {
+        if !self.has_interfaces {
+            return self.intersect(ray);
+        }
+        self.intersect_past_interfaces(ray)
+    }
+
+    /// [`intersect_surface`](Self::intersect_surface) in a scene with interfaces: kept out of line
+    /// so the common case stays one call.
+    #[inline(never)]
+    fn intersect_past_interfaces(&self, ray: &Ray) -> Option<SurfaceHit> {
         let mut r = *ray;
         for _ in 0..=MAX_INTERFACE_CROSSINGS {
             let hit = self.intersect(&r)?;
-            if !self.has_interfaces || !self.materials.is_interface(hit.material) {
+            if !self.materials.is_interface(hit.material) {
                 return Some(hit);
             }
             r = continue_past(&r, &hit)?;
