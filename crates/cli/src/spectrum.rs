@@ -17,7 +17,7 @@ mod font;
 mod plot;
 
 use cherenkov_physics::{
-    csda, frank_tamm, Band, Kinematics, Medium, Particle, RefractiveIndex, NAMED_MEDIA,
+    csda, frank_tamm, Band, Kinematics, Particle, RefractiveIndex, Substance, NAMED_MEDIA,
     PARTICLE_NAMES,
 };
 use serde_json::{json, Map, Value};
@@ -70,7 +70,7 @@ pub struct Args {
 struct ChosenMedium {
     name: String,
     index: RefractiveIndex,
-    full: Option<Medium>,
+    full: Option<Substance>,
 }
 
 /// Everything the command prints.
@@ -138,7 +138,7 @@ fn choose_particle(args: &Args) -> Result<Particle, String> {
 }
 
 fn choose_medium(name: &str) -> Result<ChosenMedium, String> {
-    if let Some(m) = Medium::named(name) {
+    if let Some(m) = Substance::named(name) {
         return Ok(ChosenMedium {
             name: m.name().to_string(),
             index: m.refractive_index.clone(),

@@ -6,14 +6,14 @@
 use cherenkov_physics::rng::poisson;
 use cherenkov_physics::vector::Vec3;
 use cherenkov_physics::{
-    csda, estar, frank_tamm, stopping_power, transport, Band, Material, Medium, MediumLookup,
-    Particle, SplitMix64, TransportSettings, UniformSource, WavelengthSampler,
+    csda, estar, frank_tamm, stopping_power, transport, Band, Material, Particle, SplitMix64,
+    Substance, SubstanceLookup, TransportSettings, UniformSource, WavelengthSampler,
 };
 use std::time::Instant;
 
 struct Pool(Material);
 
-impl MediumLookup for Pool {
+impl SubstanceLookup for Pool {
     fn medium_at(&self, _: Vec3) -> Option<usize> {
         Some(0)
     }
@@ -26,7 +26,7 @@ impl MediumLookup for Pool {
 }
 
 fn main() {
-    let water = Medium::named("water").expect("water is a named medium");
+    let water = Substance::named("water").expect("water is a named medium");
     let band = Band::new(300.0, 700.0).expect("valid band");
     let e = Particle::ELECTRON;
     let beta2 = e.beta_at(2.0);

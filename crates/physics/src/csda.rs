@@ -14,10 +14,10 @@
 use crate::band::Band;
 use crate::frank_tamm::photons_per_cm;
 use crate::material::Material;
-use crate::medium::Medium;
 use crate::particle::Particle;
 use crate::quadrature::composite;
 use crate::stopping_power::{total_mev_cm2_g, total_mev_per_cm};
+use crate::substance::Substance;
 
 /// beta below which ranges are not integrated.
 pub const LOWEST_BETA: f64 = 0.05;
@@ -57,7 +57,7 @@ pub fn range_cm(material: &Material, particle: &Particle, kinetic_energy_mev: f6
 /// The photon count over `band` emitted while slowing from `kinetic_energy_mev` to the threshold of the
 /// band (0 if the particle starts below it).
 pub fn photons_to_threshold(
-    medium: &Medium,
+    medium: &Substance,
     particle: &Particle,
     kinetic_energy_mev: f64,
     band: Band,
@@ -93,7 +93,7 @@ mod tests {
 
     #[test]
     fn no_photons_below_threshold() {
-        let w = Medium::named("water").unwrap();
+        let w = Substance::named("water").unwrap();
         let band = Band::new(300.0, 700.0).unwrap();
         assert_eq!(
             photons_to_threshold(&w, &Particle::ELECTRON, 0.2, band),

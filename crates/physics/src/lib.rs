@@ -13,7 +13,7 @@
 //! ```
 //!
 //! Modules, one concept each: [`constants`], [`particle`], [`refractive_index`], [`material`],
-//! [`density_effect`], [`medium`], [`band`], [`frank_tamm`], [`wavelength_sampler`], [`cone`],
+//! [`density_effect`], [`substance`], [`band`], [`frank_tamm`], [`wavelength_sampler`], [`cone`],
 //! [`stopping_power`], [`delta_ray`], [`estar`], [`csda`], [`scattering`], [`mod@transport`], [`rng`],
 //! [`vector`], [`quadrature`], [`yield_table`].
 
@@ -26,13 +26,13 @@ pub mod density_effect;
 pub mod estar;
 pub mod frank_tamm;
 pub mod material;
-pub mod medium;
 pub mod particle;
 pub mod quadrature;
 pub mod refractive_index;
 pub mod rng;
 pub mod scattering;
 pub mod stopping_power;
+pub mod substance;
 pub mod transport;
 pub mod vector;
 pub mod wavelength_sampler;
@@ -41,14 +41,14 @@ pub mod yield_table;
 pub use band::{Band, BandGrid};
 pub use density_effect::DensityEffect;
 pub use material::Material;
-pub use medium::Medium;
 pub use particle::{Kinematics, Particle, ParticleError, Species, PARTICLE_NAMES};
 pub use refractive_index::{
     RefractiveIndex, RefractiveIndexError, SellmeierForm, SellmeierTerm, NAMED_MEDIA,
 };
 pub use rng::{SplitMix64, UniformSource};
+pub use substance::Substance;
 pub use transport::{
-    transport, MediumLookup, TrackEnd, TrackSegment, TransportError, TransportMode,
+    transport, SubstanceLookup, TrackEnd, TrackSegment, TransportError, TransportMode,
     TransportSettings,
 };
 pub use wavelength_sampler::WavelengthSampler;

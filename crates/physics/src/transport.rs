@@ -1,6 +1,6 @@
 //! Stepping a charged particle through media supplied by the caller, producing track segments.
 //!
-//! The caller describes the world through [`MediumLookup`]: which medium is at a point and how far it is
+//! The caller describes the world through [`SubstanceLookup`]: which medium is at a point and how far it is
 //! to the next boundary along a ray. Two modes:
 //!
 //! - [`TransportMode::Straight`]: constant beta on a straight line (the paper), one segment per medium
@@ -38,7 +38,7 @@ use crate::stopping_power::{kinetic_energy_after_mev, total_mev_per_cm};
 use crate::vector::{add_scaled, normalize, Vec3};
 
 /// The world as the particle sees it, supplied by the caller.
-pub trait MediumLookup {
+pub trait SubstanceLookup {
     /// The medium at `point_cm` as an index the caller understands, or `None` outside the world (the track
     /// ends there).
     fn medium_at(&self, point_cm: Vec3) -> Option<usize>;
@@ -48,7 +48,7 @@ pub trait MediumLookup {
     /// The energy-loss properties of medium `medium` (only called in random-walk mode).
     fn material(&self, medium: usize) -> &Material;
     /// Whether the world ended the track by absorbing the particle (an opaque surface) rather than by
-    /// its edge; asked after [`MediumLookup::medium_at`] returned `None`. By default never.
+    /// its edge; asked after [`SubstanceLookup::medium_at`] returned `None`. By default never.
     fn absorbed(&self) -> bool {
         false
     }
@@ -202,7 +202,7 @@ pub enum TrackEnd {
     LeftWorld,
     /// Random walk: it slowed to the cutoff energy.
     Stopped,
-    /// The world absorbed it ([`MediumLookup::absorbed`]).
+    /// The world absorbed it ([`SubstanceLookup::absorbed`]).
     Absorbed,
     /// It reached the segment limit.
     SegmentLimit,
@@ -239,7 +239,7 @@ pub fn transport(
     start_cm: Vec3,
     direction: Vec3,
     kinetic_energy_mev: f64,
-    lookup: &impl MediumLookup,
+    lookup: &impl SubstanceLookup,
     settings: &TransportSettings,
     rng: &mut impl UniformSource,
     segments: &mut Vec<TrackSegment>,
@@ -462,7 +462,7 @@ mod tests {
         materials: [Material; 2],
     }
 
-    impl MediumLookup for Slabs {
+    impl SubstanceLookup for Slabs {
         fn medium_at(&self, p: Vec3) -> Option<usize> {
             match p[2] {
                 z if z < 10.0 => Some(0),

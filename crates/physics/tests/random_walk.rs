@@ -4,8 +4,8 @@
 use cherenkov_physics::rng::poisson;
 use cherenkov_physics::vector::Vec3;
 use cherenkov_physics::{
-    csda, estar, frank_tamm, transport, Band, Material, Medium, MediumLookup, Particle, SplitMix64,
-    TrackEnd, TrackSegment, TransportSettings,
+    csda, estar, frank_tamm, transport, Band, Material, Particle, SplitMix64, Substance,
+    SubstanceLookup, TrackEnd, TrackSegment, TransportSettings,
 };
 
 /// An unbounded pool of water.
@@ -13,7 +13,7 @@ struct Pool {
     water: Material,
 }
 
-impl MediumLookup for Pool {
+impl SubstanceLookup for Pool {
     fn medium_at(&self, _: Vec3) -> Option<usize> {
         Some(0)
     }
@@ -35,7 +35,7 @@ struct Summary {
 }
 
 fn walk(kinetic_energy_mev: f64, seed: u64) -> Summary {
-    let medium = Medium::named("water").unwrap();
+    let medium = Substance::named("water").unwrap();
     let pool = Pool {
         water: medium.material.clone(),
     };
@@ -84,7 +84,7 @@ fn walk(kinetic_energy_mev: f64, seed: u64) -> Summary {
 
 #[test]
 fn mean_path_matches_csda_range_and_photons_are_reported() {
-    let medium = Medium::named("water").unwrap();
+    let medium = Substance::named("water").unwrap();
     let band = Band::new(300.0, 700.0).unwrap();
     for (t, seed) in [(1.0, 1u64), (2.0, 2)] {
         let s = walk(t, seed);

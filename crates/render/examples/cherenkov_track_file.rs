@@ -18,7 +18,7 @@ use cherenkov_physics::rng::SplitMix64;
 use cherenkov_physics::scattering::{deflect, highland_theta0_rad};
 use cherenkov_physics::vector::{add_scaled, around_axis, normalize, Vec3};
 use cherenkov_physics::{
-    transport, Band, Material, MediumLookup, Particle, RefractiveIndex, TransportSettings,
+    transport, Band, Material, Particle, RefractiveIndex, SubstanceLookup, TransportSettings,
     UniformSource,
 };
 use cherenkov_render::cherenkov::track_file::{self, FileTrack, TrackFormat, TrackStep};
@@ -30,7 +30,7 @@ struct Tank(Material);
 const LO: Vec3 = [-3.0, 0.0, -3.0];
 const HI: Vec3 = [3.0, 4.0, 3.0];
 
-impl MediumLookup for Tank {
+impl SubstanceLookup for Tank {
     fn medium_at(&self, p: Vec3) -> Option<usize> {
         (0..3).all(|k| p[k] > LO[k] && p[k] < HI[k]).then_some(0)
     }

@@ -6,7 +6,7 @@
 //! is scaled to luminance 1 before `scale` applies (pbrt-v4 semantics). `power` / `illuminance`
 //! (pbrt-v4) replace the scale so the light emits exactly that power.
 
-use crate::cherenkov::{beam_light, surface_light, SceneMedia};
+use crate::cherenkov::{beam_light, surface_light, SceneSubstances};
 use crate::color::photometric;
 use crate::light::{
     AreaLight, DistantLight, InfiniteLight, Light, LightSampler, PointLight, SpotLight,
@@ -364,7 +364,7 @@ struct LightBuilder<'a> {
     warnings: &'a mut Vec<String>,
     lights: Vec<Light>,
     /// The scene's media for particle tracking, made when the first Cherenkov light needs them.
-    cherenkov_media: Option<SceneMedia>,
+    cherenkov_media: Option<SceneSubstances>,
 }
 
 impl LightBuilder<'_> {
@@ -430,7 +430,7 @@ impl LightBuilder<'_> {
         let warnings = &mut *self.warnings;
         let media = self
             .cherenkov_media
-            .get_or_insert_with(|| SceneMedia::new(scene, geometry, warnings));
+            .get_or_insert_with(|| SceneSubstances::new(scene, geometry, warnings));
         let prims = geometry.shape_primitives(shape_index);
         let key = 1 << 32 | shape_index as u64;
         let light = surface_light(params, prims, media, geometry, key, warnings)
@@ -465,7 +465,7 @@ impl LightBuilder<'_> {
                 let warnings = &mut *self.warnings;
                 let media = self
                     .cherenkov_media
-                    .get_or_insert_with(|| SceneMedia::new(scene, geometry, warnings));
+                    .get_or_insert_with(|| SceneSubstances::new(scene, geometry, warnings));
                 let t = &light.transform;
                 let l = beam_light(params, t, media, geometry, index as u64, warnings)
                     .map_err(|e| located(&light.loc, e))?;

@@ -7,7 +7,7 @@ use cherenkov_physics::csda::{lowest_kinetic_energy_mev, photons_to_threshold, r
 use cherenkov_physics::rng::SplitMix64;
 use cherenkov_physics::vector::Vec3;
 use cherenkov_physics::{
-    transport, Band, Material, Medium, MediumLookup, Particle, RefractiveIndex, TrackSegment,
+    transport, Band, Material, Particle, RefractiveIndex, Substance, SubstanceLookup, TrackSegment,
     TransportSettings,
 };
 use cherenkov_render::cherenkov::slowing::SlowingTracks;
@@ -15,7 +15,7 @@ use cherenkov_render::cherenkov::slowing::SlowingTracks;
 /// Water everywhere.
 struct Water(Material);
 
-impl MediumLookup for Water {
+impl SubstanceLookup for Water {
     fn medium_at(&self, _: Vec3) -> Option<usize> {
         Some(0)
     }
@@ -153,7 +153,7 @@ fn mean_path_over_random_energies_is_the_mean_csda_range() {
 
 #[test]
 fn photons_per_track_are_those_to_threshold() {
-    let medium = Medium::named("water").unwrap();
+    let medium = Substance::named("water").unwrap();
     let index = RefractiveIndex::named("water").unwrap();
     let band = Band::VISIBLE;
     for energy in [1.0, 2.0] {
@@ -264,7 +264,7 @@ fn scene(energy: f64, extra: &str) -> cherenkov_render::scene::RenderScene {
 fn randomwalk_lights_emit_the_photons_of_slowing_electrons() {
     use cherenkov_core::spectrum::SampledWavelengths;
     use cherenkov_render::light::Light;
-    let medium = Medium::named("water").unwrap();
+    let medium = Substance::named("water").unwrap();
     let water = Material::named("water").unwrap();
     for energy in [1.0, 2.0] {
         let s = scene(energy, "");

@@ -3,7 +3,7 @@
 //! and names the physical alternative, and stays quiet where the tracks are short enough or slow down.
 
 use cherenkov_physics::csda::{photons_to_threshold, range_cm};
-use cherenkov_physics::{frank_tamm, Band, Medium, Particle};
+use cherenkov_physics::{frank_tamm, Band, Particle, Substance};
 use cherenkov_render::scene::RenderScene;
 use std::path::Path;
 
@@ -31,7 +31,7 @@ fn a_straight_track_longer_than_the_range_warns_with_the_numbers() {
     assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
     let w = &s.warnings[0];
     eprintln!("{w}");
-    let medium = Medium::named("water").unwrap();
+    let medium = Substance::named("water").unwrap();
     let e = Particle::ELECTRON;
     let band = Band::VISIBLE;
     let beta = e.beta_at(2.0);

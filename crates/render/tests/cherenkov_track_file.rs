@@ -5,7 +5,7 @@
 use cherenkov_physics::rng::SplitMix64;
 use cherenkov_physics::vector::Vec3;
 use cherenkov_physics::{
-    transport, Material, MediumLookup, Particle, TrackSegment, TransportSettings,
+    transport, Material, Particle, SubstanceLookup, TrackSegment, TransportSettings,
 };
 use cherenkov_render::cherenkov::track_file::{self, FileTrack, TrackFormat};
 
@@ -14,7 +14,7 @@ struct Slabs {
     materials: [Material; 2],
 }
 
-impl MediumLookup for Slabs {
+impl SubstanceLookup for Slabs {
     fn medium_at(&self, p: Vec3) -> Option<usize> {
         match p[2] {
             z if z < 10.0 => Some(0),

@@ -13,7 +13,7 @@
 
 use cherenkov_physics::vector::Vec3;
 use cherenkov_physics::{
-    transport, Band, Material, Medium, MediumLookup, Particle, SplitMix64, TrackSegment,
+    transport, Band, Material, Particle, SplitMix64, Substance, SubstanceLookup, TrackSegment,
     TransportSettings, YieldTable,
 };
 use std::f64::consts::PI;
@@ -25,7 +25,7 @@ pub const BINS: usize = 18;
 
 struct Pool(Material);
 
-impl MediumLookup for Pool {
+impl SubstanceLookup for Pool {
     fn medium_at(&self, _: Vec3) -> Option<usize> {
         Some(0)
     }
@@ -76,7 +76,7 @@ fn add_cone(hist: &mut [f64; BINS], alpha: f64, theta: f64, w: f64) {
 
 /// Walks `tracks` electrons of `energy_mev` with the default limits times `scale`, from `seed`.
 pub fn measure(energy_mev: f64, scale: f64, tracks: usize, seed: u64) -> WalkStats {
-    let water = Medium::named("water").expect("water is a named medium");
+    let water = Substance::named("water").expect("water is a named medium");
     let pool = Pool(water.material.clone());
     let band = Band::VISIBLE;
     let e = Particle::ELECTRON;

@@ -18,9 +18,9 @@
 //! Units: the light's spectral power is in W/nm divided by `metersperunit`^2, so that SPPM's density
 //! estimate over areas in scene units yields spectral radiance in W m^-2 sr^-1 nm^-1.
 
-use super::media::SceneMedia;
 use super::params::{EmitterParams, Sampling, Subluminal};
 use super::slowing::SlowingTracks;
+use super::substances::SceneSubstances;
 use super::track_file::TrackFileContents;
 use super::tracks::TrackSet;
 use cherenkov_core::math::{Frame, Vec2, Vec3, INV_2PI, INV_4PI, PI};
@@ -28,7 +28,7 @@ use cherenkov_core::ray::Ray;
 use cherenkov_core::sampling::sample_uniform_sphere;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
 use cherenkov_physics::constants::{FINE_STRUCTURE, HC_EV_NM, NM_PER_CM};
-use cherenkov_physics::{csda, frank_tamm, Band, BandGrid, Medium, Particle, RefractiveIndex};
+use cherenkov_physics::{csda, frank_tamm, Band, BandGrid, Particle, RefractiveIndex, Substance};
 use std::sync::Arc;
 
 use crate::light::LightLeSample;
@@ -38,7 +38,7 @@ const JOULE_PER_EV: f64 = 1.602_176_634e-19;
 
 /// A medium that tracks of this light cross, with their total length in it.
 #[derive(Clone, Debug)]
-struct TrackMedium {
+struct TrackSubstance {
     /// The medium's index in the scene's media.
     medium: u32,
     index: RefractiveIndex,
@@ -52,7 +52,7 @@ struct TrackMedium {
 #[derive(Debug)]
 struct Inner {
     tracks: TrackSet,
-    media: Vec<TrackMedium>,
+    media: Vec<TrackSubstance>,
     charge_e: f64,
     /// Rest energy of the light's particle, MeV.
     mass_mev: f64,
@@ -132,7 +132,11 @@ pub struct SlowingReport {
 
 impl CherenkovLight {
     /// The light of `tracks` traced with `params` through `media`.
-    pub fn new(params: &EmitterParams, tracks: TrackSet, media: &SceneMedia) -> CherenkovLight {
+    pub fn new(
+        params: &EmitterParams,
+        tracks: TrackSet,
+        media: &SceneSubstances,
+    ) -> CherenkovLight {
         Self::with_slowing(params, tracks, None, media)
     }
 
@@ -145,7 +149,7 @@ impl CherenkovLight {
         tracks: TrackSet,
         slowing: SlowingTracks,
         contents: TrackFileContents,
-        media: &SceneMedia,
+        media: &SceneSubstances,
     ) -> CherenkovLight {
         Self::build(params, tracks, Some(slowing), Some(contents), media)
     }
@@ -155,7 +159,7 @@ impl CherenkovLight {
         params: &EmitterParams,
         tracks: TrackSet,
         slowing: Option<SlowingTracks>,
-        media: &SceneMedia,
+        media: &SceneSubstances,
     ) -> CherenkovLight {
         Self::build(params, tracks, slowing, None, media)
     }
@@ -165,12 +169,12 @@ impl CherenkovLight {
         tracks: TrackSet,
         slowing: Option<SlowingTracks>,
         file: Option<TrackFileContents>,
-        media: &SceneMedia,
+        media: &SceneSubstances,
     ) -> CherenkovLight {
         let track_media = tracks
             .media
             .iter()
-            .map(|(m, range, length)| TrackMedium {
+            .map(|(m, range, length)| TrackSubstance {
                 medium: *m,
                 index: media.indices[*m as usize].clone(),
                 name: media.names[*m as usize].clone(),
@@ -440,7 +444,7 @@ impl CherenkovLight {
     /// The media in which the straight tracks of this light (constant beta, the paper's model) run
     /// further above threshold per track than their particle's CSDA range there, with the photons they
     /// emit against those a particle slowing to threshold in that medium could; empty for slowing tracks.
-    pub fn range_excess(&self, media: &SceneMedia) -> Vec<RangeExcess> {
+    pub fn range_excess(&self, media: &SceneSubstances) -> Vec<RangeExcess> {
         let s = &self.inner;
         if s.slowing.is_some() {
             return Vec::new();
@@ -461,7 +465,7 @@ impl CherenkovLight {
             }
             let photons_emitted =
                 frank_tamm::photons_per_cm(s.charge_e, s.beta, &m.index, band) * superluminal_cm;
-            let medium = Medium {
+            let medium = Substance {
                 refractive_index: m.index.clone(),
                 material,
             };
@@ -537,7 +541,7 @@ impl Inner {
     /// Photons per scene unit of track per nm at `lambda` in medium `m`, and whether they leave on the
     /// cone (else isotropically).
     #[inline]
-    fn emission(&self, m: &TrackMedium, lambda: f64) -> (f64, bool) {
+    fn emission(&self, m: &TrackSubstance, lambda: f64) -> (f64, bool) {
         let n = m.index.n(lambda);
         let bn = self.beta * n;
         if bn > 1.0 {

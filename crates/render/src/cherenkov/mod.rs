@@ -14,17 +14,17 @@
 //! (`"string tracks"`, [`track_file`]) emit along steps whose beta falls ([`slowing`]).
 
 pub mod light;
-pub mod media;
 pub mod params;
 pub mod report;
 pub mod slowing;
+pub mod substances;
 pub mod track_file;
 pub mod tracks;
 
 pub use light::{CherenkovLight, TrackReport};
-pub use media::SceneMedia;
 pub use params::{EmitterParams, Sampling, Subluminal, SurfaceDirection};
 pub use report::track_summary;
+pub use substances::SceneSubstances;
 pub use tracks::{Segment, Source, TrackSet};
 
 use cherenkov_core::math::Vec3;
@@ -41,7 +41,7 @@ fn v3(p: [f64; 3]) -> Vec3 {
 pub fn beam_light(
     params: &ParamList,
     transform: &Transform,
-    media: &SceneMedia,
+    media: &SceneSubstances,
     geometry: &Geometry,
     key: u64,
     warnings: &mut Vec<String>,
@@ -70,7 +70,7 @@ pub fn beam_light(
 pub fn surface_light(
     params: &ParamList,
     prims: Range<u32>,
-    media: &SceneMedia,
+    media: &SceneSubstances,
     geometry: &Geometry,
     key: u64,
     warnings: &mut Vec<String>,
@@ -90,7 +90,7 @@ fn warn_of_range_excess(
     light: &CherenkovLight,
     p: &EmitterParams,
     params: &ParamList,
-    media: &SceneMedia,
+    media: &SceneSubstances,
     warnings: &mut Vec<String>,
 ) {
     let loc = params

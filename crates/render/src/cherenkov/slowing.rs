@@ -32,7 +32,7 @@ pub struct SlowSegment {
     pub dir: Vec3,
     /// Length, scene units.
     pub length: f32,
-    /// Medium index (into the light's indices).
+    /// Substance index (into the light's indices).
     pub medium: u32,
     /// Charge of the particle, elementary charges.
     pub charge_e: f64,

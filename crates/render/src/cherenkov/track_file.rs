@@ -23,13 +23,13 @@
 //! own, with energy and time interpolated linearly along the step; a step that reaches an opaque
 //! surface or leaves the scene ends its track there.
 
-use super::media::{SceneMedia, Tracker};
 use super::slowing::{scene_segment, SlowingTracks};
+use super::substances::{SceneSubstances, Tracker};
 use super::tracks::TrackSet;
 use cherenkov_geometry::Geometry;
 use cherenkov_physics::constants::SPEED_OF_LIGHT_CM_PER_NS;
 use cherenkov_physics::vector::{add_scaled, length, normalize, scale, Vec3};
-use cherenkov_physics::{MediumLookup, Particle, TrackSegment};
+use cherenkov_physics::{Particle, SubstanceLookup, TrackSegment};
 use std::fmt::Write as _;
 
 /// The column names of a track file, in CSV order.
@@ -257,7 +257,7 @@ impl TrackFileContents {
 pub fn load(
     path: &std::path::Path,
     transform: &cherenkov_scene::Transform,
-    media: &SceneMedia,
+    media: &SceneSubstances,
     geometry: &Geometry,
     cm_per_unit: f64,
 ) -> Result<(TrackSet, SlowingTracks, TrackFileContents), String> {
@@ -434,7 +434,7 @@ fn json_error(e: &serde_json::Error, row: &str) -> String {
 /// up. `reset` is called before each track (a stateful lookup forgets the previous one). A track is a
 /// run of rows with the same event and track ids; one whose particle changes between rows is an error
 /// naming the row.
-pub fn tracks_from_steps<L: MediumLookup>(
+pub fn tracks_from_steps<L: SubstanceLookup>(
     steps: &[TrackStep],
     lookup: &L,
     mut reset: impl FnMut(&L),
@@ -478,7 +478,7 @@ pub fn tracks_from_steps<L: MediumLookup>(
 fn cut_step(
     a: &TrackStep,
     b: &TrackStep,
-    lookup: &impl MediumLookup,
+    lookup: &impl SubstanceLookup,
     cm_per_unit: f64,
     nudge_cm: f64,
     out: &mut Vec<TrackSegment>,

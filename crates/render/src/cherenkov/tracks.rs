@@ -5,9 +5,9 @@
 //! segments of one light are grouped by medium and carry a cumulative length table, so that an emitted
 //! photon picks its segment by one binary search, with no allocation.
 
-use super::media::{SceneMedia, Tracker};
 use super::params::{EmitterParams, SurfaceDirection, Transport};
 use super::slowing::{walk_settings, SlowingTracks};
+use super::substances::{SceneSubstances, Tracker};
 use cherenkov_core::math::{Frame, Vec2, Vec3};
 use cherenkov_core::ray::offset_origin;
 use cherenkov_core::rng::Pcg32;
@@ -27,7 +27,7 @@ pub struct Segment {
     pub dir: Vec3,
     /// Length.
     pub length: f32,
-    /// Medium index (into [`SceneMedia::indices`]).
+    /// Substance index (into [`SceneSubstances::indices`]).
     pub medium: u32,
 }
 
@@ -121,7 +121,7 @@ fn uniform2(rng: &mut Pcg32) -> Vec2 {
 pub fn trace(
     params: &EmitterParams,
     source: &Source,
-    media: &SceneMedia,
+    media: &SceneSubstances,
     geometry: &Geometry,
     key: u64,
 ) -> (TrackSet, Option<SlowingTracks>) {

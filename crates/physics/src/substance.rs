@@ -1,23 +1,26 @@
-//! A medium as the particle sees it: its refractive index (for Cherenkov emission) and its energy-loss
+//! A substance as the particle sees it: its refractive index (for Cherenkov emission) and its energy-loss
 //! properties (for slowing down and scattering).
+//!
+//! "Medium" in this project means a participating medium (absorption and scattering of light, in the
+//! renderer); what a charged particle travels through is a substance.
 
 use crate::material::Material;
 use crate::refractive_index::RefractiveIndex;
 
-/// A medium: optical and energy-loss properties together.
+/// A substance: optical and energy-loss properties together.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Medium {
+pub struct Substance {
     /// n(lambda).
     pub refractive_index: RefractiveIndex,
     /// Density, I, Z/A, X0 and the density effect.
     pub material: Material,
 }
 
-impl Medium {
+impl Substance {
     /// A named medium of REFERENCE.md ("water", "heavy-water", "glass-BK7", "fused-silica", "pmma", "air",
     /// and the aliases of [`RefractiveIndex::named`]).
-    pub fn named(name: &str) -> Option<Medium> {
-        Some(Medium {
+    pub fn named(name: &str) -> Option<Substance> {
+        Some(Substance {
             refractive_index: RefractiveIndex::named(name)?,
             material: Material::named(name)?,
         })
@@ -36,9 +39,9 @@ mod tests {
     #[test]
     fn names_resolve_for_both_halves() {
         for name in crate::NAMED_MEDIA {
-            assert_eq!(Medium::named(name).unwrap().name(), *name);
+            assert_eq!(Substance::named(name).unwrap().name(), *name);
         }
-        assert_eq!(Medium::named("N-BK7").unwrap().name(), "glass-BK7");
-        assert!(Medium::named("lava").is_none());
+        assert_eq!(Substance::named("N-BK7").unwrap().name(), "glass-BK7");
+        assert!(Substance::named("lava").is_none());
     }
 }

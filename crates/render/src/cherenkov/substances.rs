@@ -1,4 +1,4 @@
-//! Which medium a particle is in: the scene's dielectrics as the physics crate's [`MediumLookup`], by ray
+//! Which substance a particle is in: the scene's dielectrics as the physics crate's [`SubstanceLookup`], by ray
 //! casting over our [`Geometry`].
 //!
 //! Every material gets a role: a dielectric (its `eta` is the medium's refractive index, a named medium of
@@ -17,7 +17,7 @@ use cherenkov_core::math::Vec3;
 use cherenkov_core::ray::{spawn_ray, Ray};
 use cherenkov_geometry::Geometry;
 use cherenkov_physics::vector::Vec3 as Vec3d;
-use cherenkov_physics::{BandGrid, Material, MediumLookup, RefractiveIndex};
+use cherenkov_physics::{BandGrid, Material, RefractiveIndex, SubstanceLookup};
 use cherenkov_scene::{MaterialKind, Scene, SpectrumDesc};
 use cherenkov_shading::{Spectrum, SpectrumUsage};
 use std::cell::RefCell;
@@ -40,7 +40,7 @@ enum Role {
 }
 
 /// The scene's media and the surface roles of its materials.
-pub struct SceneMedia {
+pub struct SceneSubstances {
     /// Refractive index per medium; index 0 is the ambient vacuum.
     pub indices: Vec<RefractiveIndex>,
     /// A name per medium, for reports.
@@ -91,10 +91,10 @@ fn tabulated(desc: &SpectrumDesc, name: String) -> Result<(RefractiveIndex, Stri
         .map_err(|e| e.to_string())
 }
 
-impl SceneMedia {
+impl SceneSubstances {
     /// The media of `scene` as built into `geometry`; problems with an index become warnings (the surface
     /// then counts as opaque).
-    pub fn new(scene: &Scene, geometry: &Geometry, warnings: &mut Vec<String>) -> SceneMedia {
+    pub fn new(scene: &Scene, geometry: &Geometry, warnings: &mut Vec<String>) -> SceneSubstances {
         let mut indices = vec![RefractiveIndex::constant(1.0)];
         let mut names = vec!["vacuum".to_string()];
         let water = Material::named("water").unwrap_or_else(unreachable_material);
@@ -136,7 +136,7 @@ impl SceneMedia {
         } else {
             1.0
         };
-        SceneMedia {
+        SceneSubstances {
             indices,
             names,
             roles,
@@ -245,11 +245,11 @@ struct TrackState {
     pending: Option<Pending>,
 }
 
-/// One track's view of the scene: the physics crate's [`MediumLookup`] with a stack of media that
+/// One track's view of the scene: the physics crate's [`SubstanceLookup`] with a stack of media that
 /// boundary crossings update as the transport steps over them (the transport asks for the distance to a
 /// boundary, steps onto it, then asks for the medium just beyond it). Lengths at this interface are cm.
 pub struct Tracker<'a> {
-    media: &'a SceneMedia,
+    media: &'a SceneSubstances,
     geometry: &'a Geometry,
     cm_per_unit: f64,
     state: RefCell<TrackState>,
@@ -265,7 +265,11 @@ fn to_units(p: Vec3d, cm_per_unit: f64) -> Vec3 {
 
 impl<'a> Tracker<'a> {
     /// A tracker over `geometry` with scene lengths of `cm_per_unit` cm.
-    pub fn new(media: &'a SceneMedia, geometry: &'a Geometry, cm_per_unit: f64) -> Tracker<'a> {
+    pub fn new(
+        media: &'a SceneSubstances,
+        geometry: &'a Geometry,
+        cm_per_unit: f64,
+    ) -> Tracker<'a> {
         Tracker {
             media,
             geometry,
@@ -285,7 +289,7 @@ impl<'a> Tracker<'a> {
     }
 }
 
-impl MediumLookup for Tracker<'_> {
+impl SubstanceLookup for Tracker<'_> {
     fn medium_at(&self, point_cm: Vec3d) -> Option<usize> {
         let p = to_units(point_cm, self.cm_per_unit);
         let mut s = self.state.borrow_mut();
@@ -405,7 +409,7 @@ mod tests {
         let scene = cherenkov_scene::parse_str(&text, "t.pbrt", Path::new(".")).unwrap();
         let geometry = Geometry::from_scene(&scene).unwrap();
         let mut warnings = Vec::new();
-        let media = SceneMedia::new(&scene, &geometry, &mut warnings);
+        let media = SceneSubstances::new(&scene, &geometry, &mut warnings);
         assert!(warnings.is_empty());
         let tracker = Tracker::new(&media, &geometry, 100.0);
         let mut settings = settings;
