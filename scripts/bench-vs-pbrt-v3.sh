@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# Side-by-side speed of cherenkov and pbrt-v3 on the same scenes, in one run on one machine.
+#
+# Usage: scripts/bench-vs-pbrt-v3.sh [--threads N] [--repeat R] [--quick] [CASE...]
+#   CASE: path512 sppm512 sppm256 fog128 (default: all)
+#   --quick renders the same scenes at a quarter of the samples / iterations, for a smoke run.
+#
+# pbrt-v3 is found on PATH as `pbrt-v3` (and `pbrt-v3-spectral` for its 60-bin spectral build); the
+# script says so when a peer is absent and measures ours alone. Both are run one after the other, each
+# case R times, alternating, and the script prints the median wall time of each, the ratio, our
+# rays/s or photons/s as cherenkov reports them, and the peak resident memory (GNU time, when present).
+# Wall-clock figures swing from run to run on a shared machine: read the ratio, taken in the same run.
+set -euo pipefail
+
+root="$(cd "$(dirname "$0")/.." && pwd)"
+threads=2
+repeat=1
+quick=0
+cases=()
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --threads) threads="$2"; shift 2 ;;
+        --repeat) repeat="$2"; shift 2 ;;
+        --quick) quick=1; shift ;;
+        -h|--help) sed -n 2,12p "$0"; exit 0 ;;
+        *) cases+=("$1"); shift ;;
+    esac
+done
+[ ${#cases[@]} -eq 0 ] && cases=(path512 sppm512 sppm256 fog128)
+
+ours="$root/target/release/cherenkov"
+(cd "$root" && cargo build --release -q -p cherenkov)
+box="$root/crates/scene/tests/data/cornell-box"
+fog="$root/crates/scene/tests/data/cornell-fog"
+
+peers=()
+for p in pbrt-v3 pbrt-v3-spectral; do
+    if command -v "$p" >/dev/null 2>&1; then peers+=("$p"); else echo "# $p not on PATH: not measured"; fi
+done
+gnutime=""
+[ -x /usr/bin/time ] && gnutime=/usr/bin/time
+
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+# scene file, our extra flags, pbrt-v3's extra flags for each case
+scene_of() {
+    case "$1" in
+        path512) echo "$box/cornell-glass-path-512.pbrt" ;;
+        sppm512) echo "$box/cornell-glass-sppm-512.pbrt" ;;
+        sppm256) echo "$box/cornell-glass-sppm-256.pbrt" ;;
+        fog128) echo "$fog/cornell-fog-128.pbrt" ;;
+        *) echo "unknown case $1" >&2; exit 2 ;;
+    esac
+}
+
+# A copy of the scene with a quarter of the samples / iterations (for --quick), beside the original so
+# that its Include paths resolve.
+scene_for_run() {
+    local f="$1"
+    if [ "$quick" = 0 ]; then echo "$f"; return; fi
+    local q="$(dirname "$f")/.bench-quick-$(basename "$f")"
+    perl -pe 's/("integer (?:pixelsamples|iterations)" \[ *)(\d+)/$1.($2 >= 4 ? int($2 \/ 4) : 1)/ge' "$f" >"$q"
+    echo "$q"
+}
+
+# Runs a command, prints "seconds peak_kib"
+timed() {
+    local log="$tmp/log"
+    local start end
+    start=$(date +%s.%N)
+    if [ -n "$gnutime" ]; then
+        "$gnutime" -f "%M" -o "$tmp/mem" "$@" >"$log" 2>&1 || { cat "$log" >&2; return 1; }
+    else
+        "$@" >"$log" 2>&1 || { cat "$log" >&2; return 1; }
+    fi
+    end=$(date +%s.%N)
+    local mem="-"
+    [ -n "$gnutime" ] && mem=$(tail -1 "$tmp/mem")
+    echo "$(echo "$end - $start" | bc -l) $mem"
+}
+
+median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
+
+echo "# $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, $threads threads, $(uname -m), repeat $repeat$( [ $quick = 1 ] && echo ', quick')"
+printf "%-8s %-18s %10s %10s %8s  %s\n" case renderer seconds peak_MiB ratio note
+for c in "${cases[@]}"; do
+    scene="$(scene_for_run "$(scene_of "$c")")"
+    [ -f "$scene" ] || { echo "# $c: $scene missing"; continue; }
+    declare -A secs=() mems=()
+    note=""
+    for ((i = 0; i < repeat; i++)); do
+        read -r s m < <(timed "$ours" render "$scene" --threads "$threads" -o "$tmp/ours.exr")
+        secs[ours]+="$s "; mems[ours]=$m
+        note=$(grep -Eo '[0-9.]+ M?(rays|photons|samples)/s' "$tmp/log" | head -1 || true)
+        for p in "${peers[@]}"; do
+            (cd "$(dirname "$scene")" && read -r s m < <(timed "$p" --nthreads "$threads" --outfile "$tmp/$p.exr" "$scene") && echo "$s $m" >"$tmp/$p.res")
+            read -r s m <"$tmp/$p.res"
+            secs[$p]+="$s "; mems[$p]=$m
+        done
+    done
+    ours_med=$(echo "${secs[ours]}" | tr ' ' '\n' | grep . | median)
+    for r in ours "${peers[@]}"; do
+        med=$(echo "${secs[$r]}" | tr ' ' '\n' | grep . | median)
+        mem="${mems[$r]}"
+        [ "$mem" != "-" ] && mem=$(echo "$mem / 1024" | bc)
+        ratio="-"
+        [ "$r" != ours ] && ratio=$(printf "%.2fx" "$(echo "$med / $ours_med" | bc -l)")
+        printf "%-8s %-18s %10.2f %10s %8s  %s\n" "$c" "$r" "$med" "$mem" "$ratio" "$( [ "$r" = ours ] && echo "$note")"
+    done
+    [ "$quick" = 1 ] && rm -f "$scene"
+    unset secs mems
+done
+echo "# ratio = peer seconds / our seconds (above 1: we are faster)"
