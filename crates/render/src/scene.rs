@@ -19,8 +19,8 @@ use cherenkov_core::SurfaceHit;
 use cherenkov_film::{Camera, Filter};
 use cherenkov_geometry::Geometry;
 use cherenkov_scene::{
-    AreaLightDesc, FloatTex, LightDesc, LightKind, ParamList, Scene, ShapeDesc, SpectrumDesc,
-    Transform,
+    AreaLightDesc, CherenkovLightDesc, FloatTex, LightDesc, LightKind, Scene, ShapeDesc,
+    SpectrumDesc, Transform,
 };
 use cherenkov_shading::texture::TexInput;
 use cherenkov_shading::{Materials, Spectrum, SpectrumUsage};
@@ -380,7 +380,7 @@ impl LightBuilder<'_> {
                 scale,
                 power,
             } => self.area_lights(shape_index, shape, l, *two_sided, *scale, *power),
-            AreaLightDesc::Cherenkov(params) => self.surface_light(shape_index, shape, params),
+            AreaLightDesc::Cherenkov(desc) => self.surface_light(shape_index, desc),
         }
     }
 
@@ -423,8 +423,7 @@ impl LightBuilder<'_> {
     fn surface_light(
         &mut self,
         shape_index: usize,
-        shape: &ShapeDesc,
-        params: &ParamList,
+        desc: &CherenkovLightDesc,
     ) -> Result<(), String> {
         let (scene, geometry) = (self.scene, &*self.geometry);
         let warnings = &mut *self.warnings;
@@ -433,8 +432,7 @@ impl LightBuilder<'_> {
             .get_or_insert_with(|| SceneSubstances::new(scene, geometry, warnings));
         let prims = geometry.shape_primitives(shape_index);
         let key = 1 << 32 | shape_index as u64;
-        let light = surface_light(params, prims, media, geometry, key, warnings)
-            .map_err(|e| located(&shape.loc, e))?;
+        let light = surface_light(desc, prims, media, geometry, key, warnings);
         self.lights.push(Light::Cherenkov(light));
         Ok(())
     }
@@ -460,14 +458,14 @@ impl LightBuilder<'_> {
                 *illuminance,
                 self.warnings,
             )?,
-            LightKind::Cherenkov(params) => {
+            LightKind::Cherenkov(desc) => {
                 let (scene, geometry) = (self.scene, &*self.geometry);
                 let warnings = &mut *self.warnings;
                 let media = self
                     .cherenkov_media
                     .get_or_insert_with(|| SceneSubstances::new(scene, geometry, warnings));
                 let t = &light.transform;
-                let l = beam_light(params, t, media, geometry, index as u64, warnings)
+                let l = beam_light(desc, t, media, geometry, index as u64, warnings)
                     .map_err(|e| located(&light.loc, e))?;
                 Light::Cherenkov(l)
             }

@@ -316,17 +316,18 @@ fn randomwalk_lights_emit_the_photons_of_slowing_electrons() {
 fn randomwalk_is_no_longer_a_warning_and_paper_sampling_is() {
     let text = "WorldBegin\nLightSource \"cherenkov\" \"string transport\" \"randomwalk\" \"string sampling\" \"paper\"\n";
     let desc = cherenkov_scene::parse_str(text, "w.pbrt", std::path::Path::new(".")).unwrap();
-    let cherenkov_scene::LightKind::Cherenkov(p) = &desc.lights[0].kind else {
+    let cherenkov_scene::LightKind::Cherenkov(e) = &desc.lights[0].kind else {
         panic!("a Cherenkov light");
     };
-    let mut warnings = Vec::new();
-    let e = cherenkov_render::cherenkov::EmitterParams::parse(p, false, &mut warnings).unwrap();
     assert_eq!(
         e.transport,
-        cherenkov_render::cherenkov::params::Transport::RandomWalk
+        cherenkov_render::cherenkov::Transport::RandomWalk
     );
+    let warnings = &desc.warnings;
     assert_eq!(warnings.len(), 1, "{warnings:?}");
-    assert!(warnings[0].contains("paper sampling assumes straight tracks"));
+    assert!(warnings[0]
+        .message
+        .contains("paper sampling assumes straight tracks"));
 }
 
 #[test]

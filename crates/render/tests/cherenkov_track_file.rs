@@ -311,15 +311,20 @@ fn a_scene_naming_a_bad_track_file_is_refused_with_its_line() {
 fn beam_parameters_beside_a_track_file_are_warnings() {
     let text = "WorldBegin\nLightSource \"cherenkov\" \"string tracks\" \"t.csv\" \"float energy\" [ 3 ]\n";
     let desc = cherenkov_scene::parse_str(text, "w.pbrt", std::path::Path::new("/scenes")).unwrap();
-    let cherenkov_scene::LightKind::Cherenkov(p) = &desc.lights[0].kind else {
+    let cherenkov_scene::LightKind::Cherenkov(e) = &desc.lights[0].kind else {
         panic!("a Cherenkov light");
     };
-    let mut warnings = Vec::new();
-    let e = cherenkov_render::cherenkov::EmitterParams::parse(p, false, &mut warnings).unwrap();
     assert_eq!(e.tracks.as_deref(), Some(std::path::Path::new("t.csv")));
+    let warnings = &desc.warnings;
     assert_eq!(warnings.len(), 1, "{warnings:?}");
-    assert!(warnings[0].contains("\"energy\" is not used with a track file"));
-    assert!(cherenkov_render::cherenkov::EmitterParams::parse(p, true, &mut warnings).is_err());
+    assert!(warnings[0]
+        .message
+        .contains("\"energy\" is not used with a track file"));
+    // A track file on an area light is an error at the parameter.
+    let area = "WorldBegin\nAreaLightSource \"cherenkov\" \"string tracks\" \"t.csv\"\n";
+    let e =
+        cherenkov_scene::parse_str(area, "w.pbrt", std::path::Path::new("/scenes")).unwrap_err();
+    assert_eq!((e.loc.line, e.loc.col), (2, 29), "{e}");
 }
 
 #[test]

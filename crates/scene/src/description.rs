@@ -4,6 +4,7 @@
 //! versions' names onto one vocabulary) and the renderer (which builds BVHs, materials and lights from
 //! it). A test can build one by hand. All lengths are scene units; all transforms are object-to-world.
 
+pub use crate::cherenkov_light::CherenkovLightDesc;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -217,7 +218,7 @@ pub enum AreaLightDesc {
     },
     /// `AreaLightSource "cherenkov"`: particles leave the surface of the shape
     /// (docs/cherenkov-light.md, "Scene syntax").
-    Cherenkov(ParamList),
+    Cherenkov(CherenkovLightDesc),
 }
 
 /// One shape placed in the world (or in an object prototype, in object space).
@@ -536,9 +537,8 @@ pub enum LightKind {
         /// Illuminance (v4), replaces the scale when set.
         illuminance: Option<f32>,
     },
-    /// `LightSource "cherenkov"` (docs/cherenkov-light.md, "Scene syntax"): the raw parameters, read by
-    /// the Cherenkov light.
-    Cherenkov(ParamList),
+    /// `LightSource "cherenkov"` (docs/cherenkov-light.md, "Scene syntax"): a beam of particles.
+    Cherenkov(CherenkovLightDesc),
 }
 
 /// A light with its transform.
@@ -759,8 +759,8 @@ pub struct Param {
     pub loc: Loc,
 }
 
-/// A directive's parameter list, kept for the parts that read their own parameters (Cherenkov lights,
-/// media, integrator settings).
+/// A directive's parameter list, kept for the parts that read their own parameters (media, integrator
+/// settings).
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct ParamList(pub Vec<Param>);
 

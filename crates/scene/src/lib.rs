@@ -18,6 +18,7 @@
 
 mod args;
 mod camera;
+pub mod cherenkov_light;
 pub mod description;
 mod error;
 mod lexer;

@@ -1,9 +1,12 @@
 //! Lights: `point spot distant infinite` (v3 and v4 parameters), `diffuse` area lights and the
-//! `cherenkov` light and area light (kept as raw parameters; docs/cherenkov-light.md, "Scene syntax").
+//! `cherenkov` light and area light (read by `cherenkov_light.rs`; docs/cherenkov-light.md, "Scene
+//! syntax").
 //!
 //! A pbrt-v3 `"blackbody" [T scale]` folds its scale into the light's `scale`.
 
+use crate::cherenkov_light;
 use crate::description::*;
+use crate::error::SceneError;
 use crate::params::Params;
 use crate::values::illuminant;
 use std::path::Path;
@@ -39,20 +42,21 @@ fn light_scale(p: &mut Params, loc: &Loc, w: &mut Vec<Warning>) -> f32 {
     })
 }
 
-/// `LightSource "ty" ...`; `None` (with a warning) for light types that are not supported.
+/// `LightSource "ty" ...`; `None` (with a warning) for light types that are not supported, an error
+/// for a Cherenkov light's impossible values.
 pub(crate) fn light(
     ty: &str,
     p: &mut Params,
     loc: Loc,
     base: &Path,
     w: &mut Vec<Warning>,
-) -> Option<LightKind> {
-    let mut scale = if ty == "cherenkov" {
-        1.0
-    } else {
-        light_scale(p, &loc, w)
-    };
-    Some(match ty {
+) -> Result<Option<LightKind>, SceneError> {
+    if ty == "cherenkov" {
+        let desc = cherenkov_light::read(p, false, &loc, w)?;
+        return Ok(Some(LightKind::Cherenkov(desc)));
+    }
+    let mut scale = light_scale(p, &loc, w);
+    Ok(Some(match ty {
         "point" => {
             let (intensity, k) = illuminant(p, "I", white(), w);
             LightKind::Point {
@@ -127,19 +131,15 @@ pub(crate) fn light(
                 illuminance: p.float("illuminance", w).map(|v| v as f32),
             }
         }
-        "cherenkov" => {
-            let list = std::mem::take(p);
-            return Some(LightKind::Cherenkov(list.into_list(w)));
-        }
         _ => {
             w.push(Warning {
                 loc,
                 message: format!("unsupported light \"{ty}\"; it is left out of the scene"),
             });
             p.ignore_all();
-            return None;
+            return Ok(None);
         }
-    })
+    }))
 }
 
 /// `AreaLightSource "ty" ...`: applies to the shapes that follow in the same attribute block.
@@ -148,8 +148,8 @@ pub(crate) fn area_light(
     p: &mut Params,
     loc: Loc,
     w: &mut Vec<Warning>,
-) -> Option<AreaLightDesc> {
-    match ty {
+) -> Result<Option<AreaLightDesc>, SceneError> {
+    Ok(match ty {
         "diffuse" => {
             let (l, k) = illuminant(p, "L", white(), w);
             p.ignore(&["samples", "nsamples"]);
@@ -169,7 +169,9 @@ pub(crate) fn area_light(
                 power: p.float("power", w).map(|v| v as f32),
             })
         }
-        "cherenkov" => Some(AreaLightDesc::Cherenkov(std::mem::take(p).into_list(w))),
+        "cherenkov" => Some(AreaLightDesc::Cherenkov(cherenkov_light::read(
+            p, true, &loc, w,
+        )?)),
         _ => {
             w.push(Warning {
                 loc,
@@ -180,5 +182,5 @@ pub(crate) fn area_light(
             p.ignore_all();
             None
         }
-    }
+    })
 }

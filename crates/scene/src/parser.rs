@@ -614,7 +614,7 @@ impl Parser {
                 p.add_defaults(&self.state.attributes.light);
                 let what = format!("LightSource \"{ty}\"");
                 if let Some(kind) =
-                    lights::light(&ty, &mut p, loc.clone(), base, &mut self.scene.warnings)
+                    lights::light(&ty, &mut p, loc.clone(), base, &mut self.scene.warnings)?
                 {
                     self.scene.lights.push(LightDesc {
                         kind,
@@ -629,7 +629,7 @@ impl Parser {
                 let mut p = parse_params(lx, base)?;
                 p.add_defaults(&self.state.attributes.light);
                 self.state.area_light =
-                    lights::area_light(&ty, &mut p, loc, &mut self.scene.warnings);
+                    lights::area_light(&ty, &mut p, loc, &mut self.scene.warnings)?;
                 p.report_unused(
                     &format!("AreaLightSource \"{ty}\""),
                     &mut self.scene.warnings,

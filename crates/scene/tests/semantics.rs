@@ -226,8 +226,8 @@ fn area_lights_attach_to_shapes_in_their_block() {
     let Some(AreaLightDesc::Cherenkov(p)) = &s.shapes[3].area_light else {
         panic!()
     };
-    assert_eq!(p.string("particle"), Some("electron"));
-    assert_eq!(p.float("energy"), Some(1.5));
+    assert_eq!(p.particle.name(), "electron");
+    assert_eq!(p.kinetic_energy_mev, 1.5);
 }
 
 #[test]
@@ -275,10 +275,7 @@ fn lights_of_every_kind() {
     let LightKind::Cherenkov(p) = &s.lights[4].kind else {
         panic!()
     };
-    assert_eq!(
-        (p.string("particle"), p.int("particles")),
-        (Some("muon"), Some(10))
-    );
+    assert_eq!((p.particle.name(), p.particles), ("muon", 10));
     // The missing environment image is reported.
     assert!(s.warnings.iter().any(|w| w.message.contains("sky.exr")));
 }

@@ -18,11 +18,11 @@
 //! Units: the light's spectral power is in W/nm divided by `metersperunit`^2, so that SPPM's density
 //! estimate over areas in scene units yields spectral radiance in W m^-2 sr^-1 nm^-1.
 
-use super::params::{EmitterParams, Sampling, Subluminal};
 use super::slowing::SlowingTracks;
 use super::substances::SceneSubstances;
 use super::track_file::TrackFileContents;
 use super::tracks::TrackSet;
+use super::{CherenkovLightDesc, Sampling, Subluminal};
 use cherenkov_core::math::{Frame, Vec2, Vec3, INV_2PI, INV_4PI, PI};
 use cherenkov_core::ray::Ray;
 use cherenkov_core::sampling::sample_uniform_sphere;
@@ -133,7 +133,7 @@ pub struct SlowingReport {
 impl CherenkovLight {
     /// The light of `tracks` traced with `params` through `media`.
     pub fn new(
-        params: &EmitterParams,
+        params: &CherenkovLightDesc,
         tracks: TrackSet,
         media: &SceneSubstances,
     ) -> CherenkovLight {
@@ -145,7 +145,7 @@ impl CherenkovLight {
     ///
     /// [`track_file::load`]: super::track_file::load
     pub fn from_track_file(
-        params: &EmitterParams,
+        params: &CherenkovLightDesc,
         tracks: TrackSet,
         slowing: SlowingTracks,
         contents: TrackFileContents,
@@ -156,7 +156,7 @@ impl CherenkovLight {
 
     /// The light of `tracks`, emitted by `slowing` where the particles slow down (slowing.rs).
     pub fn with_slowing(
-        params: &EmitterParams,
+        params: &CherenkovLightDesc,
         tracks: TrackSet,
         slowing: Option<SlowingTracks>,
         media: &SceneSubstances,
@@ -165,7 +165,7 @@ impl CherenkovLight {
     }
 
     fn build(
-        params: &EmitterParams,
+        params: &CherenkovLightDesc,
         tracks: TrackSet,
         slowing: Option<SlowingTracks>,
         file: Option<TrackFileContents>,

@@ -9,27 +9,29 @@
 //! AttributeEnd
 //! ```
 //! At scene build every emitter traces its particles through the scene's media ([`media`], [`tracks`]);
-//! the tracks then emit photons for SPPM ([`light`]). Parameters: [`params`]; `cherenkov info`: [`report`].
+//! the tracks then emit photons for SPPM ([`light`]). The scene crate reads and checks the parameters
+//! ([`CherenkovLightDesc`], `crates/scene/src/cherenkov_light.rs`); `cherenkov info`: [`report`].
 //! Particles that slow down (`"string transport" "randomwalk"`) and tracks read from a file
 //! (`"string tracks"`, [`track_file`]) emit along steps whose beta falls ([`slowing`]).
 
 pub mod light;
-pub mod params;
 pub mod report;
 pub mod slowing;
 pub mod substances;
 pub mod track_file;
 pub mod tracks;
 
+pub use cherenkov_scene::cherenkov_light::{
+    CherenkovLightDesc, Sampling, Subluminal, SurfaceDirection, Transport,
+};
 pub use light::{CherenkovLight, TrackReport};
-pub use params::{EmitterParams, Sampling, Subluminal, SurfaceDirection};
 pub use report::track_summary;
 pub use substances::SceneSubstances;
 pub use tracks::{Segment, Source, TrackSet};
 
 use cherenkov_core::math::Vec3;
 use cherenkov_geometry::Geometry;
-use cherenkov_scene::{ParamList, Transform};
+use cherenkov_scene::Transform;
 use std::ops::Range;
 
 fn v3(p: [f64; 3]) -> Vec3 {
@@ -37,16 +39,15 @@ fn v3(p: [f64; 3]) -> Vec3 {
 }
 
 /// The light of `LightSource "cherenkov"` with light-to-world `transform`; `key` (the light's position in
-/// the scene) keeps the random streams of different emitters apart.
+/// the scene) keeps the random streams of different emitters apart. A track file is read here.
 pub fn beam_light(
-    params: &ParamList,
+    p: &CherenkovLightDesc,
     transform: &Transform,
     media: &SceneSubstances,
     geometry: &Geometry,
     key: u64,
     warnings: &mut Vec<String>,
 ) -> Result<CherenkovLight, String> {
-    let p = EmitterParams::parse(params, false, warnings)?;
     let from = v3(transform.point(p.from));
     let axis = (v3(transform.point(p.to)) - from).normalize_or_zero();
     if axis == Vec3::ZERO || !axis.is_finite() {
@@ -57,46 +58,42 @@ pub fn beam_light(
         let (set, slowing, contents) =
             track_file::load(path, transform, media, geometry, cm_per_unit)?;
         return Ok(CherenkovLight::from_track_file(
-            &p, set, slowing, contents, media,
+            p, set, slowing, contents, media,
         ));
     }
-    let (set, slowing) = tracks::trace(&p, &Source::Beam { from, axis }, media, geometry, key);
-    let light = CherenkovLight::with_slowing(&p, set, slowing, media);
-    warn_of_range_excess(&light, &p, params, media, warnings);
+    let (set, slowing) = tracks::trace(p, &Source::Beam { from, axis }, media, geometry, key);
+    let light = CherenkovLight::with_slowing(p, set, slowing, media);
+    warn_of_range_excess(&light, p, media, warnings);
     Ok(light)
 }
 
 /// The light of `AreaLightSource "cherenkov"` on the primitives `prims` of one shape.
 pub fn surface_light(
-    params: &ParamList,
+    p: &CherenkovLightDesc,
     prims: Range<u32>,
     media: &SceneSubstances,
     geometry: &Geometry,
     key: u64,
     warnings: &mut Vec<String>,
-) -> Result<CherenkovLight, String> {
-    let p = EmitterParams::parse(params, true, warnings)?;
+) -> CherenkovLight {
     let source = Source::Surface { prims, geometry };
-    let (set, slowing) = tracks::trace(&p, &source, media, geometry, key);
-    let light = CherenkovLight::with_slowing(&p, set, slowing, media);
-    warn_of_range_excess(&light, &p, params, media, warnings);
-    Ok(light)
+    let (set, slowing) = tracks::trace(p, &source, media, geometry, key);
+    let light = CherenkovLight::with_slowing(p, set, slowing, media);
+    warn_of_range_excess(&light, p, media, warnings);
+    light
 }
 
 /// Warns, with the numbers, where straight tracks (constant beta, the paper's model) stay superluminal
 /// over more than their particle's CSDA range in a medium: they emit more light than the particle can
-/// before it stops. The warning points at `"string transport"` when the scene gives it.
+/// before it stops. The warning points at `"string transport"` when the scene gives it, else at the
+/// light.
 fn warn_of_range_excess(
     light: &CherenkovLight,
-    p: &EmitterParams,
-    params: &ParamList,
+    p: &CherenkovLightDesc,
     media: &SceneSubstances,
     warnings: &mut Vec<String>,
 ) {
-    let loc = params
-        .get("transport")
-        .or_else(|| params.0.first())
-        .map_or_else(String::new, |q| format!("{}: ", q.loc));
+    let loc = format!("{}: ", p.transport_loc);
     for e in light.range_excess(media) {
         warnings.push(format!(
             "{loc}cherenkov light: straight tracks keep beta {:.4} ({} MeV {}) over {:.4} m above \

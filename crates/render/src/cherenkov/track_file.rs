@@ -283,15 +283,6 @@ pub fn load(
     ))
 }
 
-/// The file a `LightSource "cherenkov"` names in `"string tracks"`, resolved against the directory of
-/// the scene file that names it; `None` without the parameter or when it is not a string.
-pub fn named_path(params: &cherenkov_scene::ParamList) -> Option<std::path::PathBuf> {
-    let q = params.get("tracks")?;
-    let name = params.string("tracks")?;
-    let dir = std::path::Path::new(&*q.loc.file).parent();
-    Some(dir.map_or_else(|| name.into(), |d| d.join(name)))
-}
-
 /// A row from its seven fields in [`COLUMNS`] order and its event id, if the file has them.
 fn step(f: &[String], event: Option<&str>, line: usize) -> Result<TrackStep, TrackFileError> {
     let event: i64 = match event {

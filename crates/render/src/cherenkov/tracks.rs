@@ -5,9 +5,9 @@
 //! segments of one light are grouped by medium and carry a cumulative length table, so that an emitted
 //! photon picks its segment by one binary search, with no allocation.
 
-use super::params::{EmitterParams, SurfaceDirection, Transport};
 use super::slowing::{walk_settings, SlowingTracks};
 use super::substances::{SceneSubstances, Tracker};
+use super::{CherenkovLightDesc, SurfaceDirection, Transport};
 use cherenkov_core::math::{Frame, Vec2, Vec3};
 use cherenkov_core::ray::offset_origin;
 use cherenkov_core::rng::Pcg32;
@@ -119,7 +119,7 @@ fn uniform2(rng: &mut Pcg32) -> Vec2 {
 /// Traces the particles of one emitter; `key` distinguishes emitters in the random streams. Random-walk
 /// transport also gives the slowing tracks that emit.
 pub fn trace(
-    params: &EmitterParams,
+    params: &CherenkovLightDesc,
     source: &Source,
     media: &SceneSubstances,
     geometry: &Geometry,

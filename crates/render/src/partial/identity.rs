@@ -13,7 +13,7 @@
 
 use crate::integrator::sppm::{RadiusUpdate, SppmSettings};
 use cherenkov_film::PixelBounds;
-use cherenkov_scene::description::{LightKind, Loc, ParamValue, Scene, TextureKind};
+use cherenkov_scene::description::{LightKind, Loc, Scene, TextureKind};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
@@ -191,12 +191,9 @@ pub fn scene_hash(scene: &Scene) -> [u8; 32] {
             LightKind::Infinite {
                 filename: Some(f), ..
             } => *f = content_token(f),
-            LightKind::Cherenkov(params) => {
-                if let Some(path) = crate::cherenkov::track_file::named_path(params) {
-                    let token = content_token(&path).display().to_string();
-                    for p in params.0.iter_mut().filter(|p| p.name == "tracks") {
-                        p.value = ParamValue::String(vec![token.clone()]);
-                    }
+            LightKind::Cherenkov(desc) => {
+                if let Some(path) = &mut desc.tracks {
+                    *path = content_token(path);
                 }
             }
             _ => {}
