@@ -2,18 +2,17 @@
 //!
 //! ```text
 //! cherenkov spectrum --particle electron --energy 2 --medium water [--range 300:700] [--json] [--csda]
-//!                    [--plot spectrum.png]
+//!                    [--plot spectrum.svg | --plot spectrum.png]
 //! ```
 //!
 //! Prints beta, gamma, the threshold kinetic energy (for the largest index in the band, i.e. the lowest
 //! energy at which any light in the band is emitted), the Cherenkov angle at 400, 550 and 700 nm, and the
 //! photons per cm over the band with dispersion integrated. `--csda` adds the CSDA range and the photons
 //! emitted while the particle slows to threshold; `--plot` draws d2N/(dx dlambda) and the angle against
-//! wavelength. A medium is a name (water, heavy-water, glass-BK7, fused-silica, pmma, air) or a number,
+//! wavelength as SVG or PNG (by the file's extension; [`plot`]). A medium is a name (water, heavy-water, glass-BK7, fused-silica, pmma, air) or a number,
 //! a constant index. Without `--range` the band is 300-700 nm cut to the model's valid range; an explicit
 //! band outside the valid range is refused.
 
-mod font;
 mod plot;
 
 use cherenkov_physics::{
@@ -61,7 +60,7 @@ pub struct Args {
     /// Also give the CSDA range and the photons emitted while slowing to threshold.
     #[arg(long)]
     csda: bool,
-    /// Draw the spectrum and the angle against wavelength into this PNG file.
+    /// Draw the spectrum and the angle against wavelength into this file: SVG or PNG by its extension.
     #[arg(long)]
     plot: Option<PathBuf>,
 }
@@ -355,13 +354,13 @@ fn draw(r: &Report, path: &std::path::Path) -> Result<(), String> {
         .map(|&w| frank_tamm::angle_at_rad(beta, &r.medium.index, w).map(f64::to_degrees))
         .collect();
     let title = format!(
-        "{} T = {:.4} MEV BETA = {:.5} IN {}",
+        "{}, T = {:.4} MeV, β = {:.5}, in {}",
         r.particle.name(),
         r.kinematics.kinetic_energy_mev,
         beta,
         r.medium.name
     );
-    plot::write_png(
+    plot::write(
         &plot::Curves {
             title: &title,
             wavelengths_nm: &wavelengths,

@@ -199,10 +199,11 @@ fn default_band_is_cut_to_the_valid_range_with_a_note() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("band cut to 500-700 nm"));
 }
 
-#[test]
-fn plot_writes_a_png() {
+/// Runs `cherenkov spectrum` for 0.9 c alphas in fused silica with `--plot` into a temporary file
+/// with `extension`, and returns the file's bytes.
+fn plot(extension: &str) -> Vec<u8> {
     let path = std::env::temp_dir().join(format!(
-        "cherenkov-spectrum-test-{}.png",
+        "cherenkov-spectrum-test-{}.{extension}",
         std::process::id()
     ));
     let out = run(&[
@@ -222,10 +223,70 @@ fn plot_writes_a_png() {
     );
     let bytes = std::fs::read(&path).unwrap();
     std::fs::remove_file(&path).ok();
+    bytes
+}
+
+#[test]
+fn plot_writes_a_png() {
+    let bytes = plot("png");
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
-    let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
-    let height = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
-    assert_eq!((width, height), (960, 600));
+    let mut reader = png::Decoder::new(std::io::Cursor::new(bytes))
+        .read_info()
+        .unwrap();
+    let mut rgb = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut rgb).unwrap();
+    assert_eq!((info.width, info.height), (960, 600));
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    // White paper with dark text and both curves: blue (the spectrum) and red (the angle).
+    let pixels: Vec<&[u8]> = rgb[..info.buffer_size()].chunks_exact(3).collect();
+    let count = |f: fn(&[u8]) -> bool| pixels.iter().filter(|p| f(p)).count();
+    let white = count(|p| p == [255, 255, 255]);
+    let dark = count(|p| p.iter().all(|&c| c < 80));
+    let blue = count(|p| p[2] > 180 && p[0] < 80);
+    let red = count(|p| p[0] > 180 && p[2] < 80);
+    assert!(white > pixels.len() / 2, "{white}");
+    for (what, n) in [("dark", dark), ("blue", blue), ("red", red)] {
+        assert!(n > 500, "{what}: {n} pixels");
+    }
+}
+
+#[test]
+fn plot_writes_an_svg_with_units_and_greek() {
+    let text = String::from_utf8(plot("svg")).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("the SVG parses");
+    let svg = doc.root_element();
+    assert_eq!(svg.tag_name().name(), "svg");
+    assert_eq!(
+        (svg.attribute("width"), svg.attribute("height")),
+        (Some("960"), Some("600"))
+    );
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or("").trim().to_string())
+        .collect();
+    for label in [
+        "wavelength λ (nm)",
+        "d²N/dx dλ (photons cm⁻¹ nm⁻¹)",
+        "Cherenkov angle θ (°)",
+        "alpha, T = 4823.8154 MeV, β = 0.90000, in fused-silica",
+        "500",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == label),
+            "no {label:?} in {texts:?}"
+        );
+    }
+    // Both curves are drawn, each a polyline of many points.
+    let lines = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .filter(|n| {
+            n.attribute("points")
+                .is_some_and(|p| p.split(' ').count() > 100)
+        })
+        .count();
+    assert_eq!(lines, 2, "{text}");
 }
 
 #[test]
@@ -284,5 +345,13 @@ fn bad_input_is_refused_clearly() {
     fails_with(
         &["--energy", "2", "--plot", "/nonexistent-dir/x.png"],
         "cannot create",
+    );
+    fails_with(
+        &["--energy", "2", "--plot", "/nonexistent-dir/x.svg"],
+        "cannot create",
+    );
+    fails_with(
+        &["--energy", "2", "--plot", "figure.pdf"],
+        "expected a .svg or .png file name",
     );
 }
