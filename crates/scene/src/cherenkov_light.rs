@@ -872,5 +872,9 @@ mod tests {
         let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scene-input.md");
         let input = std::fs::read_to_string(input).unwrap();
         assert!(input.contains("crates/scene/src/cherenkov_light.rs"));
+        // docs/scene-input.md's table of checked values names every parameter with a range.
+        for s in PARAMETERS.iter().filter(|s| s.accepts != Accepts::Any) {
+            assert!(input.contains(&format!("`{}`", s.name)), "{}", s.name);
+        }
     }
 }
