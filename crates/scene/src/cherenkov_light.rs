@@ -477,9 +477,8 @@ impl Reader<'_> {
 
     /// The number `s`, or its default.
     fn float(&mut self, s: &ParamSpec) -> Result<f64, SceneError> {
-        let default = match s.default {
-            DefaultValue::Float(v) => v,
-            _ => f64::NAN,
+        let DefaultValue::Float(default) = s.default else {
+            unreachable!("numbers with a default have a number as default")
         };
         Ok(self.float_given(s)?.unwrap_or(default))
     }
@@ -584,9 +583,9 @@ pub(crate) fn read(
         to,
         spread_deg,
         particles,
-        rate_per_s: 0.0,
-        max_length: 0.0,
-        meters_per_unit: 0.0,
+        rate_per_s: r.float(&RATE)?,
+        max_length: r.float(&MAXLENGTH)?.min(1e30),
+        meters_per_unit: r.float(&METERSPERUNIT)?,
         subluminal,
         sampling,
         scale: r.float(&SCALE)?,
@@ -596,9 +595,6 @@ pub(crate) fn read(
         tracks,
         transport_loc: r.p.loc(TRANSPORT.name).unwrap_or_else(|| loc.clone()),
     };
-    desc.rate_per_s = r.float(&RATE)?;
-    desc.max_length = r.float(&MAXLENGTH)?.min(1e30);
-    desc.meters_per_unit = r.float(&METERSPERUNIT)?;
     if desc.tracks.is_some() {
         for s in PARAMETERS.iter().filter(|s| !s.with_tracks) {
             if let Some(loc) = r.p.loc(s.name) {
