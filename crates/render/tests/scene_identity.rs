@@ -102,3 +102,23 @@ Shape "sphere"
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_cherenkov_light_hashes_by_what_it_emits() {
+    let hash = |params: &str| {
+        let text = format!("WorldBegin\nLightSource \"cherenkov\" {params}\n");
+        scene_hash(&cherenkov_scene::parse_str(&text, "c.pbrt", Path::new(".")).unwrap())
+    };
+    let implicit = hash("\"float energy\" [ 3 ]");
+    // Defaults written out, in another order: the same light.
+    let explicit = hash(
+        "\"string transport\" \"straight\" \"float energy\" [ 3 ] \"string particle\" \"electron\" \
+         \"integer particles\" [ 1000 ]",
+    );
+    assert_eq!(implicit, explicit);
+    assert_ne!(implicit, hash("\"float energy\" [ 3.5 ]"));
+    assert_ne!(
+        implicit,
+        hash("\"float energy\" [ 3 ] \"integer seed\" [ 1 ]")
+    );
+}
