@@ -67,6 +67,17 @@ pub fn render_path(
     settings: &PathSettings,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> PathOutput {
+    render_path_until(scene, settings, progress, &|| false)
+}
+
+/// As [`render_path`], asking `should_stop` after every pass: the film then holds the passes finished
+/// (at least one), as at a time limit.
+pub fn render_path_until(
+    scene: &RenderScene,
+    settings: &PathSettings,
+    progress: &(dyn Fn(Progress) + Sync),
+    should_stop: &(dyn Fn() -> bool + Sync),
+) -> PathOutput {
     let start = Instant::now();
     let mut film = Film::new(&scene.film);
     let rays = AtomicU64::new(0);
@@ -76,6 +87,9 @@ pub fn render_path(
     let mut last_pass = Duration::ZERO;
     while done < settings.spp {
         let pass_start = Instant::now();
+        if done > 0 && should_stop() {
+            break;
+        }
         if let Some(limit) = settings.time_limit {
             // Stop if the next pass would most likely end past the limit.
             if done > 0 && start.elapsed() + last_pass > limit {

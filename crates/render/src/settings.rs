@@ -15,7 +15,7 @@
 //! ```
 
 use crate::integrator::sppm::{render_sppm, RadiusUpdate, SppmProgress, SppmSettings, SppmStats};
-use crate::render::{render_path, PathSettings, Progress};
+use crate::render::{render_path_until, PathSettings, Progress};
 use crate::scene::RenderScene;
 use cherenkov_film::Film;
 use cherenkov_scene::Scene;
@@ -226,8 +226,7 @@ fn sppm_from_scene(
 }
 
 /// Renders the whole image of `scene` with `settings` into a new film. `should_stop` is asked between
-/// SPPM iterations (the film then holds the iterations finished); the path tracer stops at its time
-/// limit only.
+/// SPPM iterations and between path-traced passes (the film then holds those finished).
 pub fn render(
     scene: &RenderScene,
     settings: &RenderSettings,
@@ -236,7 +235,12 @@ pub fn render(
 ) -> Result<(Film, RenderStats), String> {
     let run = || match &settings.integrator {
         IntegratorSettings::Path(s) => {
-            let out = render_path(scene, s, &|p| progress(RenderProgress::Path(p)));
+            let out = render_path_until(
+                scene,
+                s,
+                &|p| progress(RenderProgress::Path(p)),
+                should_stop,
+            );
             let stats = RenderStats::Path {
                 spp_done: out.spp_done,
                 rays: out.rays,

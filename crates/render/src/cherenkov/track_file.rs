@@ -303,19 +303,43 @@ fn step(f: &[String], event: Option<&str>, line: usize) -> Result<TrackStep, Tra
     let track: i64 = f[0]
         .parse()
         .map_err(|_| err(line, format!("track id '{}' is not an integer", f[0])))?;
-    let particle =
-        Particle::named(&f[1]).ok_or_else(|| err(line, format!("unknown particle '{}'", f[1])))?;
+    if Particle::named(&f[1]).is_none() {
+        return Err(err(line, format!("unknown particle '{}'", f[1])));
+    }
     let num = |k: usize| -> Result<f64, TrackFileError> {
-        match f[k].parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(err(
+        f[k].parse::<f64>().map_err(|_| {
+            err(
                 line,
                 format!("{} '{}' is not a finite number", COLUMNS[k], f[k]),
-            )),
-        }
+            )
+        })
     };
-    let position = [num(2)?, num(3)?, num(4)?];
-    let kinetic_energy_mev = num(5)?;
+    let values = [num(2)?, num(3)?, num(4)?, num(5)?, num(6)?];
+    checked_step(event, track, &f[1], values, line)
+}
+
+/// A row from values already read, checked as every row of a track file is (a known particle name,
+/// finite numbers, a kinetic energy >= 0): the entry point for tracks held in memory (the Python
+/// module's arrays). `values` are x, y, z (scene units), the kinetic energy (MeV) and the time (ns);
+/// `line` is where the row came from, 1-based: a file's line or a table's row.
+pub fn checked_step(
+    event: i64,
+    track: i64,
+    particle: &str,
+    values: [f64; 5],
+    line: usize,
+) -> Result<TrackStep, TrackFileError> {
+    let particle = Particle::named(particle)
+        .ok_or_else(|| err(line, format!("unknown particle '{particle}'")))?;
+    for (k, v) in values.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(err(
+                line,
+                format!("{} '{v}' is not a finite number", COLUMNS[k + 2]),
+            ));
+        }
+    }
+    let [x, y, z, kinetic_energy_mev, time_ns] = values;
     if kinetic_energy_mev < 0.0 {
         return Err(err(
             line,
@@ -326,9 +350,9 @@ fn step(f: &[String], event: Option<&str>, line: usize) -> Result<TrackStep, Tra
         event,
         track,
         particle,
-        position,
+        position: [x, y, z],
         kinetic_energy_mev,
-        time_ns: num(6)?,
+        time_ns,
         line,
     })
 }
