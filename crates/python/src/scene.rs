@@ -331,7 +331,8 @@ impl Scene {
     }
 
     /// Reads a scene from text; `name` is the file name in its errors and metadata, `base_dir`
-    /// where its relative file names (meshes, `Include`, track files) are found.
+    /// where its relative file names (meshes, `Include`) are found; track files are found relative to
+    /// the directory of `name`, as a file's are relative to the file.
     #[staticmethod]
     #[pyo3(signature = (text, name = "<string>", base_dir = None))]
     fn from_text(text: &str, name: &str, base_dir: Option<PathBuf>) -> PyResult<Scene> {

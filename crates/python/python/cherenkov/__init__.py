@@ -152,8 +152,9 @@ class Scene:
     @classmethod
     def from_text(cls, text: str, name: str = "<string>", base_dir: Optional[PathLike] = None) -> "Scene":
         """Reads a scene from text; ``name`` stands for the file in errors and metadata, ``base_dir``
-        is where relative file names (meshes, Include, track files) are found (default: the current
-        directory)."""
+        is where relative file names of meshes, textures and Include are found (default: the current
+        directory). A ``"string tracks"`` file is found, as in a file, beside the scene: relative to
+        the directory of ``name`` (the current directory for "<string>")."""
         base = None if base_dir is None else os.fspath(base_dir)
         return cls(_cherenkov._Scene.from_text(text, name, base))
 
