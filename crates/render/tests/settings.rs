@@ -80,3 +80,33 @@ fn render_gives_the_integrators_own_images() {
         "the sphere is lit"
     );
 }
+
+#[test]
+fn a_stop_request_ends_a_path_traced_render_after_the_pass_under_way() {
+    use cherenkov_render::settings::{RenderProgress, RenderStats};
+    use std::sync::atomic::{AtomicU32, Ordering};
+    let desc = scene_from_str(SCENE, Path::new("."));
+    let scene = build(&desc);
+    let o = Overrides {
+        integrator: Some("path".into()),
+        spp: Some(1 << 20),
+        ..Default::default()
+    };
+    let s = RenderSettings::from_scene(&desc, &o).unwrap();
+    // The caller asks to stop once the first pass is reported (as the Python module on Ctrl-C).
+    let passes = AtomicU32::new(0);
+    let progress = |p: RenderProgress| {
+        if let RenderProgress::Path(_) = p {
+            passes.fetch_add(1, Ordering::Relaxed);
+        }
+    };
+    let (_, stats) = render(&scene, &s, &progress, &|| {
+        passes.load(Ordering::Relaxed) > 0
+    })
+    .unwrap();
+    let RenderStats::Path { spp_done, .. } = stats else {
+        unreachable!()
+    };
+    assert_eq!(passes.load(Ordering::Relaxed), 1);
+    assert!(spp_done > 0 && spp_done < 1 << 20, "{spp_done} spp");
+}

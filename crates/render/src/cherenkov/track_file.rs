@@ -814,6 +814,41 @@ mod tests {
     }
 
     #[test]
+    fn rows_held_in_memory_are_checked_as_a_files_rows() {
+        let file = parse("4,2,mu-,0.5,-1,2,900,0.25\n", TrackFormat::Csv).unwrap();
+        let row = checked_step(4, 2, "mu-", [0.5, -1.0, 2.0, 900.0, 0.25], 1).unwrap();
+        assert_eq!(file, vec![row]);
+        for (values, particle, what) in [
+            (
+                [0.0, 0.0, 0.0, -2.0, 0.0],
+                "e-",
+                "energy -2 MeV is negative",
+            ),
+            (
+                [0.0, f64::NAN, 0.0, 2.0, 0.0],
+                "e-",
+                "y 'NaN' is not a finite number",
+            ),
+            (
+                [0.0, 0.0, 0.0, 2.0, f64::INFINITY],
+                "e-",
+                "time 'inf' is not a finite number",
+            ),
+            (
+                [0.0, 0.0, 0.0, 2.0, 0.0],
+                "tachyon",
+                "unknown particle 'tachyon'",
+            ),
+        ] {
+            let e = checked_step(0, 1, particle, values, 7).unwrap_err();
+            assert_eq!((e.line, e.message.as_str()), (7, what));
+        }
+        // The file reader says the same of the same values.
+        let e = parse("1,e-,0,0,0,inf,0\n", TrackFormat::Csv).unwrap_err();
+        assert_eq!(e.message, "energy 'inf' is not a finite number");
+    }
+
+    #[test]
     fn format_follows_the_extension() {
         use std::path::Path;
         assert_eq!(
