@@ -14,6 +14,9 @@ use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+/// A wavelength range (from, to), nm.
+type Range = (f64, f64);
+
 /// The band `cherenkov spectrum` uses when none is given, nm.
 const DEFAULT_BAND_NM: (f64, f64) = (300.0, 700.0);
 
@@ -327,7 +330,7 @@ fn refractive_index<'py>(
 fn medium_info(
     medium_spec: &Bound<'_, PyAny>,
     band_nm: Option<(f64, f64)>,
-) -> PyResult<(String, (f64, f64), (f64, f64))> {
+) -> PyResult<(String, Range, Range)> {
     let m = medium(medium_spec)?;
     let b = band(band_nm, &m)?;
     Ok((

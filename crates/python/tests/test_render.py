@@ -155,3 +155,25 @@ def test_images_written_from_python_are_the_commands_files(tmp_path):
     assert (tmp_path / "a.png").read_bytes().startswith(b"\x89PNG")
     with pytest.raises(ValueError, match="shape"):
         cherenkov.write_image(tmp_path / "b.exr", image[:, :, :2])
+
+
+def test_a_real_sigint_stops_a_render_in_another_interpreter():
+    import signal
+    import subprocess
+    import sys
+
+    child = subprocess.Popen([sys.executable, "-W", "ignore", "-c", """if True:
+        import sys, cherenkov
+        def started(done, total):
+            if done == 1:
+                print("rendering", flush=True)
+        try:
+            cherenkov.render(resolution=(8, 8), iterations=10**6, photons=200, time_limit=60, progress=started)
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+            sys.exit(3)
+        """], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert child.stdout.readline().strip() == "rendering"
+    child.send_signal(signal.SIGINT)
+    out, err = child.communicate(timeout=120)
+    assert (child.returncode, out.strip()) == (3, "interrupted"), err

@@ -9,10 +9,12 @@ command's: 300-700 nm cut to the medium's valid range.
 
 Array arguments broadcast against each other (numpy rules) and the result has their shape; scalars
 give a float. A bad value (NaN, a negative energy, a wavelength <= 0) raises ValueError naming its
-index in the flattened input.
+index in the flattened input::
 
->>> from cherenkov import physics
->>> round(float(physics.photons_per_cm(2.0, "electron", "water")), 2)   # doctest: +SKIP
+    from cherenkov import physics
+    physics.photons_per_cm(2.0, "electron", "water")          # 368.03 photons/cm, 300-700 nm
+    physics.angle_deg([1.0, 2.0], 550.0)                      # degrees, NaN below threshold
+    physics.csda_range_cm(np.geomspace(0.5, 10, 50), "e-", "water")
 """
 
 from __future__ import annotations
