@@ -188,8 +188,11 @@ pub struct Scene {
 impl Drop for Scene {
     fn drop(&mut self) {
         for f in &self.temp_files {
-            // Nothing to do about a file already gone.
+            // Nothing to do about a file already gone, or a directory other scenes still use.
             let _ = std::fs::remove_file(f);
+            if let Some(dir) = f.parent() {
+                let _ = std::fs::remove_dir(dir);
+            }
         }
     }
 }
