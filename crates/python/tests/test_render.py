@@ -164,8 +164,10 @@ def test_a_real_sigint_stops_a_render_in_another_interpreter():
 
     child = subprocess.Popen([sys.executable, "-W", "ignore", "-c", """if True:
         import sys, cherenkov
+        said = []
         def started(done, total):
-            if done == 1:
+            if done >= 1 and not said:
+                said.append(done)
                 print("rendering", flush=True)
         try:
             cherenkov.render(resolution=(8, 8), iterations=10**6, photons=200, time_limit=60, progress=started)
