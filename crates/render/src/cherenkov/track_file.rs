@@ -294,19 +294,43 @@ fn step(f: &[String], event: Option<&str>, line: usize) -> Result<TrackStep, Tra
     let track: i64 = f[0]
         .parse()
         .map_err(|_| err(line, format!("track id '{}' is not an integer", f[0])))?;
-    let particle =
-        Particle::named(&f[1]).ok_or_else(|| err(line, format!("unknown particle '{}'", f[1])))?;
+    if Particle::named(&f[1]).is_none() {
+        return Err(err(line, format!("unknown particle '{}'", f[1])));
+    }
     let num = |k: usize| -> Result<f64, TrackFileError> {
-        match f[k].parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(err(
+        f[k].parse::<f64>().map_err(|_| {
+            err(
                 line,
                 format!("{} '{}' is not a finite number", COLUMNS[k], f[k]),
-            )),
-        }
+            )
+        })
     };
-    let position = [num(2)?, num(3)?, num(4)?];
-    let kinetic_energy_mev = num(5)?;
+    let values = [num(2)?, num(3)?, num(4)?, num(5)?, num(6)?];
+    checked_step(event, track, &f[1], values, line)
+}
+
+/// A row from values already read, checked as every row of a track file is (a known particle name,
+/// finite numbers, a kinetic energy >= 0): the entry point for tracks held in memory (the Python
+/// module's arrays). `values` are x, y, z (scene units), the kinetic energy (MeV) and the time (ns);
+/// `line` is where the row came from, 1-based: a file's line or a table's row.
+pub fn checked_step(
+    event: i64,
+    track: i64,
+    particle: &str,
+    values: [f64; 5],
+    line: usize,
+) -> Result<TrackStep, TrackFileError> {
+    let particle = Particle::named(particle)
+        .ok_or_else(|| err(line, format!("unknown particle '{particle}'")))?;
+    for (k, v) in values.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(err(
+                line,
+                format!("{} '{v}' is not a finite number", COLUMNS[k + 2]),
+            ));
+        }
+    }
+    let [x, y, z, kinetic_energy_mev, time_ns] = values;
     if kinetic_energy_mev < 0.0 {
         return Err(err(
             line,
@@ -317,9 +341,9 @@ fn step(f: &[String], event: Option<&str>, line: usize) -> Result<TrackStep, Tra
         event,
         track,
         particle,
-        position,
+        position: [x, y, z],
         kinetic_energy_mev,
-        time_ns: num(6)?,
+        time_ns,
         line,
     })
 }
@@ -778,6 +802,41 @@ mod tests {
         // An array of the values is not an object, though serde could read a struct from it.
         let e = parse("[1,\"e-\",0,0,0,2,0]\n", TrackFormat::JsonLines).unwrap_err();
         assert!(e.message.contains("JSON object"), "{e}");
+    }
+
+    #[test]
+    fn rows_held_in_memory_are_checked_as_a_files_rows() {
+        let file = parse("4,2,mu-,0.5,-1,2,900,0.25\n", TrackFormat::Csv).unwrap();
+        let row = checked_step(4, 2, "mu-", [0.5, -1.0, 2.0, 900.0, 0.25], 1).unwrap();
+        assert_eq!(file, vec![row]);
+        for (values, particle, what) in [
+            (
+                [0.0, 0.0, 0.0, -2.0, 0.0],
+                "e-",
+                "energy -2 MeV is negative",
+            ),
+            (
+                [0.0, f64::NAN, 0.0, 2.0, 0.0],
+                "e-",
+                "y 'NaN' is not a finite number",
+            ),
+            (
+                [0.0, 0.0, 0.0, 2.0, f64::INFINITY],
+                "e-",
+                "time 'inf' is not a finite number",
+            ),
+            (
+                [0.0, 0.0, 0.0, 2.0, 0.0],
+                "tachyon",
+                "unknown particle 'tachyon'",
+            ),
+        ] {
+            let e = checked_step(0, 1, particle, values, 7).unwrap_err();
+            assert_eq!((e.line, e.message.as_str()), (7, what));
+        }
+        // The file reader says the same of the same values.
+        let e = parse("1,e-,0,0,0,inf,0\n", TrackFormat::Csv).unwrap_err();
+        assert_eq!(e.message, "energy 'inf' is not a finite number");
     }
 
     #[test]
