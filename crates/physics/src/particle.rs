@@ -149,9 +149,11 @@ impl Particle {
         })
     }
 
-    /// The canonical name ("custom" for a custom particle).
+    /// The canonical name ("custom" for a custom particle). A negative pion is "pi-", so that the name
+    /// reads back as the same particle through [`Particle::named`].
     pub fn name(&self) -> &'static str {
         match self.species {
+            Species::ChargedPion if self.charge_e < 0.0 => "pi-",
             Species::Electron => "electron",
             Species::Positron => "positron",
             Species::Muon => "muon",
@@ -272,6 +274,18 @@ mod tests {
             .threshold_kinetic_energy_mev(1.0)
             .is_infinite());
         assert!(rel(threshold_beta(1.5), 1.0 / 1.5) < 1e-15);
+    }
+
+    #[test]
+    fn every_named_particle_reads_back_from_its_name() {
+        for name in PARTICLE_NAMES
+            .iter()
+            .copied()
+            .chain(["pi-", "pi+", "e+", "mu+"])
+        {
+            let p = Particle::named(name).unwrap();
+            assert_eq!(Particle::named(p.name()), Some(p), "{name} -> {}", p.name());
+        }
     }
 
     #[test]
