@@ -29,6 +29,8 @@ pub struct Geometry {
     pub(crate) shapes: Vec<ShapeRec>,
     /// Global primitive ids of each world shape.
     pub(crate) shape_prims: Vec<Range<u32>>,
+    /// Global primitive ids of each shape of each object prototype.
+    pub(crate) proto_shape_prims: Vec<Vec<Range<u32>>>,
     /// Where each world primitive lives in the world set.
     pub(crate) prim_items: Vec<Item>,
     /// Area light of each world primitive, or `NONE`.
@@ -179,6 +181,16 @@ impl Geometry {
     /// Global primitive ids made from `scene.shapes[shape]` (empty for invisible or unknown shapes).
     pub fn shape_primitives(&self, shape: usize) -> Range<u32> {
         self.shape_prims.get(shape).cloned().unwrap_or(0..0)
+    }
+
+    /// Global primitive ids made from `scene.objects[object].shapes[shape]` (shared by all instances;
+    /// empty for invisible or unknown shapes).
+    pub fn prototype_shape_primitives(&self, object: usize, shape: usize) -> Range<u32> {
+        self.proto_shape_prims
+            .get(object)
+            .and_then(|o| o.get(shape))
+            .cloned()
+            .unwrap_or(0..0)
     }
 
     /// Attaches area light `light` to world primitive `prim` (reported as `SurfaceHit::light`);

@@ -37,13 +37,18 @@ impl Geometry {
         let world_prims = ctx.next_prim as u32;
 
         let mut protos = Vec::with_capacity(scene.objects.len());
+        let mut proto_shape_prims = Vec::with_capacity(scene.objects.len());
         ctx.in_prototype = true;
         for obj in &scene.objects {
             let mut b = SetBuilder::default();
+            let mut ranges = Vec::with_capacity(obj.shapes.len());
             for sd in &obj.shapes {
+                let start = ctx.next_prim;
                 ctx.add_shape(&mut b, sd)?;
+                ranges.push(start as u32..ctx.next_prim as u32);
             }
             protos.push(b.finish());
+            proto_shape_prims.push(ranges);
         }
 
         let mut instances = Vec::new();
@@ -85,6 +90,7 @@ impl Geometry {
             instances,
             shapes: ctx.shapes,
             shape_prims,
+            proto_shape_prims,
             prim_items,
             lights: vec![NONE; world_prims as usize],
             areas,

@@ -9,6 +9,7 @@ pub mod color;
 pub mod distribution;
 pub mod integrator;
 pub mod light;
+pub mod medium;
 pub mod partial;
 pub mod render;
 pub mod sampler;

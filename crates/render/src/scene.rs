@@ -11,6 +11,8 @@ use crate::color::photometric;
 use crate::light::{
     AreaLight, DistantLight, InfiniteLight, Light, LightSampler, PointLight, SpotLight,
 };
+use crate::medium::scene_media::interface_table;
+use crate::medium::{build_media, Medium, MediumId, MediumInterface, VACUUM};
 use cherenkov_core::interaction::NONE;
 use cherenkov_core::math::{Frame, Mat3, Vec3, PI};
 use cherenkov_core::ray::{offset_origin, Ray};
@@ -57,6 +59,12 @@ pub struct RenderScene {
     /// Some shape is only a boundary between media (`interface`, pbrt-v3's `Material ""`): rays pass
     /// through it, shadow rays included.
     has_interfaces: bool,
+    /// Participating media, indexed by `MediumId` (`crate::medium`).
+    pub media: Vec<Medium>,
+    /// The medium the camera is in ([`VACUUM`] if none).
+    pub camera_medium: MediumId,
+    /// Per primitive id, the medium interface of its shape; empty if no shape is a transition.
+    pub(crate) prim_media: Vec<MediumInterface>,
 }
 
 /// Interfaces a ray passes before it is given up (a bound against degenerate geometry).
@@ -146,21 +154,29 @@ impl RenderScene {
     }
 
     /// What an integrator leaves out of this scene, as warnings: the path tracer does not render
-    /// Cherenkov lights (they are reached only by photons).
+    /// Cherenkov lights (they are reached only by photons), SPPM does not render participating media
+    /// yet (light crosses them as vacuum).
     pub fn integrator_warnings(&self, integrator: &str) -> Vec<String> {
         let cherenkov = self
             .lights
             .iter()
             .filter(|l| matches!(l, Light::Cherenkov(_)))
             .count();
+        let mut w = Vec::new();
         if integrator == "path" && cherenkov > 0 {
-            vec![format!(
+            w.push(format!(
                 "the path tracer does not render Cherenkov lights yet: {cherenkov} Cherenkov \
                  light(s) of this scene stay black; render it with --integrator sppm"
-            )]
-        } else {
-            Vec::new()
+            ));
         }
+        if integrator == "sppm" && self.has_media() {
+            w.push(format!(
+                "SPPM does not render participating media yet: {} medium(s) of this scene are \
+                 crossed as if they were vacuum; render it with --integrator path",
+                self.media.len()
+            ));
+        }
+        w
     }
 
     /// True if the hit point is cut away by its shape's alpha.
@@ -319,13 +335,9 @@ impl RenderScene {
             .iter()
             .chain(scene.objects.iter().flat_map(|o| o.shapes.iter()))
             .any(|s| materials.is_interface(s.material));
-        for m in &scene.media {
-            warnings.push(format!(
-                "{}: MakeNamedMedium \"{}\" (\"{}\"): participating media are not rendered yet; \
-                 light crosses it as if it were vacuum",
-                m.loc, m.name, m.kind
-            ));
-        }
+        let media = build_media(scene, &mut warnings)?;
+        let prim_media = interface_table(scene, &geometry);
+        let camera_medium = scene.camera_medium.unwrap_or(VACUUM);
         let camera = Camera::from_scene(&scene.camera, &scene.film)?;
         let filter = Filter::from_desc(&scene.filter);
         Ok(RenderScene {
@@ -343,6 +355,9 @@ impl RenderScene {
             prim_alpha,
             alpha_inputs,
             has_interfaces,
+            media,
+            camera_medium,
+            prim_media,
         })
     }
 }

@@ -1,5 +1,5 @@
-//! What the renderer does not render yet is said, never silently dropped: participating media and
-//! Cherenkov lights under the path tracer give warnings that name what is left out.
+//! What the renderer does not render yet is said, never silently dropped: participating media under
+//! SPPM and Cherenkov lights under the path tracer give warnings that name what is left out.
 
 mod common;
 use common::*;
@@ -16,16 +16,18 @@ Shape "sphere" "float radius" [ 1 ]
 "#;
 
 #[test]
-fn participating_media_are_reported_with_their_statement() {
+fn participating_media_are_rendered_by_the_path_tracer_and_reported_by_sppm() {
     let scene = build(&scene_from_str(MEDIUM_SCENE, Path::new(".")));
-    let w: Vec<&String> = scene
-        .warnings
-        .iter()
-        .filter(|w| w.contains("MakeNamedMedium"))
-        .collect();
-    assert_eq!(w.len(), 1, "one warning per medium: {:?}", scene.warnings);
     assert!(
-        w[0].starts_with("<test>:5:1") && w[0].contains("\"fog\"") && w[0].contains("not rendered"),
+        !scene.warnings.iter().any(|w| w.contains("not rendered")),
+        "{:?}",
+        scene.warnings
+    );
+    assert!(scene.integrator_warnings("path").is_empty());
+    let w = scene.integrator_warnings("sppm");
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("participating media") && w[0].contains("path"),
         "{}",
         w[0]
     );
@@ -52,7 +54,7 @@ fn the_path_tracer_says_it_leaves_cherenkov_lights_black() {
         w[0]
     );
     assert!(scene.integrator_warnings("sppm").is_empty());
-    // A scene without Cherenkov lights has nothing to say.
+    // A scene without Cherenkov lights has nothing to say to the path tracer.
     let plain = build(&scene_from_str(MEDIUM_SCENE, Path::new(".")));
     assert!(plain.integrator_warnings("path").is_empty());
 }

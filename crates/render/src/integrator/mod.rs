@@ -4,3 +4,4 @@ pub mod grid;
 pub mod path;
 pub mod radius;
 pub mod sppm;
+pub mod volpath;

@@ -24,7 +24,8 @@ pub struct PathStats {
 }
 
 /// Radiance arriving along `ray` at the path's wavelengths (the estimate, not yet divided by the
-/// wavelength pdfs: the colour conversion does that).
+/// wavelength pdfs: the colour conversion does that). Scenes with participating media take the
+/// volumetric path tracer (`super::volpath`).
 pub fn li(
     scene: &RenderScene,
     mut ray: Ray,
@@ -33,6 +34,9 @@ pub fn li(
     max_depth: u32,
     stats: &mut PathStats,
 ) -> SampledSpectrum {
+    if scene.has_media() {
+        return super::volpath::li(scene, ray, w, sampler, max_depth, stats);
+    }
     let mut l = SampledSpectrum::zero();
     let mut beta = SampledSpectrum::one();
     let mut depth = 0u32;
