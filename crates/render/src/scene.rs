@@ -65,6 +65,8 @@ pub struct RenderScene {
     pub camera_medium: MediumId,
     /// Per primitive id, the medium interface of its shape; empty if no shape is a transition.
     pub(crate) prim_media: Vec<MediumInterface>,
+    /// Per light, the medium around it; empty if the scene has no medium interfaces.
+    pub(crate) light_media: Vec<MediumId>,
 }
 
 /// Interfaces a ray passes before it is given up (a bound against degenerate geometry).
@@ -340,7 +342,7 @@ impl RenderScene {
         let camera_medium = scene.camera_medium.unwrap_or(VACUUM);
         let camera = Camera::from_scene(&scene.camera, &scene.film)?;
         let filter = Filter::from_desc(&scene.filter);
-        Ok(RenderScene {
+        let mut built = RenderScene {
             geometry,
             materials,
             lights,
@@ -358,7 +360,10 @@ impl RenderScene {
             media,
             camera_medium,
             prim_media,
-        })
+            light_media: Vec::new(),
+        };
+        built.locate_lights();
+        Ok(built)
     }
 }
 

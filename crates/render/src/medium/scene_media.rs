@@ -189,3 +189,64 @@ impl RenderScene {
         sw.tr / mis_mean(sw.r_l, w)
     }
 }
+
+/// A fixed, slightly skewed direction for point-location rays (no axis-aligned edge on its path).
+const LOCATE_DIR: Vec3 = Vec3::new(0.267_261_24, 0.534_522_5, 0.801_783_7);
+
+impl RenderScene {
+    /// The medium at point `p`, found by following a ray from `p` to the first surface that is a
+    /// transition between media and taking the medium on `p`'s side of it ([`VACUUM`] if there is
+    /// none). Relies on the interfaces being consistent, as pbrt does; for lights and tests, not for
+    /// rays (rays carry their medium).
+    pub fn medium_at(&self, p: Vec3) -> MediumId {
+        if self.prim_media.is_empty() {
+            return VACUUM;
+        }
+        let mut ray = cherenkov_core::ray::Ray::new(p, LOCATE_DIR);
+        for _ in 0..=MAX_INTERFACE_CROSSINGS {
+            let Some(hit) = self.intersect(&ray) else {
+                return VACUUM;
+            };
+            if let Some(mi) = self.medium_interface(hit.prim) {
+                return mi.toward(hit.ng, -LOCATE_DIR);
+            }
+            ray = cherenkov_core::ray::spawn_ray(hit.p, hit.ng, LOCATE_DIR);
+        }
+        VACUUM
+    }
+
+    /// The medium a photon of light `light` starts in when it leaves along `dir` from a point whose
+    /// surface normal is `n` (zero for point-like lights): for an area light on a transition, the
+    /// side `dir` leaves to; otherwise the medium around the light (found once at scene build).
+    pub fn light_medium(&self, light: usize, dir: Vec3, n: Vec3) -> MediumId {
+        if let Some(crate::light::Light::Area(a)) = self.lights.get(light) {
+            if let Some(mi) = self.medium_interface(a.prim) {
+                return mi.toward(n, dir);
+            }
+        }
+        self.light_media.get(light).copied().unwrap_or(VACUUM)
+    }
+
+    /// Per light, the medium around it (see [`light_medium`](Self::light_medium)).
+    pub(crate) fn locate_lights(&mut self) {
+        if self.prim_media.is_empty() {
+            return;
+        }
+        let media: Vec<MediumId> = self
+            .lights
+            .iter()
+            .map(|l| match l {
+                crate::light::Light::Area(a) => {
+                    let s = self
+                        .geometry
+                        .sample_area(a.prim, cherenkov_core::math::Vec2::splat(0.5));
+                    self.medium_at(s.p + s.n * 1e-4 * self.scene_radius)
+                }
+                crate::light::Light::Point(l) => self.medium_at(l.position),
+                crate::light::Light::Spot(l) => self.medium_at(l.position),
+                _ => VACUUM,
+            })
+            .collect();
+        self.light_media = media;
+    }
+}
