@@ -15,7 +15,7 @@
 //! Modules, one concept each: [`constants`], [`particle`], [`refractive_index`], [`material`],
 //! [`density_effect`], [`substance`], [`band`], [`frank_tamm`], [`wavelength_sampler`], [`cone`],
 //! [`stopping_power`], [`delta_ray`], [`estar`], [`csda`], [`scattering`], [`mod@transport`], [`rng`],
-//! [`vector`], [`quadrature`], [`yield_table`].
+//! [`vector`], [`quadrature`], [`yield_table`], [`water_optics`].
 
 pub mod band;
 pub mod cone;
@@ -35,6 +35,7 @@ pub mod stopping_power;
 pub mod substance;
 pub mod transport;
 pub mod vector;
+pub mod water_optics;
 pub mod wavelength_sampler;
 pub mod yield_table;
 

@@ -107,6 +107,8 @@ pub(crate) struct Parser {
     include_stack: Vec<PathBuf>,
     default_material: Option<u32>,
     camera_medium: Option<(String, Loc)>,
+    /// Per material id, the medium inside it (`"string interior"`, docs/media.md).
+    material_interior: HashMap<u32, u32>,
     seed_option: Option<u64>,
     warned_motion: bool,
     phase: Phase,
@@ -147,6 +149,7 @@ impl Parser {
             include_stack: Vec::new(),
             default_material: None,
             camera_medium: None,
+            material_interior: HashMap::new(),
             seed_option: None,
             warned_motion: false,
             phase: Phase::Options,
@@ -853,10 +856,62 @@ impl Parser {
         p: &mut Params,
         loc: Loc,
     ) -> Result<u32, SceneError> {
+        let interior = self.material_interior_medium(p, &loc)?;
         let desc = materials::build(name, ty, p, loc, &self.tables, &mut self.scene.warnings)?;
         p.report_unused(&format!("material \"{ty}\""), &mut self.scene.warnings);
         self.scene.materials.push(desc);
-        Ok(self.scene.materials.len() as u32 - 1)
+        let id = self.scene.materials.len() as u32 - 1;
+        if let Some(m) = interior {
+            self.material_interior.insert(id, m);
+        }
+        Ok(id)
+    }
+
+    /// A material's `"string interior"`: the medium its shapes enclose (a named medium, or `water`,
+    /// made on first use as pure water in metres). A water interior also makes water's refractive
+    /// index the default `eta`. docs/media.md, "Water".
+    fn material_interior_medium(
+        &mut self,
+        p: &mut Params,
+        loc: &Loc,
+    ) -> Result<Option<u32>, SceneError> {
+        let Some(name) = p.string("interior", &mut self.scene.warnings) else {
+            return Ok(None);
+        };
+        let ploc = p.loc("interior").unwrap_or_else(|| loc.clone());
+        let idx = match self.media.get(&name) {
+            Some(&i) => i,
+            None if name == "water" => {
+                let i = self.scene.media.len() as u32;
+                self.scene.media.push(MediumDesc {
+                    name: name.clone(),
+                    kind: "water".into(),
+                    params: ParamList::default(),
+                    transform: Transform::IDENTITY,
+                    loc: ploc.clone(),
+                });
+                self.media.insert(name, i);
+                i
+            }
+            None => {
+                return Err(SceneError::new(
+                    ploc,
+                    format!(
+                        "expected \"water\" or the name of a medium defined by MakeNamedMedium for \
+                         \"interior\", found \"{name}\""
+                    ),
+                ))
+            }
+        };
+        if self.scene.media[idx as usize].kind == "water" {
+            p.add_defaults(&[Param {
+                ty: "spectrum".into(),
+                name: "eta".into(),
+                value: ParamValue::Spectrum(SpectrumDesc::Named("water".into())),
+                loc: ploc,
+            }]);
+        }
+        Ok(Some(idx))
     }
 
     fn medium_index(&self, name: &str, loc: &Loc) -> Result<Option<u32>, SceneError> {
@@ -909,10 +964,18 @@ impl Parser {
                 }
             },
         };
-        let medium_interface = match &self.state.media {
+        let mut medium_interface = match &self.state.media {
             Some((i, o)) => Some((self.medium_index(i, &loc)?, self.medium_index(o, &loc)?)),
             None => None,
         };
+        // A material with an interior medium bounds it, unless an explicit transition says otherwise.
+        if let Some(&inside) = self.material_interior.get(&material) {
+            match medium_interface {
+                Some((i, o)) if i != o => {}
+                Some((_, o)) => medium_interface = Some((Some(inside), o)),
+                None => medium_interface = Some((Some(inside), None)),
+            }
+        }
         for kind in kinds {
             let s = ShapeDesc {
                 kind,

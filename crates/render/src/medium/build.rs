@@ -1,8 +1,11 @@
 //! Media from the scene description (`MakeNamedMedium`): pbrt-v3's `homogeneous` and
-//! `heterogeneous`, pbrt-v4's `homogeneous` and `uniformgrid`. docs/media.md has the syntax.
+//! `heterogeneous`, pbrt-v4's `homogeneous`, `uniformgrid` and `rgbgrid`'s absence (an error), named
+//! presets, and our `water`. docs/media.md has the syntax.
 
+use super::presets::preset;
 use super::{Coefficients, GridMedium, HomogeneousMedium, Medium, PhaseDesc};
 use cherenkov_core::math::{Mat3, Vec3};
+use cherenkov_physics::water_optics;
 use cherenkov_scene::{MediumDesc, Param, ParamValue, Scene, SpectrumDesc};
 use cherenkov_shading::{Spectrum, SpectrumUsage};
 
@@ -84,7 +87,6 @@ impl<'a> Reader<'a> {
         Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
     }
 
-    #[allow(dead_code)] // presets read it (step 2)
     fn string(&mut self, name: &str) -> Result<Option<&'a str>, String> {
         let Some(p) = self.take(name) else {
             return Ok(None);
@@ -110,6 +112,17 @@ impl<'a> Reader<'a> {
                 ))
             }
         };
+        if let SpectrumDesc::Named(n) = &desc {
+            if cherenkov_physics::RefractiveIndex::named(n).is_some() || n.starts_with("glass-") {
+                return Err(self.err(
+                    Some(p),
+                    format!(
+                        "\"{name}\" names the refractive index \"{n}\", not a coefficient; for \
+                         water as a medium use MakeNamedMedium's \"string type\" \"water\""
+                    ),
+                ));
+            }
+        }
         let negative = match &desc {
             SpectrumDesc::Sampled(pairs) => pairs.iter().any(|(_, v)| *v < 0.0),
             SpectrumDesc::Rgb(rgb) => rgb.iter().any(|v| *v < 0.0),
@@ -152,9 +165,38 @@ fn coefficients(r: &mut Reader, warnings: &mut Vec<String>) -> Result<Coefficien
         let p = r.desc.params.get("scale");
         return Err(r.err(p, format!("\"scale\" is {scale}; it must be non-negative")));
     }
-    let (sigma_a, sigma_s) = match (r.spectrum("sigma_a")?, r.spectrum("sigma_s")?) {
-        (Some(a), Some(s)) => (a, s),
-        (a, s) => {
+    let named = match r.string("preset")? {
+        Some(name) => {
+            let Some((s, a)) = preset(name) else {
+                let p = r.desc.params.get("preset");
+                return Err(r.err(
+                    p,
+                    format!(
+                        "unknown scattering preset \"{name}\"; known: {}",
+                        super::presets::PRESETS.map(|p| p.0).join(", ")
+                    ),
+                ));
+            };
+            Some((
+                Spectrum::rgb(a, SpectrumUsage::Unbounded),
+                Spectrum::rgb(s, SpectrumUsage::Unbounded),
+            ))
+        }
+        None => None,
+    };
+    let given = (r.spectrum("sigma_a")?, r.spectrum("sigma_s")?);
+    let (sigma_a, sigma_s) = match (named, given) {
+        (Some(p), (None, None)) => p,
+        (Some(p), (a, s)) => {
+            warnings.push(format!(
+                "{}: medium \"{}\" has a preset and sigma_a / sigma_s; the preset wins (pbrt's rule)",
+                r.desc.loc, r.desc.name
+            ));
+            let _ = (a, s);
+            p
+        }
+        (None, (Some(a), Some(s))) => (a, s),
+        (None, (a, s)) => {
             warnings.push(format!(
                 "{}: medium \"{}\" lacks {}; using 1 per unit (pbrt-v4's default)",
                 r.desc.loc,
@@ -196,14 +238,18 @@ fn build_medium(desc: &MediumDesc, warnings: &mut Vec<String>) -> Result<Medium,
     let mut r = Reader::new(desc);
     let what = format!("a \"{}\" medium", desc.kind);
     let medium = match desc.kind.as_str() {
-        "homogeneous" => Medium::Homogeneous(HomogeneousMedium {
-            coefficients: coefficients(&mut r, warnings)?,
-        }),
+        "homogeneous" => {
+            no_emission(&mut r, warnings);
+            Medium::Homogeneous(HomogeneousMedium {
+                coefficients: coefficients(&mut r, warnings)?,
+            })
+        }
         "heterogeneous" | "uniformgrid" => grid(&mut r, warnings)?,
+        "water" => water(&mut r)?,
         other => {
             return Err(format!(
                 "{}: medium \"{}\" has type \"{other}\"; supported: homogeneous, heterogeneous \
-                 (pbrt-v3), uniformgrid (pbrt-v4)",
+                 (pbrt-v3), uniformgrid (pbrt-v4), water (docs/media.md)",
                 desc.loc, desc.name
             ))
         }
@@ -212,8 +258,28 @@ fn build_medium(desc: &MediumDesc, warnings: &mut Vec<String>) -> Result<Medium,
     Ok(medium)
 }
 
+/// Emission (pbrt-v4 `Le`, `Lescale`, `temperature`) is not rendered: a warning, not silence.
+fn no_emission(r: &mut Reader, warnings: &mut Vec<String>) {
+    for name in [
+        "Le",
+        "Lescale",
+        "temperature",
+        "temperaturecutoff",
+        "temperaturescale",
+    ] {
+        if let Some(p) = r.take(name) {
+            warnings.push(format!(
+                "{}: medium \"{}\": emission (\"{name}\") is not rendered; the medium only absorbs \
+                 and scatters",
+                p.loc, r.desc.name
+            ));
+        }
+    }
+}
+
 /// A density grid (pbrt-v3 `heterogeneous`, pbrt-v4 `uniformgrid`).
 fn grid(r: &mut Reader, warnings: &mut Vec<String>) -> Result<Medium, String> {
+    no_emission(r, warnings);
     let coefficients = coefficients(r, warnings)?;
     let mut n = [0usize; 3];
     for (k, name) in ["nx", "ny", "nz"].iter().enumerate() {
@@ -238,4 +304,64 @@ fn grid(r: &mut Reader, warnings: &mut Vec<String>) -> Result<Medium, String> {
     GridMedium::new(coefficients, density, n, (p0, p1), w2m)
         .map(Medium::Grid)
         .map_err(|e| r.err(density_param, e))
+}
+
+/// Pure (or turbid) water, per scene unit of `metersperunit` metres: absorption after Pope & Fry,
+/// molecular scattering after Morel, particles of `turbidity` per metre at 550 nm with mean cosine
+/// `g` (crates/physics/src/water_optics.rs).
+fn water(r: &mut Reader) -> Result<Medium, String> {
+    let m = r.float("metersperunit", 1.0)?;
+    let turbidity = r.float("turbidity", 0.0)?;
+    let g = r.float("g", water_optics::PARTICLE_MEAN_COSINE)?;
+    let scale = r.float("scale", 1.0)?;
+    for (name, v, ok) in [
+        ("metersperunit", m, m > 0.0),
+        ("turbidity", turbidity, turbidity >= 0.0),
+        ("g", g, g > -1.0 && g < 1.0),
+        ("scale", scale, scale >= 0.0),
+    ] {
+        if !(ok && v.is_finite()) {
+            let p = r.desc.params.get(name);
+            return Err(r.err(p, format!("\"{name}\" of {v} is out of range")));
+        }
+    }
+    Ok(Medium::Homogeneous(HomogeneousMedium {
+        coefficients: water_coefficients(m, turbidity, g as f32, scale as f32),
+    }))
+}
+
+/// Water's coefficients per scene unit (`m` metres): the absorption table at its own knots (so it is
+/// reproduced exactly), scattering at 5 nm steps, over 360-830 nm.
+pub fn water_coefficients(m: f64, turbidity: f64, g: f32, scale: f32) -> Coefficients {
+    let mut knots: Vec<f64> = vec![360.0];
+    knots.extend(
+        (0..water_optics::POPE_FRY_1997.len())
+            .map(|i| water_optics::POPE_FRY_START_NM + water_optics::POPE_FRY_STEP_NM * i as f64),
+    );
+    knots.extend((0..water_optics::SMITH_BAKER_1981_NIR.len()).map(|i| 730.0 + 10.0 * i as f64));
+    knots.push(830.0);
+    let table = |f: &dyn Fn(f64) -> f64, at: &[f64]| {
+        let pairs: Vec<(f32, f32)> = at.iter().map(|&l| (l as f32, (f(l) * m) as f32)).collect();
+        Spectrum::piecewise_linear(&pairs).expect("increasing finite knots")
+    };
+    let every5: Vec<f64> = (0..=94).map(|i| 360.0 + 5.0 * i as f64).collect();
+    let sigma_a = table(&water_optics::absorption_per_m, &knots);
+    let total = |l: f64| {
+        water_optics::molecular_scattering_per_m(l)
+            + water_optics::particle_scattering_per_m(l, turbidity)
+    };
+    let sigma_s = table(&total, &every5);
+    let particles = table(
+        &|l| water_optics::particle_scattering_per_m(l, turbidity),
+        &every5,
+    );
+    Coefficients {
+        sigma_a,
+        sigma_s,
+        scale,
+        phase: PhaseDesc::Water {
+            particle_sigma_s: particles,
+            g,
+        },
+    }
 }

@@ -27,6 +27,7 @@ pub mod grid;
 pub mod homogeneous;
 pub mod majorant;
 pub mod phase;
+pub mod presets;
 pub mod scene_media;
 
 pub use build::build_media;

@@ -151,3 +151,113 @@ impl PhaseFunction {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cherenkov_core::rng::Pcg32;
+
+    /// 2 pi times the integral of `p(mu)` over `[a, b]` (Simpson, 64 panels).
+    fn integral(p: &dyn Fn(f32) -> f32, a: f32, b: f32) -> f64 {
+        let n = 64;
+        let h = (b - a) as f64 / n as f64;
+        let mut s = 0.0;
+        for i in 0..=n {
+            let x = a as f64 + i as f64 * h;
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            s += w * p(x as f32) as f64;
+        }
+        2.0 * std::f64::consts::PI * s * h / 3.0
+    }
+
+    fn phases() -> Vec<PhaseFunction> {
+        vec![
+            PhaseFunction::HenyeyGreenstein(0.0),
+            PhaseFunction::HenyeyGreenstein(0.3),
+            PhaseFunction::HenyeyGreenstein(-0.7),
+            PhaseFunction::HenyeyGreenstein(0.95),
+            PhaseFunction::Water {
+                particles: SampledSpectrum::zero(),
+                g: 0.924,
+            },
+            PhaseFunction::Water {
+                particles: SampledSpectrum([0.4, 0.1, 0.0, 1.0]),
+                g: 0.9,
+            },
+        ]
+    }
+
+    #[test]
+    fn pdfs_integrate_to_one_over_the_sphere() {
+        let wo = Vec3::new(0.3, -0.5, 0.81).normalize();
+        let frame = Frame::from_normal(-wo);
+        for ph in phases() {
+            let p = |mu: f32| {
+                let s = (1.0 - mu * mu).max(0.0).sqrt();
+                ph.pdf(wo, frame.from_local(Vec3::new(s, 0.0, mu)))
+            };
+            // Finer near mu = 1, where a forward lobe is narrow.
+            let total = integral(&p, -1.0, 0.9) + integral(&p, 0.9, 0.99) + integral(&p, 0.99, 1.0);
+            assert!((total - 1.0).abs() < 2e-3, "{ph:?}: {total}");
+        }
+    }
+
+    #[test]
+    fn samples_follow_the_pdf_chi_square() {
+        // 32 bins of the scattering cosine, equal width; 200k samples; chi-square with 31 degrees of
+        // freedom stays below 61.1 with probability 0.999 when the sampler is right.
+        let wo = Vec3::new(-0.2, 0.9, 0.1).normalize();
+        let frame = Frame::from_normal(-wo);
+        let bins = 32;
+        let n = 200_000;
+        for ph in phases() {
+            let mut counts = vec![0u32; bins];
+            let mut rng = Pcg32::new(17, 3);
+            for _ in 0..n {
+                let s = ph.sample(wo, Vec2::new(rng.next_f32(), rng.next_f32()));
+                assert!((s.wi.length() - 1.0).abs() < 1e-4);
+                assert!((s.pdf - ph.pdf(wo, s.wi)).abs() <= 1e-4 * s.pdf.max(1.0));
+                let mu = -wo.dot(s.wi);
+                let b = (((mu + 1.0) * 0.5 * bins as f32) as usize).min(bins - 1);
+                counts[b] += 1;
+            }
+            let p = |mu: f32| {
+                let s = (1.0 - mu * mu).max(0.0).sqrt();
+                ph.pdf(wo, frame.from_local(Vec3::new(s, 0.0, mu)))
+            };
+            let mut chi2 = 0.0;
+            for (b, &c) in counts.iter().enumerate() {
+                let lo = -1.0 + 2.0 * b as f32 / bins as f32;
+                let hi = -1.0 + 2.0 * (b + 1) as f32 / bins as f32;
+                let expected = integral(&p, lo, hi) * n as f64;
+                chi2 += (c as f64 - expected).powi(2) / expected;
+            }
+            assert!(chi2 < 61.1, "{ph:?}: chi-square {chi2}");
+        }
+    }
+
+    #[test]
+    fn hg_value_equals_its_pdf_and_water_mixes_per_wavelength() {
+        let wo = Vec3::Z;
+        let wi = Vec3::new(0.6, 0.0, -0.8);
+        let hg = PhaseFunction::HenyeyGreenstein(0.5);
+        assert_eq!(hg.p(wo, wi)[2], hg.pdf(wo, wi));
+        // Forward scattering (wi = -wo) is where g > 0 peaks.
+        assert!(hg.pdf(wo, -wo) > hg.pdf(wo, wo) * 10.0);
+        let mixed = PhaseFunction::Water {
+            particles: SampledSpectrum([0.0, 1.0, 0.5, 0.0]),
+            g: 0.5,
+        };
+        let v = mixed.p(wo, wi);
+        let c = -wo.dot(wi);
+        assert!((v[0] - water_phase(c)).abs() < 1e-7);
+        assert!((v[1] - henyey_greenstein(c, 0.5)).abs() < 1e-7);
+        assert!((v[2] - 0.5 * (water_phase(c) + henyey_greenstein(c, 0.5))).abs() < 1e-7);
+    }
+}

@@ -2,7 +2,7 @@
 //! crosses one, the camera's medium, and the transmittance of shadow rays through media and the
 //! interfaces between them.
 
-use super::{mis_mean, transmittance, Medium, MediumId, ShadowWeights, VACUUM};
+use super::{transmittance, Medium, MediumId, ShadowWeights, VACUUM};
 use crate::sampler::Sampler;
 use crate::scene::{RenderScene, MAX_INTERFACE_CROSSINGS};
 use cherenkov_core::interaction::NONE;
@@ -171,8 +171,9 @@ impl RenderScene {
         false
     }
 
-    /// Transmittance between `p` (normal `ng`, zero in a medium; in `medium`) and `target` with one
-    /// estimator, without MIS: zero if blocked (tests, photon connections).
+    /// Transmittance between `p` (normal `ng`, zero in a medium; in `medium`) and `target`: an
+    /// unbiased estimate at each wavelength on its own (exact in homogeneous media, ratio tracking in
+    /// grids), without spectral MIS, so it holds for any fixed wavelengths; zero if blocked.
     pub fn transmittance_between(
         &self,
         p: Vec3,
@@ -186,7 +187,7 @@ impl RenderScene {
         if !self.transmittance_to(p, ng, medium, target, w, sampler, &mut sw) {
             return SampledSpectrum::zero();
         }
-        sw.tr / mis_mean(sw.r_l, w)
+        sw.tr
     }
 }
 
