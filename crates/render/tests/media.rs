@@ -319,3 +319,155 @@ fn fog_cornell_box_matches_pbrt_v3_volpath() {
     );
     assert!(e < 0.04, "fog Cornell box vs pbrt-v3: {e}");
 }
+
+fn with_threads<T: Send>(n: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .expect("pool")
+        .install(f)
+}
+
+fn bits(img: &Image) -> Vec<u32> {
+    img.pixels
+        .iter()
+        .flat_map(|p| p.map(f32::to_bits))
+        .collect()
+}
+
+#[test]
+fn media_render_bit_identical_with_one_and_two_threads() {
+    let scene = scene_at("cornell-fog", "cornell-fog-128-ref.pbrt", 16);
+    let a = with_threads(1, || path(&scene, 4, 10, 42));
+    let b = with_threads(2, || path(&scene, 4, 10, 42));
+    assert_eq!(bits(&a), bits(&b));
+    let grid = build(&scene_from_str(
+        &furnace(
+            r#"MakeNamedMedium "m" "string type" "heterogeneous" "rgb sigma_a" [ 0.2 0.1 0.3 ] "rgb sigma_s" [ 1 2 3 ]
+  "point p0" [ -1 -1 -1 ] "point p1" [ 1 1 1 ] "integer nx" 2 "integer ny" 1 "integer nz" 1 "float density" [ 1 3 ]"#,
+        ),
+        Path::new("."),
+    ));
+    let a = with_threads(1, || path(&grid, 4, 50, 1));
+    let b = with_threads(2, || path(&grid, 4, 50, 1));
+    assert_eq!(bits(&a), bits(&b));
+}
+
+const WATER_SPHERE_EXPLICIT: &str = r#"
+LookAt 0 0 5  0 0 0  0 1 0
+Camera "perspective" "float fov" [ 30 ]
+Film "rgb" "integer xresolution" [ 8 ] "integer yresolution" [ 8 ]
+WorldBegin
+LightSource "infinite" "rgb L" [ 1 1 1 ]
+MakeNamedMedium "water" "string type" "water"
+AttributeBegin
+  MediumInterface "water" ""
+  Material "dielectric" "spectrum eta" "water"
+  Shape "sphere" "float radius" [ 1 ]
+AttributeEnd
+"#;
+
+const WATER_SPHERE_ONE_LINE: &str = r#"
+LookAt 0 0 5  0 0 0  0 1 0
+Camera "perspective" "float fov" [ 30 ]
+Film "rgb" "integer xresolution" [ 8 ] "integer yresolution" [ 8 ]
+WorldBegin
+LightSource "infinite" "rgb L" [ 1 1 1 ]
+AttributeBegin
+  Material "dielectric" "string interior" "water"
+  Shape "sphere" "float radius" [ 1 ]
+AttributeEnd
+"#;
+
+#[test]
+fn a_water_filled_dielectric_takes_one_line() {
+    let explicit = scene_from_str(WATER_SPHERE_EXPLICIT, Path::new("."));
+    let one_line = scene_from_str(WATER_SPHERE_ONE_LINE, Path::new("."));
+    assert_eq!(one_line.media.len(), 1);
+    assert_eq!(one_line.media[0].kind, "water");
+    assert_eq!(one_line.shapes[0].medium_interface, Some((Some(0), None)));
+    assert_eq!(
+        explicit.shapes[0].medium_interface,
+        one_line.shapes[0].medium_interface
+    );
+    assert_eq!(explicit.materials[0].kind, one_line.materials[0].kind);
+    let (a, b) = (build(&explicit), build(&one_line));
+    assert!(b.warnings.is_empty(), "{:?}", b.warnings);
+    assert_eq!(bits(&path(&a, 4, 20, 9)), bits(&path(&b, 4, 20, 9)));
+    // An unknown interior is an error at its parameter.
+    let bad = WATER_SPHERE_ONE_LINE.replace("\"water\"", "\"ink\"");
+    let e = cherenkov_scene::parse_str(&bad, "<test>", Path::new("."))
+        .err()
+        .expect("an unknown interior medium is an error")
+        .to_string();
+    assert!(e.starts_with("<test>:8:") && e.contains("\"ink\""), "{e}");
+}
+
+#[test]
+fn bad_media_are_errors_with_their_location() {
+    let cases = [
+        (
+            r#"MakeNamedMedium "m" "string type" "homogeneous" "float g" 1.5"#,
+            "\"g\"",
+        ),
+        (
+            r#"MakeNamedMedium "m" "string type" "homogeneous" "rgb sigma_a" [ -1 0 0 ] "rgb sigma_s" [ 1 1 1 ]"#,
+            "negative",
+        ),
+        (
+            r#"MakeNamedMedium "m" "string type" "homogeneous" "string preset" "Milkshake""#,
+            "Wholemilk",
+        ),
+        (
+            r#"MakeNamedMedium "m" "string type" "heterogeneous" "integer nx" 2 "float density" [ 1 ]"#,
+            "nx * ny * nz",
+        ),
+        (
+            r#"MakeNamedMedium "m" "string type" "heterogeneous" "float density" [ 1 ] "point p0" [ 1 1 1 ] "point p1" [ 0 0 0 ]"#,
+            "empty",
+        ),
+        (r#"MakeNamedMedium "m" "string type" "rgbgrid""#, "rgbgrid"),
+        (
+            r#"MakeNamedMedium "m" "string type" "homogeneous" "spectrum sigma_a" "water" "float sigma_s" 1"#,
+            "refractive index",
+        ),
+        (
+            r#"MakeNamedMedium "m" "string type" "water" "float metersperunit" -2"#,
+            "metersperunit",
+        ),
+    ];
+    for (medium, what) in cases {
+        let text = format!("WorldBegin\n{medium}\n");
+        let scene = scene_from_str(&text, Path::new("."));
+        let e = match cherenkov_render::scene::RenderScene::build(&scene) {
+            Ok(_) => panic!("{medium}: builds"),
+            Err(e) => e,
+        };
+        assert!(
+            e.starts_with("<test>:2:") && e.contains(what),
+            "{medium}: {e}"
+        );
+        assert_eq!(e.matches("<test>:").count(), 1, "one location: {e}");
+    }
+}
+
+#[test]
+fn presets_read_pbrt_names_and_warn_about_emission() {
+    let text = r#"WorldBegin
+MakeNamedMedium "milk" "string type" "homogeneous" "string preset" "Wholemilk" "float scale" 10 "rgb Le" [ 1 1 1 ]
+"#;
+    let scene = build(&scene_from_str(text, Path::new(".")));
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.starts_with("<test>:2:") && w.contains("emission")),
+        "{:?}",
+        scene.warnings
+    );
+    let w = wavelengths([450.0, 550.0, 600.0, 650.0]);
+    let p = scene.media[0].properties_at(Vec3::ZERO, &w);
+    // Whole milk scatters ~30 per mm (times scale 10) and barely absorbs, more in the blue.
+    assert!(p.sigma_s[0] > 25.0 && p.sigma_s[3] < p.sigma_s[0], "{p:?}");
+    assert!(p.sigma_a[0] > p.sigma_a[3] && p.sigma_a[3] < 0.05, "{p:?}");
+}
