@@ -112,14 +112,13 @@ fn beer_lambert_through_a_grid_medium_by_ratio_tracking() {
             sum[i] += t[i] as f64;
         }
     }
-    for i in 0..4 {
-        let sigma_t = 0.4 + 2.8 * (w.lambda[i] - 400.0) / 300.0 + 0.6;
+    for (&lambda, &s) in w.lambda.iter().zip(&sum) {
+        let sigma_t = 0.4 + 2.8 * (lambda - 400.0) / 300.0 + 0.6;
         let expected = (-optical(sigma_t) as f64).exp();
-        let mean = sum[i] / n as f64;
+        let mean = s / n as f64;
         assert!(
             (mean / expected - 1.0).abs() < 0.02,
-            "{} nm: {mean} vs {expected}",
-            w.lambda[i]
+            "{lambda} nm: {mean} vs {expected}"
         );
     }
 }
@@ -397,8 +396,7 @@ fn a_water_filled_dielectric_takes_one_line() {
     // An unknown interior is an error at its parameter.
     let bad = WATER_SPHERE_ONE_LINE.replace("\"water\"", "\"ink\"");
     let e = cherenkov_scene::parse_str(&bad, "<test>", Path::new("."))
-        .err()
-        .expect("an unknown interior medium is an error")
+        .expect_err("an unknown interior medium is an error")
         .to_string();
     assert!(e.starts_with("<test>:8:") && e.contains("\"ink\""), "{e}");
 }

@@ -246,11 +246,13 @@ fn build_medium(desc: &MediumDesc, warnings: &mut Vec<String>) -> Result<Medium,
         }
         "heterogeneous" | "uniformgrid" => grid(&mut r, warnings)?,
         "water" => water(&mut r)?,
-        "rgbgrid" | "nanovdb" | "cloud" => return Err(format!(
+        "rgbgrid" | "nanovdb" | "cloud" => {
+            return Err(format!(
             "{}: medium \"{}\": \"{}\" media are not supported; use uniformgrid (a density grid \
                  with spectral sigma_a and sigma_s)",
             desc.loc, desc.name, desc.kind
-        )),
+        ))
+        }
         other => {
             return Err(format!(
                 "{}: medium \"{}\" has type \"{other}\"; supported: homogeneous, heterogeneous \
