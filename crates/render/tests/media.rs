@@ -469,3 +469,31 @@ MakeNamedMedium "milk" "string type" "homogeneous" "string preset" "Wholemilk" "
     assert!(p.sigma_s[0] > 25.0 && p.sigma_s[3] < p.sigma_s[0], "{p:?}");
     assert!(p.sigma_a[0] > p.sigma_a[3] && p.sigma_a[3] < 0.05, "{p:?}");
 }
+
+#[test]
+fn medium_inside_a_glass_sphere_matches_pbrt_v3_volpath() {
+    // Ours: crates/scene/tests/data/cornell-medium-glass/ (a glass sphere filled with a grey
+    // scattering medium in the Cornell box); its reference was rendered by pbrt-v3 volpath at
+    // 128x128, 1024 spp (tests/data/references/README.md). Compared as the fog box above.
+    let scene = scene_at(
+        "cornell-medium-glass",
+        "cornell-medium-glass-128-ref.pbrt",
+        64,
+    );
+    assert!(
+        scene.has_media() && scene.warnings.is_empty(),
+        "{:?}",
+        scene.warnings
+    );
+    let ours = path(&scene, 256, 10, 8);
+    let e = cherenkov_film::compare::luminance_block_error(
+        &ours,
+        &reference("cornell-medium-glass-128-ref.exr", 2),
+        8,
+    );
+    eprintln!(
+        "cornell medium-in-glass 64x64 @256 spp vs pbrt-v3 volpath: {:.3} %",
+        e * 100.0
+    );
+    assert!(e < 0.04, "medium in glass vs pbrt-v3: {e}");
+}

@@ -81,6 +81,8 @@ fn every_scene_file_parses() {
         "volumetric-caustic/v4",
         "classroom",
         "coffee",
+        "cornell-fog",
+        "cornell-medium-glass",
     ] {
         for e in std::fs::read_dir(data(dir)).unwrap() {
             let p = e.unwrap().path();
