@@ -497,3 +497,23 @@ fn medium_inside_a_glass_sphere_matches_pbrt_v3_volpath() {
     );
     assert!(e < 0.04, "medium in glass vs pbrt-v3: {e}");
 }
+
+#[test]
+fn absurd_media_are_refused_instead_of_hanging() {
+    for medium in [
+        // 1e9 per unit across a unit box: a billion null collisions per ray.
+        r#"MakeNamedMedium "m" "string type" "uniformgrid" "float sigma_a" 1e9 "float sigma_s" 1 "float density" [ 1 ]"#,
+        r#"MakeNamedMedium "m" "string type" "homogeneous" "float sigma_a" 1 "float sigma_s" 1 "float scale" 1e30"#,
+        r#"MakeNamedMedium "m" "string type" "water" "float metersperunit" 1e39"#,
+    ] {
+        let scene = scene_from_str(&format!("WorldBegin\n{medium}\n"), Path::new("."));
+        let e = match cherenkov_render::scene::RenderScene::build(&scene) {
+            Ok(_) => panic!("{medium}: builds"),
+            Err(e) => e,
+        };
+        assert!(
+            e.starts_with("<test>:2:") && (e.contains("range") || e.contains("optical depths")),
+            "{e}"
+        );
+    }
+}

@@ -209,6 +209,16 @@ fn coefficients(r: &mut Reader, warnings: &mut Vec<String>) -> Result<Coefficien
             )
         }
     };
+    let largest = sigma_a.max_value().max(sigma_s.max_value()) as f64 * scale;
+    if !(largest.is_finite() && largest < 1e12) {
+        return Err(r.err(
+            None,
+            format!(
+                "medium \"{}\": a coefficient of {largest:e} per unit is out of range",
+                r.desc.name
+            ),
+        ));
+    }
     Ok(Coefficients {
         sigma_a,
         sigma_s,
@@ -216,6 +226,10 @@ fn coefficients(r: &mut Reader, warnings: &mut Vec<String>) -> Result<Coefficien
         phase: PhaseDesc::HenyeyGreenstein(g as f32),
     })
 }
+
+/// Null collisions in a grid cost time in proportion to the majorant's optical depth: refuse grids
+/// whose densest optical depth across their box is beyond any useful medium (a hang otherwise).
+const MAX_GRID_OPTICAL_DEPTH: f64 = 1e6;
 
 /// World-to-medium (linear part, translation) of a medium's transform.
 fn world_to_medium(desc: &MediumDesc) -> Result<(Mat3, Vec3), String> {
@@ -308,9 +322,27 @@ fn grid(r: &mut Reader, warnings: &mut Vec<String>) -> Result<Medium, String> {
     })?;
     let density: Vec<f32> = density.iter().map(|&v| v as f32).collect();
     let w2m = world_to_medium(r.desc)?;
-    GridMedium::new(coefficients, density, n, (p0, p1), w2m)
-        .map(Medium::Grid)
-        .map_err(|e| r.err(density_param, e))
+    let grid = GridMedium::new(coefficients, density, n, (p0, p1), w2m)
+        .map_err(|e| r.err(density_param, e))?;
+    // The box's diagonal in world units, through the medium's transform.
+    let t = &r.desc.transform;
+    let a = t.point([p0.x as f64, p0.y as f64, p0.z as f64]);
+    let b = t.point([p1.x as f64, p1.y as f64, p1.z as f64]);
+    let diag = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+    let c = &grid.coefficients;
+    let sigma = (c.sigma_a.max_value() + c.sigma_s.max_value()) as f64 * c.scale as f64;
+    let depth = sigma * grid.max_density() as f64 * diag;
+    if !(depth <= MAX_GRID_OPTICAL_DEPTH) {
+        return Err(r.err(
+            density_param,
+            format!(
+                "grid medium \"{}\" is {depth:e} optical depths across; at most {MAX_GRID_OPTICAL_DEPTH:e} \
+                 are rendered",
+                r.desc.name
+            ),
+        ));
+    }
+    Ok(Medium::Grid(grid))
 }
 
 /// Pure (or turbid) water, per scene unit of `metersperunit` metres: absorption after Pope & Fry,
@@ -332,14 +364,22 @@ fn water(r: &mut Reader) -> Result<Medium, String> {
             return Err(r.err(p, format!("\"{name}\" of {v} is out of range")));
         }
     }
-    Ok(Medium::Homogeneous(HomogeneousMedium {
-        coefficients: water_coefficients(m, turbidity, g as f32, scale as f32),
-    }))
+    let coefficients =
+        water_coefficients(m, turbidity, g as f32, scale as f32).ok_or_else(|| {
+            r.err(
+                None,
+                format!(
+                    "water medium \"{}\": coefficients out of range",
+                    r.desc.name
+                ),
+            )
+        })?;
+    Ok(Medium::Homogeneous(HomogeneousMedium { coefficients }))
 }
 
 /// Water's coefficients per scene unit (`m` metres): the absorption table at its own knots (so it is
-/// reproduced exactly), scattering at 5 nm steps, over 360-830 nm.
-pub fn water_coefficients(m: f64, turbidity: f64, g: f32, scale: f32) -> Coefficients {
+/// reproduced exactly), scattering at 5 nm steps, over 360-830 nm; `None` if they overflow.
+pub fn water_coefficients(m: f64, turbidity: f64, g: f32, scale: f32) -> Option<Coefficients> {
     let mut knots: Vec<f64> = vec![360.0];
     knots.extend(
         (0..water_optics::POPE_FRY_1997.len())
@@ -348,27 +388,30 @@ pub fn water_coefficients(m: f64, turbidity: f64, g: f32, scale: f32) -> Coeffic
     knots.extend((0..water_optics::SMITH_BAKER_1981_NIR.len()).map(|i| 730.0 + 10.0 * i as f64));
     knots.push(830.0);
     let table = |f: &dyn Fn(f64) -> f64, at: &[f64]| {
-        let pairs: Vec<(f32, f32)> = at.iter().map(|&l| (l as f32, (f(l) * m) as f32)).collect();
-        Spectrum::piecewise_linear(&pairs).expect("increasing finite knots")
+        let pairs: Vec<(f32, f32)> = at
+            .iter()
+            .map(|&l| (l as f32, (f(l) * m * scale as f64) as f32))
+            .collect();
+        Spectrum::piecewise_linear(&pairs).ok()
     };
     let every5: Vec<f64> = (0..=94).map(|i| 360.0 + 5.0 * i as f64).collect();
-    let sigma_a = table(&water_optics::absorption_per_m, &knots);
+    let sigma_a = table(&water_optics::absorption_per_m, &knots)?;
     let total = |l: f64| {
         water_optics::molecular_scattering_per_m(l)
             + water_optics::particle_scattering_per_m(l, turbidity)
     };
-    let sigma_s = table(&total, &every5);
+    let sigma_s = table(&total, &every5)?;
     let particles = table(
         &|l| water_optics::particle_scattering_per_m(l, turbidity),
         &every5,
-    );
-    Coefficients {
+    )?;
+    Some(Coefficients {
         sigma_a,
         sigma_s,
-        scale,
+        scale: 1.0,
         phase: PhaseDesc::Water {
             particle_sigma_s: particles,
             g,
         },
-    }
+    })
 }
