@@ -79,17 +79,14 @@ pub fn li(
                 depth += 1;
                 let at = Scatterer::Medium { p, wo: -d, phase };
                 l += sample_ld(scene, &at, medium, &pw, w, sampler, stats);
-                let ps = phase.sample(-d, sampler.get_2d());
-                if !(ps.pdf > 0.0) {
+                let Some(next) = phase_bounce(p, -d, phase, sampler, &mut pw) else {
                     break;
-                }
-                pw.beta *= ps.p / ps.pdf;
-                pw.r_l = pw.r_u / ps.pdf;
+                };
                 prev = Vertex {
                     ctx: LightContext { p, ng: Vec3::ZERO },
                     specular: false,
                 };
-                ray = Ray::new(p, ps.wi);
+                ray = next;
                 if !roulette(&mut pw, eta_scale, depth, w, sampler) {
                     break;
                 }
@@ -140,6 +137,26 @@ pub fn li(
     } else {
         l
     }
+}
+
+/// At a scattering point in a medium: samples the phase function for the continuation ray (the
+/// phase function samples itself exactly, so the throughput changes only for turbid water);
+/// `None` ends the path.
+#[inline]
+fn phase_bounce(
+    p: Vec3,
+    wo: Vec3,
+    phase: PhaseFunction,
+    sampler: &mut Sampler,
+    pw: &mut PathWeights,
+) -> Option<Ray> {
+    let ps = phase.sample(wo, sampler.get_2d());
+    if !(ps.pdf > 0.0) {
+        return None;
+    }
+    pw.beta *= ps.p / ps.pdf;
+    pw.r_l = pw.r_u / ps.pdf;
+    Some(Ray::new(p, ps.wi))
 }
 
 /// How a surface bounce went, for the caller's bookkeeping.
