@@ -517,3 +517,42 @@ fn absurd_media_are_refused_instead_of_hanging() {
         );
     }
 }
+
+#[test]
+fn homogeneous_and_grid_estimators_agree_in_a_chromatic_absorbing_medium() {
+    // The same medium two ways: homogeneous (sigma_s free flights, closed-form absorption) and a grid
+    // of density 1 over [-2, 2]^3 (delta and ratio tracking against sigma_t), whose trilinear density
+    // is exactly 1 inside [-1.5, 1.5]^3, which holds the unit sphere.
+    let coefficients =
+        r#""rgb sigma_a" [ 0.3 0.8 2 ] "rgb sigma_s" [ 2 1 0.4 ] "float g" [ -0.3 ]"#;
+    let homogeneous = format!(r#"MakeNamedMedium "m" "string type" "homogeneous" {coefficients}"#);
+    let grid = format!(
+        r#"MakeNamedMedium "m" "string type" "uniformgrid" {coefficients}
+  "point3 p0" [ -2 -2 -2 ] "point3 p1" [ 2 2 2 ] "integer nx" 4 "integer ny" 4 "integer nz" 4
+  "float density" [ {} ]"#,
+        vec!["1"; 64].join(" ")
+    );
+    let a = path(
+        &build(&scene_from_str(&furnace(&homogeneous), Path::new("."))),
+        1024,
+        100,
+        21,
+    );
+    let b = path(
+        &build(&scene_from_str(&furnace(&grid), Path::new("."))),
+        1024,
+        100,
+        22,
+    );
+    let (ma, mb) = (mean(&a), mean(&b));
+    eprintln!("absorbing medium: homogeneous {ma:.4}, grid {mb:.4}");
+    assert!(ma < 0.8, "the medium absorbs: {ma}");
+    // A wrong unidirectional ratio on shadow rays (exp(-sigma_t d) instead of exp(-sigma_s d))
+    // moves the homogeneous image by about 1 %.
+    assert!((mb / ma - 1.0).abs() < 0.004, "{mb} vs {ma}");
+    for c in 0..3 {
+        let ca: f64 = a.pixels.iter().map(|p| p[c] as f64).sum();
+        let cb: f64 = b.pixels.iter().map(|p| p[c] as f64).sum();
+        assert!((cb / ca - 1.0).abs() < 0.01, "channel {c}: {cb} vs {ca}");
+    }
+}

@@ -260,10 +260,11 @@ pub enum MediumEvent {
 }
 
 /// Samples where a ray `o + t d` (unit `d`) in `medium` scatters before `t_max`, updating `pw` as
-/// pbrt-v4's volpath does, except that absorption is a weight: at a tentative collision the path
-/// takes a real collision with probability sigma_t / sigma_maj (hero wavelength) and then scatters
-/// (throughput times sigma_s / sigma_t), or passes a null collision. A caller checks
-/// [`PathWeights::is_dead`] after either outcome.
+/// pbrt-v4's volpath does, except that absorption is a weight. In a grid, at a tentative collision
+/// the path takes a real collision with probability sigma_t / sigma_maj (hero wavelength) and then
+/// scatters (throughput times sigma_s / sigma_t), or passes a null collision. In a homogeneous
+/// medium the distance is sampled by sigma_s and absorption is exp(-sigma_a t) in closed form. A
+/// caller checks [`PathWeights::is_dead`] after either outcome.
 #[inline]
 pub fn sample_interaction(
     medium: &Medium,
@@ -274,6 +275,9 @@ pub fn sample_interaction(
     sampler: &mut Sampler,
     pw: &mut PathWeights,
 ) -> MediumEvent {
+    if let Medium::Homogeneous(h) = medium {
+        return homogeneous_interaction(h, (o, d, t_max), w, sampler, pw);
+    }
     let mut event = MediumEvent::Passed;
     let t_maj = medium.track(o, d, t_max, w, sampler, |c, s| {
         let sigma_t = c.props.sigma_t();
@@ -314,15 +318,51 @@ pub fn sample_interaction(
         }
         pw.beta *= t_maj / t0;
         pw.r_u *= t_maj / t0;
-        pw.r_l *= if medium.is_homogeneous() {
-            // Shadow rays take a homogeneous medium's transmittance in closed form: light sampling
-            // does not depend on the medium there.
-            SampledSpectrum::splat(1.0 / t0)
-        } else {
-            t_maj / t0
-        };
+        pw.r_l *= t_maj / t0;
     }
     event
+}
+
+/// [`sample_interaction`] in a homogeneous medium: the distance is sampled by the hero's sigma_s
+/// alone and absorption is the closed-form weight exp(-sigma_a t), so a weakly scattering,
+/// strongly absorbing medium (water in the red) costs no collisions and no noise for the light that
+/// crosses it. The ratios follow: r_u takes the sigma_s-sampling densities; r_l only the hero's
+/// pass probability, since shadow rays take the transmittance in closed form ([`transmittance`]).
+fn homogeneous_interaction(
+    m: &HomogeneousMedium,
+    (o, d, t_max): (Vec3, Vec3, f32),
+    w: &SampledWavelengths,
+    sampler: &mut Sampler,
+    pw: &mut PathWeights,
+) -> MediumEvent {
+    let props = m.properties(w);
+    let (sigma_s, sigma_t) = (props.sigma_s, props.sigma_t());
+    if sigma_s[0] > 0.0 {
+        let t = -(1.0 - sampler.get_1d()).ln() / sigma_s[0];
+        if t < t_max {
+            let pdf = sigma_s[0] * (-sigma_s[0] * t).exp();
+            if !(pdf > 0.0) {
+                pw.beta = SampledSpectrum::zero();
+                return MediumEvent::Passed;
+            }
+            pw.beta *= homogeneous::beer(sigma_t, t) * sigma_s / pdf;
+            pw.r_u *= homogeneous::beer(sigma_s, t) * sigma_s / pdf;
+            return MediumEvent::Scattered {
+                p: o + d * t,
+                t,
+                phase: props.phase,
+            };
+        }
+    }
+    let s0 = homogeneous::beer(sigma_s, t_max)[0];
+    if !(s0 > 0.0) {
+        pw.beta = SampledSpectrum::zero();
+        return MediumEvent::Passed;
+    }
+    pw.beta *= homogeneous::beer(sigma_t, t_max) / s0;
+    pw.r_u *= homogeneous::beer(sigma_s, t_max) / s0;
+    pw.r_l /= s0;
+    MediumEvent::Passed
 }
 
 /// A shadow ray's transmittance estimate and the spectral-MIS ratios of the two ways of reaching
@@ -356,9 +396,10 @@ impl Default for ShadowWeights {
 }
 
 /// Transmittance of a shadow segment `o + t d` (unit `d`, t in (0, t_max)) in `medium`, multiplied
-/// into `sw`. Homogeneous media give `exp(-sigma_t t_max)` exactly (and `r_u` takes the same factor:
-/// unidirectional sampling passes with that probability); grids use ratio tracking against the
-/// majorant with Russian roulette on small values. Returns false once the transmittance is zero.
+/// into `sw`. Homogeneous media give `exp(-sigma_t t_max)` exactly (and `r_u` takes
+/// `exp(-sigma_s t_max)`: [`sample_interaction`] passes with that probability there); grids use
+/// ratio tracking against the majorant with Russian roulette on small values. Returns false once the
+/// transmittance is zero.
 pub fn transmittance(
     medium: &Medium,
     (o, d, t_max): (Vec3, Vec3, f32),
@@ -367,9 +408,10 @@ pub fn transmittance(
     sw: &mut ShadowWeights,
 ) -> bool {
     if let Medium::Homogeneous(m) = medium {
-        let t = homogeneous::beer(m.properties(w).sigma_t(), t_max);
-        sw.tr *= t;
-        sw.r_u *= t;
+        let props = m.properties(w);
+        sw.tr *= homogeneous::beer(props.sigma_t(), t_max);
+        // Unidirectional sampling (sigma_s free flights) passes with probability exp(-sigma_s d).
+        sw.r_u *= homogeneous::beer(props.sigma_s, t_max);
         return !sw.tr.is_black();
     }
     let t_maj = medium.track(o, d, t_max, w, sampler, |c, s| {
