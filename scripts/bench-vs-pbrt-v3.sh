@@ -2,7 +2,7 @@
 # Side-by-side speed of cherenkov and pbrt-v3 on the same scenes, in one run on one machine.
 #
 # Usage: scripts/bench-vs-pbrt-v3.sh [--threads N] [--repeat R] [--quick] [CASE...]
-#   CASE: path512 sppm512 sppm256 fog128 (default: all)
+#   CASE: path512 sppm512 sppm256 fog256 (default: all)
 #   --quick renders the same scenes at a quarter of the samples / iterations, for a smoke run.
 #
 # pbrt-v3 is found on PATH as `pbrt-v3` (and `pbrt-v3-spectral` for its 60-bin spectral build); the
@@ -26,7 +26,7 @@ while [ $# -gt 0 ]; do
         *) cases+=("$1"); shift ;;
     esac
 done
-[ ${#cases[@]} -eq 0 ] && cases=(path512 sppm512 sppm256 fog128)
+[ ${#cases[@]} -eq 0 ] && cases=(path512 sppm512 sppm256 fog256)
 
 ours="$root/target/release/cherenkov"
 (cd "$root" && cargo build --release -q -p cherenkov)
@@ -49,7 +49,7 @@ scene_of() {
         path512) echo "$box/cornell-glass-path-512.pbrt" ;;
         sppm512) echo "$box/cornell-glass-sppm-512.pbrt" ;;
         sppm256) echo "$box/cornell-glass-sppm-256.pbrt" ;;
-        fog128) echo "$fog/cornell-fog-128.pbrt" ;;
+        fog256) echo "$fog/cornell-fog-volpath-256.pbrt" ;;
         *) echo "unknown case $1" >&2; exit 2 ;;
     esac
 }
