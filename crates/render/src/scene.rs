@@ -156,8 +156,7 @@ impl RenderScene {
     }
 
     /// What an integrator leaves out of this scene, as warnings: the path tracer does not render
-    /// Cherenkov lights (they are reached only by photons), SPPM does not render participating media
-    /// yet (light crosses them as vacuum).
+    /// Cherenkov lights (they are reached only by photons).
     pub fn integrator_warnings(&self, integrator: &str) -> Vec<String> {
         let cherenkov = self
             .lights
@@ -169,13 +168,6 @@ impl RenderScene {
             w.push(format!(
                 "the path tracer does not render Cherenkov lights yet: {cherenkov} Cherenkov \
                  light(s) of this scene stay black; render it with --integrator sppm"
-            ));
-        }
-        if integrator == "sppm" && self.has_media() {
-            w.push(format!(
-                "SPPM does not render participating media yet: {} medium(s) of this scene are \
-                 crossed as if they were vacuum; render it with --integrator path",
-                self.media.len()
             ));
         }
         w

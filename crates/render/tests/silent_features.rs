@@ -1,5 +1,6 @@
-//! What the renderer does not render yet is said, never silently dropped: participating media under
-//! SPPM and Cherenkov lights under the path tracer give warnings that name what is left out.
+//! What the renderer does not render yet is said, never silently dropped: Cherenkov lights under the
+//! path tracer give a warning that names what is left out; participating media are rendered by both
+//! integrators and give none.
 
 mod common;
 use common::*;
@@ -16,7 +17,7 @@ Shape "sphere" "float radius" [ 1 ]
 "#;
 
 #[test]
-fn participating_media_are_rendered_by_the_path_tracer_and_reported_by_sppm() {
+fn participating_media_are_rendered_by_both_integrators_without_warnings() {
     let scene = build(&scene_from_str(MEDIUM_SCENE, Path::new(".")));
     assert!(
         !scene.warnings.iter().any(|w| w.contains("not rendered")),
@@ -25,12 +26,7 @@ fn participating_media_are_rendered_by_the_path_tracer_and_reported_by_sppm() {
     );
     assert!(scene.integrator_warnings("path").is_empty());
     let w = scene.integrator_warnings("sppm");
-    assert_eq!(w.len(), 1, "{w:?}");
-    assert!(
-        w[0].contains("participating media") && w[0].contains("path"),
-        "{}",
-        w[0]
-    );
+    assert!(w.is_empty(), "{w:?}");
 }
 
 const CHERENKOV_SCENE: &str = r#"

@@ -33,12 +33,15 @@
 //! Photons of lights that next-event estimation reaches deposit from their second hit on; photons of
 //! other lights ([`crate::light::Light::reachable_by_nee`] false) from their first hit.
 
+mod beam_grid;
 mod camera;
 mod estimate;
 mod photons;
+mod volume;
 mod wavelengths;
 
 pub use camera::SHARP_GLOSSY_ALPHA;
+pub use volume::VOLUME_RADIUS_FACTOR;
 pub use wavelengths::{iteration_wavelengths, photon_hero_slot};
 
 use super::radius::radius_squared;
@@ -53,6 +56,7 @@ use estimate::{
 use photons::{photon_pass, PhotonSums};
 use std::ops::Range;
 use std::time::{Duration, Instant};
+use volume::VolumeState;
 
 /// How the search radius shrinks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -218,6 +222,8 @@ pub fn render_sppm(
     let mut vis = VisiblePoints::new(npix);
     let mut sums = PhotonSums::new(npix, per_pixel);
     let mut rgb = vec![[0.0f32; 3]; npix];
+    let media = scene.has_media();
+    let mut volume = VolumeState::new(scene, if media { npix } else { 0 });
 
     for it in range.clone() {
         if should_stop() {
@@ -239,7 +245,11 @@ pub fn render_sppm(
         let global_r2 = radius_squared(r0 as f64, settings.alpha, it) as f32;
 
         let t0 = Instant::now();
-        camera_pass(&ctx, b, &mut lds, &mut vis.vps);
+        if media {
+            volume::camera_pass(&ctx, b, &mut lds, &mut vis.vps, &mut volume);
+        } else {
+            camera_pass(&ctx, b, &mut lds, &mut vis.vps);
+        }
         stats.camera_time += t0.elapsed();
 
         let t1 = Instant::now();
@@ -251,7 +261,21 @@ pub fn render_sppm(
             }
         });
         stats.grid_entries = stats.grid_entries.max(entries);
-        photon_pass(&ctx, photons_per, &vis, &mut sums);
+        if media {
+            volume::photon_pass(&ctx, photons_per, &vis, &mut sums, &mut volume);
+            // The volume radius follows the global schedule in every radius mode (docs/sppm.md).
+            let r2_volume = radius_squared((r0 * VOLUME_RADIUS_FACTOR) as f64, settings.alpha, it);
+            volume::gather(
+                &ctx,
+                b,
+                &mut volume,
+                r2_volume as f32,
+                photons_per,
+                &mut lds,
+            );
+        } else {
+            photon_pass(&ctx, photons_per, &vis, &mut sums);
+        }
         stats.photons += photons_per;
         stats.photon_time += t1.elapsed();
 

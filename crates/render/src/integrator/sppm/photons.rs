@@ -14,9 +14,9 @@ use cherenkov_shading::TransportMode;
 use rayon::prelude::*;
 
 /// Photons per parallel work chunk: fixed, so results never depend on the thread count.
-const PHOTON_CHUNK: u64 = 4096;
+pub(super) const PHOTON_CHUNK: u64 = 4096;
 /// Chunks traced before their deposits are reduced (bounds the memory of deposit lists).
-const CHUNKS_PER_WAVE: u64 = 16;
+pub(super) const CHUNKS_PER_WAVE: u64 = 16;
 
 /// Traces photons `photons` and appends their deposits (visible point, flux) in order.
 fn trace_photons(
@@ -107,7 +107,7 @@ fn trace_photons(
 /// Deposits a photon of throughput `flux` (in the iteration's wavelength order), arrived from `wi` at
 /// `hit` as its `hits`-th hit, at every visible point whose search sphere holds the hit.
 #[inline]
-fn deposit(
+pub(super) fn deposit(
     max_depth: u32,
     vis: &VisiblePoints,
     hit: &SurfaceHit,
@@ -158,7 +158,7 @@ pub(super) struct PhotonSums {
     /// Per pixel, the photons that arrived (only for pbrt-v3's per-pixel radius update; else empty).
     pub(super) counts: Vec<u32>,
     /// Deposit lists, one per chunk of a wave.
-    lists: Vec<Vec<(u32, SampledSpectrum)>>,
+    pub(super) lists: Vec<Vec<(u32, SampledSpectrum)>>,
 }
 
 impl PhotonSums {

@@ -1,0 +1,207 @@
+//! SPPM in participating media (docs/sppm.md, "Participating media"): the point x beam estimate of
+//! single scattering against a closed form (and the volumetric path tracer), the fog Cornell box
+//! against pbrt-v3's volpath reference, and determinism and mergeability with media.
+
+mod common;
+use cherenkov_film::{read_exr, Film, Image};
+use cherenkov_render::integrator::sppm::render_sppm;
+use common::*;
+use std::path::Path;
+
+const SIGMA_A: f64 = 0.1;
+const SIGMA_S: f64 = 0.5;
+const G: f64 = 0.3;
+/// The fog ball's radius and the point light's offset from the camera ray.
+const R: f64 = 1.5;
+const LIGHT_X: f64 = 0.7;
+const LIGHT_Z: f64 = -0.3;
+
+/// A ball of grey fog (no surfaces that reflect) with a point light inside, seen along its diameter
+/// by an orthographic camera with a tiny window: every pixel sees the ray x = y = 0.
+fn fog_ball_scene() -> String {
+    format!(
+        r#"
+LookAt 0 0 10  0 0 0  0 1 0
+Camera "orthographic" "float screenwindow" [ -0.01 0.01 -0.01 0.01 ]
+Film "rgb" "integer xresolution" [ 8 ] "integer yresolution" [ 8 ]
+PixelFilter "box" "float xradius" [ 0.5 ] "float yradius" [ 0.5 ]
+WorldBegin
+MakeNamedMedium "fog" "string type" "homogeneous" "spectrum sigma_a" [ 300 {SIGMA_A} 900 {SIGMA_A} ]
+    "spectrum sigma_s" [ 300 {SIGMA_S} 900 {SIGMA_S} ] "float g" [ {G} ]
+AttributeBegin
+  Translate {LIGHT_X} 0 {LIGHT_Z}
+  LightSource "point" "spectrum I" [ 300 1  900 1 ] "float scale" [ 5 ]
+AttributeEnd
+AttributeBegin
+  MediumInterface "fog" ""
+  Material "interface"
+  Shape "sphere" "float radius" [ {R} ]
+AttributeEnd
+"#
+    )
+}
+
+/// Single-scattered radiance along the camera ray (z from R down to -R, direction -z) by Simpson's
+/// rule: the integral of Tr(camera side) sigma_s p_HG(cos) I Tr(light) / dist^2. `g` is the
+/// asymmetry used for the phase function (the test also evaluates the wrong sign).
+fn single_scattering(g: f64) -> f64 {
+    let st = SIGMA_A + SIGMA_S;
+    let f = |z: f64| {
+        let (dx, dz) = (LIGHT_X, LIGHT_Z - z);
+        let d2 = dx * dx + dz * dz;
+        let dist = d2.sqrt();
+        // Light flies from the light to (0, 0, z), then scatters towards +z (the camera).
+        let cos = -dz / dist;
+        let hg =
+            (1.0 - g * g) / (4.0 * std::f64::consts::PI * (1.0 + g * g - 2.0 * g * cos).powf(1.5));
+        (-st * (R - z)).exp() * SIGMA_S * hg * 5.0 * (-st * dist).exp() / d2
+    };
+    let n = 20_000;
+    let h = 2.0 * R / n as f64;
+    let mut s = f(-R) + f(R);
+    for i in 1..n {
+        s += f(-R + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    s * h / 3.0
+}
+
+fn mean(img: &Image) -> f64 {
+    mean_lum(img, 0, 0, img.width, img.height)
+}
+
+#[test]
+fn sppm_single_scattering_in_a_fog_ball_matches_the_closed_form() {
+    let scene = build(&scene_from_str(&fog_ball_scene(), Path::new(".")));
+    assert!(scene.integrator_warnings("sppm").is_empty());
+    let expected = single_scattering(G);
+    let flipped = single_scattering(-G);
+    // The test tells the phase function's orientation apart.
+    assert!(
+        (flipped / expected - 1.0).abs() > 0.1,
+        "{flipped} vs {expected}"
+    );
+    // max_depth 1: single scattering only.
+    let s = sppm(&scene, &sppm_settings(64, 40_000, 0.03, 1, 3));
+    let got = mean(&s);
+    let p = mean(&path(&scene, 256, 1, 5));
+    eprintln!(
+        "fog ball single scattering: closed form {expected:.5}, SPPM {got:.5}, volpath {p:.5}"
+    );
+    assert!(
+        (got / expected - 1.0).abs() < 0.04,
+        "SPPM {got} vs {expected}"
+    );
+    assert!(
+        (p / expected - 1.0).abs() < 0.03,
+        "volpath {p} vs {expected}"
+    );
+}
+
+#[test]
+fn sppm_multiple_scattering_in_a_fog_ball_matches_the_path_tracer() {
+    let scene = build(&scene_from_str(&fog_ball_scene(), Path::new(".")));
+    let s = mean(&sppm(&scene, &sppm_settings(64, 40_000, 0.03, 20, 4)));
+    let p = mean(&path(&scene, 1024, 20, 6));
+    eprintln!("fog ball, all orders: SPPM {s:.5}, volpath {p:.5}");
+    assert!(
+        s > 1.1 * single_scattering(G),
+        "multiple scattering adds light"
+    );
+    // Both estimates carry about 3 % of noise here (seeds 0..3 gave SPPM 0.321-0.338, volpath at
+    // 512 spp 0.308-0.331).
+    assert!((s / p - 1.0).abs() < 0.06, "SPPM {s} vs volpath {p}");
+}
+
+fn downsample(img: &Image, f: u32) -> Image {
+    let (w, h) = (img.width / f, img.height / f);
+    let mut out = Image::new(w, h);
+    for y in 0..h {
+        for x in 0..w {
+            let mut s = [0.0f64; 3];
+            for dy in 0..f {
+                for dx in 0..f {
+                    let p = img.pixels[((y * f + dy) * img.width + x * f + dx) as usize];
+                    for c in 0..3 {
+                        s[c] += p[c] as f64;
+                    }
+                }
+            }
+            let n = (f * f) as f64;
+            out.pixels[(y * w + x) as usize] =
+                [(s[0] / n) as f32, (s[1] / n) as f32, (s[2] / n) as f32];
+        }
+    }
+    out
+}
+
+fn cornell_fog(res: u32) -> cherenkov_render::scene::RenderScene {
+    let dir = repo_root().join("crates/scene/tests/data/cornell-fog");
+    let mut scene = cherenkov_scene::parse_file(&dir.join("cornell-fog-128-ref.pbrt"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    scene.film.x_resolution = res;
+    scene.film.y_resolution = res;
+    build(&scene)
+}
+
+/// The fog Cornell box at 32x32 against pbrt-v3 volpath's 128x128 reference averaged over 4x4
+/// pixels: mean relative error of 4x4-pixel block means of luminance (16x16 blocks of the
+/// reference).
+#[test]
+fn sppm_matches_pbrt_v3_volpath_on_the_fog_cornell_box() {
+    let scene = cornell_fog(32);
+    let reference = downsample(
+        &read_exr(&repo_root().join("tests/data/references/cornell-fog-128-ref.exr"))
+            .unwrap_or_else(|e| panic!("{e}")),
+        4,
+    );
+    let img = sppm(&scene, &sppm_settings(64, 30_000, 0.06, 10, 8));
+    let e = cherenkov_film::compare::luminance_block_error(&img, &reference, 4);
+    let ratio = mean(&img) / mean(&reference);
+    eprintln!(
+        "cornell fog 32x32 SPPM 64x30k vs pbrt-v3 volpath: {:.2} % block error, mean ratio {ratio:.4}",
+        e * 100.0
+    );
+    assert!(e < 0.05, "block error {e}");
+}
+
+fn with_threads<T: Send>(n: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .expect("pool")
+        .install(f)
+}
+
+fn bits(img: &Image) -> Vec<u32> {
+    img.pixels
+        .iter()
+        .flat_map(|p| p.map(f32::to_bits))
+        .collect()
+}
+
+#[test]
+fn sppm_in_fog_is_bit_identical_for_one_and_two_threads_and_iteration_ranges_add_up() {
+    let scene = cornell_fog(16);
+    let s = sppm_settings(4, 10_000, 0.08, 10, 9);
+    let a = with_threads(1, || sppm(&scene, &s));
+    let b = with_threads(2, || sppm(&scene, &s));
+    assert_eq!(bits(&a), bits(&b));
+    assert!(mean(&a) > 0.0);
+    let mut continued = Film::new(&scene.film);
+    render_sppm(&scene, &s, 0..1, &mut continued, &|_| {}, &|| false);
+    render_sppm(&scene, &s, 1..4, &mut continued, &|_| {}, &|| false);
+    assert_eq!(bits(&a), bits(&continued.image(0.0)));
+    let mut first = Film::new(&scene.film);
+    let mut second = Film::new(&scene.film);
+    render_sppm(&scene, &s, 0..3, &mut first, &|_| {}, &|| false);
+    render_sppm(&scene, &s, 3..4, &mut second, &|_| {}, &|| false);
+    first.merge(&second);
+    for (p, q) in a.pixels.iter().zip(&first.image(0.0).pixels) {
+        for c in 0..3 {
+            assert!(
+                (p[c] - q[c]).abs() <= 1e-6 * p[c].abs().max(1e-6),
+                "{p:?} vs {q:?}"
+            );
+        }
+    }
+}
