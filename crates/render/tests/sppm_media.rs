@@ -19,6 +19,25 @@ const LIGHT_Z: f64 = -0.3;
 /// A ball of grey fog (no surfaces that reflect) with a point light inside, seen along its diameter
 /// by an orthographic camera with a tiny window: every pixel sees the ray x = y = 0.
 fn fog_ball_scene() -> String {
+    fog_ball_with(&format!(
+        r#""homogeneous" "spectrum sigma_a" [ 300 {SIGMA_A} 900 {SIGMA_A} ]
+    "spectrum sigma_s" [ 300 {SIGMA_S} 900 {SIGMA_S} ] "float g" [ {G} ]"#
+    ))
+}
+
+/// The fog ball with the same fog as a density grid (constant density 1 in a 2x2x2 grid around the
+/// ball): the same radiance through the grid code (delta tracking, ratio-tracked transmittance).
+fn grid_fog_ball_scene() -> String {
+    fog_ball_with(&format!(
+        r#""uniformgrid" "spectrum sigma_a" [ 300 {SIGMA_A} 900 {SIGMA_A} ]
+    "spectrum sigma_s" [ 300 {SIGMA_S} 900 {SIGMA_S} ] "float g" [ {G} ]
+    "integer nx" [ 2 ] "integer ny" [ 2 ] "integer nz" [ 2 ] "point3 p0" [ -2 -2 -2 ] "point3 p1" [ 2 2 2 ]
+    "float density" [ 1 1 1 1 1 1 1 1 ]"#
+    ))
+}
+
+/// The fog ball scene with the medium `medium` ("type" and parameters).
+fn fog_ball_with(medium: &str) -> String {
     format!(
         r#"
 LookAt 0 0 10  0 0 0  0 1 0
@@ -26,8 +45,7 @@ Camera "orthographic" "float screenwindow" [ -0.01 0.01 -0.01 0.01 ]
 Film "rgb" "integer xresolution" [ 8 ] "integer yresolution" [ 8 ]
 PixelFilter "box" "float xradius" [ 0.5 ] "float yradius" [ 0.5 ]
 WorldBegin
-MakeNamedMedium "fog" "string type" "homogeneous" "spectrum sigma_a" [ 300 {SIGMA_A} 900 {SIGMA_A} ]
-    "spectrum sigma_s" [ 300 {SIGMA_S} 900 {SIGMA_S} ] "float g" [ {G} ]
+MakeNamedMedium "fog" "string type" {medium}
 AttributeBegin
   Translate {LIGHT_X} 0 {LIGHT_Z}
   LightSource "point" "spectrum I" [ 300 1  900 1 ] "float scale" [ 5 ]
@@ -98,6 +116,21 @@ fn sppm_single_scattering_in_a_fog_ball_matches_the_closed_form() {
 }
 
 #[test]
+fn sppm_single_scattering_in_a_grid_fog_ball_matches_the_closed_form() {
+    let scene = build(&scene_from_str(&grid_fog_ball_scene(), Path::new(".")));
+    let expected = single_scattering(G);
+    let got = mean(&sppm(&scene, &sppm_settings(128, 40_000, 0.03, 1, 3)));
+    eprintln!("grid fog ball single scattering: closed form {expected:.5}, SPPM {got:.5}");
+    // Noisier than the homogeneous ball: each photon's transmittance to the camera is one
+    // ratio-tracking estimate, 0 or 1 in a grid whose majorant is its density (seeds gave -0.1 %
+    // to +6 % at 64 iterations).
+    assert!(
+        (got / expected - 1.0).abs() < 0.07,
+        "SPPM {got} vs {expected}"
+    );
+}
+
+#[test]
 fn sppm_multiple_scattering_in_a_fog_ball_matches_the_path_tracer() {
     let scene = build(&scene_from_str(&fog_ball_scene(), Path::new(".")));
     let s = mean(&sppm(&scene, &sppm_settings(64, 40_000, 0.03, 20, 4)));
@@ -154,11 +187,11 @@ fn sppm_matches_pbrt_v3_volpath_on_the_fog_cornell_box() {
             .unwrap_or_else(|e| panic!("{e}")),
         4,
     );
-    let img = sppm(&scene, &sppm_settings(64, 30_000, 0.06, 10, 8));
+    let img = sppm(&scene, &sppm_settings(128, 12_000, 0.06, 10, 8));
     let e = cherenkov_film::compare::luminance_block_error(&img, &reference, 4);
     let ratio = mean(&img) / mean(&reference);
     eprintln!(
-        "cornell fog 32x32 SPPM 64x30k vs pbrt-v3 volpath: {:.2} % block error, mean ratio {ratio:.4}",
+        "cornell fog 32x32 SPPM 128x12k vs pbrt-v3 volpath: {:.2} % block error, mean ratio {ratio:.4}",
         e * 100.0
     );
     assert!(e < 0.05, "block error {e}");
