@@ -33,8 +33,7 @@ use super::{Iteration, CAMERA_STREAM, PHOTON_STREAM};
 use crate::light::sampling::{emitted_at_hit, BsdfRay, ShadingPoint};
 use crate::light::{Light, LightSampler};
 use crate::medium::{
-    mis_mean, sample_interaction, transmittance, Medium, MediumEvent, MediumId, PathWeights,
-    ShadowWeights,
+    sample_interaction, transmittance, Medium, MediumEvent, MediumId, PathWeights, ShadowWeights,
 };
 use crate::sampler::Sampler;
 use crate::scene::{RenderScene, MAX_INTERFACE_CROSSINGS};
@@ -198,7 +197,8 @@ pub(super) fn photon_start_media(scene: &RenderScene) -> Vec<MediumId> {
 }
 
 /// Transmittance of the segment `o + t d` (unit `d`, t in (0, t)) in `m`: closed form in a
-/// homogeneous medium, one ratio-tracking estimate otherwise.
+/// homogeneous medium, otherwise one ratio-tracking estimate, unbiased at each wavelength on its own
+/// (no spectral MIS: the camera's wavelengths are the iteration's, not a random hero's).
 #[inline]
 fn segment_transmittance(
     m: &Medium,
@@ -213,7 +213,7 @@ fn segment_transmittance(
     if !transmittance(m, (o, d, t), w, sampler, &mut sw) {
         return SampledSpectrum::zero();
     }
-    sw.tr / mis_mean(sw.r_l, w)
+    sw.tr
 }
 
 /// `exp(-sigma t)` with `0 * inf = 0`.
