@@ -255,6 +255,7 @@ fn camera_path(
         settings,
         w,
         index: iteration,
+        ..
     } = *ctx;
     let mut sampler = Sampler::for_key(&[
         settings.seed,
@@ -536,6 +537,7 @@ fn trace_photons(
         settings,
         w,
         index: iteration,
+        ..
     } = *ctx;
     for j in photons {
         let mut sampler = Sampler::for_key(&[settings.seed, iteration as u64, j, PHOTON_STREAM]);
