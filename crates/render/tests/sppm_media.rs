@@ -98,8 +98,10 @@ fn sppm_single_scattering_in_a_fog_ball_matches_the_closed_form() {
         (flipped / expected - 1.0).abs() > 0.1,
         "{flipped} vs {expected}"
     );
-    // max_depth 1: single scattering only.
-    let s = sppm(&scene, &sppm_settings(64, 40_000, 0.03, 1, 3));
+    // max_depth 1: single scattering only. 12.8M photons and radius 0.06: over seeds the estimate
+    // spreads by about 1 % (5 seeds: -1.7 % to +0.9 %); at 2.6M photons and radius 0.03 it spread by
+    // 7 %, so a pass there was luck.
+    let s = sppm(&scene, &sppm_settings(128, 100_000, 0.06, 1, 3));
     let got = mean(&s);
     let p = mean(&path(&scene, 256, 1, 5));
     eprintln!(
