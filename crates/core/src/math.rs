@@ -2,7 +2,7 @@
 //!
 //! Rendering runs in `f32` (glam's `Vec3`); accumulation into the film is done in `f64` elsewhere.
 
-pub use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+pub use glam::{DVec3, Mat3, Mat4, Vec2, Vec3, Vec4};
 
 /// pi as f32.
 pub const PI: f32 = std::f32::consts::PI;

@@ -18,6 +18,7 @@
 //! Units: the light's spectral power is in W/nm divided by `metersperunit`^2, so that SPPM's density
 //! estimate over areas in scene units yields spectral radiance in W m^-2 sr^-1 nm^-1.
 
+use super::connection::{ConnectionInput, EmittingSegment};
 use super::params::{EmitterParams, Sampling, Subluminal};
 use super::slowing::SlowingTracks;
 use super::substances::SceneSubstances;
@@ -419,6 +420,77 @@ impl CherenkovLight {
             n: Vec3::ZERO,
             pdf_pos,
             pdf_dir,
+        })
+    }
+}
+
+impl CherenkovLight {
+    /// What connecting receivers to this light's cones needs (docs/cherenkov-light.md, "Connecting to
+    /// the cone"): its segments that emit on the cone, the media's indices and the power per photon;
+    /// `None` where part of the light is not on a cone (`"string subluminal" "isotropic"` with straight
+    /// tracks below threshold somewhere in 360-830 nm), which photons alone then render.
+    pub fn connection_input(&self) -> Option<ConnectionInput> {
+        let s = &self.inner;
+        let watts_nm = s.rate_per_track * HC_EV_NM * JOULE_PER_EV * s.power_factor;
+        if let Some(slow) = &s.slowing {
+            let segments = slow
+                .segments
+                .iter()
+                .map(|g| EmittingSegment {
+                    start: g.start,
+                    dir: g.dir,
+                    length: g.length,
+                    medium: g.medium,
+                    charge_e: g.charge_e,
+                    beta_start: g.beta_start,
+                    beta_end: g.beta_end,
+                })
+                .collect();
+            return Some(ConnectionInput {
+                segments,
+                indices: slow.indices().to_vec(),
+                cm_per_unit: slow.cm_per_unit(),
+                watts_nm,
+            });
+        }
+        let band = Band::VISIBLE;
+        let isotropic = s.subluminal == Subluminal::Isotropic
+            && s.media.iter().any(|m| {
+                let n_min = BandGrid::VISIBLE
+                    .points()
+                    .map(|l| m.index.n(l))
+                    .fold(f64::INFINITY, f64::min)
+                    .min(m.index.n(band.from_nm))
+                    .min(m.index.n(band.to_nm));
+                s.beta * n_min <= 1.0
+            });
+        if isotropic {
+            return None;
+        }
+        let count = s.media.iter().map(|m| m.medium + 1).max().unwrap_or(0) as usize;
+        let mut indices = vec![RefractiveIndex::constant(1.0); count];
+        for m in &s.media {
+            indices[m.medium as usize] = m.index.clone();
+        }
+        let segments = s
+            .tracks
+            .segments
+            .iter()
+            .map(|g| EmittingSegment {
+                start: g.start,
+                dir: g.dir,
+                length: g.length,
+                medium: g.medium,
+                charge_e: s.charge_e,
+                beta_start: s.beta,
+                beta_end: s.beta,
+            })
+            .collect();
+        Some(ConnectionInput {
+            segments,
+            indices,
+            cm_per_unit: s.cm_per_unit,
+            watts_nm,
         })
     }
 }

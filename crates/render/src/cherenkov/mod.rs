@@ -13,14 +13,17 @@
 //! Particles that slow down (`"string transport" "randomwalk"`) and tracks read from a file
 //! (`"string tracks"`, [`track_file`]) emit along steps whose beta falls ([`slowing`]).
 
+pub mod connection;
 pub mod light;
 pub mod params;
 pub mod report;
+pub mod segment_tree;
 pub mod slowing;
 pub mod substances;
 pub mod track_file;
 pub mod tracks;
 
+pub use connection::Connector;
 pub use light::{CherenkovLight, TrackReport};
 pub use params::{EmitterParams, Sampling, Subluminal, SurfaceDirection};
 pub use report::track_summary;

@@ -223,6 +223,16 @@ impl SlowingTracks {
         }
     }
 
+    /// Refractive index per scene medium (what the segments' `medium` indexes).
+    pub fn indices(&self) -> &[RefractiveIndex] {
+        &self.indices
+    }
+
+    /// cm per scene unit.
+    pub fn cm_per_unit(&self) -> f64 {
+        self.cm_per_unit
+    }
+
     /// Whether any segment emits.
     pub fn is_empty(&self) -> bool {
         self.segments.is_empty()
