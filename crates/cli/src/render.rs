@@ -9,7 +9,9 @@
 //! Ctrl-C / SIGTERM (then exits 0), and `--resume FILE` continues from one.
 
 use cherenkov_film::{Film, Image};
-use cherenkov_render::integrator::sppm::{RadiusUpdate, SppmProgress, SppmSettings};
+use cherenkov_render::integrator::sppm::{
+    CherenkovEstimator, RadiusUpdate, SppmProgress, SppmSettings,
+};
 use cherenkov_render::partial::{
     render_session, scene_hash, sppm_settings_text, IterationSet, Partial, PartialView, PauseState,
     Pauses, RenderIdentity, SessionState, Shard, ShardMode,
@@ -53,6 +55,11 @@ pub struct Args {
     /// Maximum path depth (bounces).
     #[arg(long)]
     pub maxdepth: Option<u32>,
+    /// SPPM: how Cherenkov lights are rendered: photons (only), connection (direct light by
+    /// connecting to the cones, only) or both (connection for the direct light, photons for the
+    /// rest). Default: the scene's "string cherenkovestimator", else photons.
+    #[arg(long, value_parser = CherenkovEstimator::parse)]
+    pub cherenkov: Option<CherenkovEstimator>,
     /// Seed of all random numbers.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -251,6 +258,7 @@ fn render(args: &Args) -> Result<(), String> {
         seed: Some(args.seed),
         time_limit: args.time_limit.map(Duration::from_secs_f64),
         threads: args.threads,
+        cherenkov: args.cherenkov,
     };
     let settings = RenderSettings::from_scene(&scene, &overrides)?;
     warnings.extend(settings.warnings.iter().cloned());

@@ -66,6 +66,7 @@ fn main() {
         seed: 0,
         radius_update: RadiusUpdate::Global,
         time_limit: None,
+        cherenkov: Default::default(),
     };
     let mut film = cherenkov_film::Film::new(&desc.film);
     let t = Instant::now();

@@ -75,6 +75,7 @@ fn main() {
                 seed: 0,
                 radius_update: RadiusUpdate::Global,
                 time_limit: None,
+                cherenkov: Default::default(),
             };
             let t = Instant::now();
             let mut film = cherenkov_film::Film::new(&desc.film);

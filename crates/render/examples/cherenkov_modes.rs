@@ -63,6 +63,7 @@ fn settings(iterations: u32, photons: u64, seed: u64) -> SppmSettings {
         seed,
         radius_update: RadiusUpdate::Global,
         time_limit: None,
+        cherenkov: Default::default(),
     }
 }
 

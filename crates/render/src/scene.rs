@@ -8,6 +8,7 @@
 
 use crate::cherenkov::{beam_light, surface_light, SceneSubstances};
 use crate::color::photometric;
+use crate::light::sampling::NeeLights;
 use crate::light::{
     AreaLight, DistantLight, InfiniteLight, Light, LightSampler, PointLight, SpotLight,
 };
@@ -36,8 +37,12 @@ pub struct RenderScene {
     pub lights: Vec<Light>,
     /// Indices of infinite lights in `lights`.
     pub infinite_lights: Vec<usize>,
-    /// Power-proportional light choice.
+    /// Power-proportional light choice among the lights next-event estimation reaches by sampling
+    /// a point (Cherenkov lights have power 0 here: SPPM's direct light with photons only).
     pub light_sampler: LightSampler,
+    /// The lights next-event estimation reaches when it connects to Cherenkov cones (path tracer,
+    /// SPPM with the connection), built on first use.
+    nee_lights: std::sync::OnceLock<NeeLights>,
     /// The camera.
     pub camera: Camera,
     /// The pixel filter.
@@ -145,18 +150,27 @@ impl RenderScene {
         None
     }
 
-    /// What an integrator leaves out of this scene, as warnings: the path tracer does not render
-    /// Cherenkov lights (they are reached only by photons).
+    /// The lights next-event estimation reaches when it connects to Cherenkov cones (with their
+    /// connectors), built on the first call.
+    pub fn nee_lights(&self) -> &NeeLights {
+        self.nee_lights
+            .get_or_init(|| NeeLights::new(&self.lights, &self.geometry))
+    }
+
+    /// What an integrator leaves out of this scene, as warnings: the path tracer renders Cherenkov
+    /// lights by connecting to their cones, except those that emit off the cone too (straight tracks
+    /// with `"string subluminal" "isotropic"` below threshold), which stay black there.
     pub fn integrator_warnings(&self, integrator: &str) -> Vec<String> {
-        let cherenkov = self
+        let off_cone = self
             .lights
             .iter()
-            .filter(|l| matches!(l, Light::Cherenkov(_)))
+            .filter(|l| matches!(l, Light::Cherenkov(c) if c.connection_input().is_none()))
             .count();
-        if integrator == "path" && cherenkov > 0 {
+        if integrator == "path" && off_cone > 0 {
             vec![format!(
-                "the path tracer does not render Cherenkov lights yet: {cherenkov} Cherenkov \
-                 light(s) of this scene stay black; render it with --integrator sppm"
+                "the path tracer connects only to Cherenkov cones: {off_cone} Cherenkov light(s) of \
+                 this scene emit isotropically below threshold (\"string subluminal\" \"isotropic\") \
+                 and stay black; render it with --integrator sppm"
             )]
         } else {
             Vec::new()
@@ -334,6 +348,7 @@ impl RenderScene {
             lights,
             infinite_lights,
             light_sampler,
+            nee_lights: std::sync::OnceLock::new(),
             camera,
             filter,
             film: scene.film.clone(),

@@ -14,7 +14,9 @@
 //! let (film, stats) = render(&scene, &settings, &|_| {}, &|| false)?;
 //! ```
 
-use crate::integrator::sppm::{render_sppm, RadiusUpdate, SppmProgress, SppmSettings, SppmStats};
+use crate::integrator::sppm::{
+    render_sppm, CherenkovEstimator, RadiusUpdate, SppmProgress, SppmSettings, SppmStats,
+};
 use crate::render::{render_path, PathSettings, Progress};
 use crate::scene::RenderScene;
 use cherenkov_film::Film;
@@ -42,6 +44,8 @@ pub struct Overrides {
     pub time_limit: Option<Duration>,
     /// Worker threads (all cores when unset); never changes the image.
     pub threads: Option<usize>,
+    /// SPPM: how Cherenkov lights are rendered (`--cherenkov photons|connection|both`).
+    pub cherenkov: Option<CherenkovEstimator>,
 }
 
 /// An integrator with its parameters.
@@ -201,6 +205,16 @@ fn sppm_from_scene(
             ))
         }
     };
+    let cherenkov = match o.cherenkov {
+        Some(e) => e,
+        None => match p.get("cherenkovestimator") {
+            Some(q) => {
+                let name = p.string("cherenkovestimator").unwrap_or("");
+                CherenkovEstimator::parse(name).map_err(|e| format!("{}: {e}", q.loc))?
+            }
+            None => CherenkovEstimator::default(),
+        },
+    };
     let alpha = p.float("alpha").unwrap_or(2.0 / 3.0);
     if !(alpha > 0.0 && alpha <= 1.0) {
         return Err(format!(
@@ -217,6 +231,7 @@ fn sppm_from_scene(
         seed,
         radius_update,
         time_limit: o.time_limit,
+        cherenkov,
     };
     let write_every = p
         .int("imagewritefrequency")

@@ -105,6 +105,7 @@ fn render(
         seed: 1,
         radius_update: RadiusUpdate::Global,
         time_limit: None,
+        cherenkov: Default::default(),
     };
     let mut film = Film::new(&desc.film);
     render_sppm(scene, &settings, 0..iterations, &mut film, &|_| {}, &|| {

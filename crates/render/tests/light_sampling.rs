@@ -92,7 +92,7 @@ fn mean_direct(s: &RenderScene, w: &SampledWavelengths, n: u64) -> SampledSpectr
     let mut sum = [0.0f64; N_WAVELENGTHS];
     for i in 0..n {
         let mut sampler = Sampler::for_key(&[7, i]);
-        let ld = estimate_direct(s, &sp, w, &mut sampler);
+        let ld = estimate_direct(s, &sp, w, &mut sampler, false);
         for (k, v) in sum.iter_mut().enumerate() {
             *v += ld[k] as f64;
         }

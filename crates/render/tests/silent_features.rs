@@ -1,5 +1,5 @@
 //! What the renderer does not render yet is said, never silently dropped: participating media and
-//! Cherenkov lights under the path tracer give warnings that name what is left out.
+//! Cherenkov light off the cone under the path tracer give warnings that name what is left out.
 
 mod common;
 use common::*;
@@ -42,12 +42,22 @@ Shape "sphere" "float radius" [ 1 ]
 "#;
 
 #[test]
-fn the_path_tracer_says_it_leaves_cherenkov_lights_black() {
+fn the_path_tracer_says_which_cherenkov_lights_it_leaves_black() {
+    // Light on the cone only: the path tracer connects to it (docs/cherenkov-light.md,
+    // "Connecting to the cone") and has nothing to say.
     let scene = build(&scene_from_str(CHERENKOV_SCENE, Path::new(".")));
+    assert!(scene.integrator_warnings("path").is_empty());
+    assert!(scene.integrator_warnings("sppm").is_empty());
+    // The paper's isotropic light below threshold is off the cone: the path tracer leaves it black.
+    let paper = CHERENKOV_SCENE.replace(
+        "\"float energy\" [ 2 ]",
+        "\"float energy\" [ 0.2 ] \"string sampling\" \"paper\"",
+    );
+    let scene = build(&scene_from_str(&paper, Path::new(".")));
     let w = scene.integrator_warnings("path");
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(
-        w[0].contains("Cherenkov") && w[0].contains("sppm"),
+        w[0].contains("Cherenkov") && w[0].contains("isotropic") && w[0].contains("sppm"),
         "{}",
         w[0]
     );

@@ -2,13 +2,15 @@
 //! half of next-event estimation with its MIS weight ([`sample_ld`]), and the MIS weight of a
 //! BSDF-sampled ray that finds an emitter ([`emitted_at_hit`] for area lights, [`escaped`] for infinite
 //! lights). The path tracer calls these at every vertex; SPPM's camera pass combines one sample of each
-//! kind at its visible points ([`estimate_direct`]). Other ways of lighting a point (a connection to a
-//! Cherenkov cone) belong here too.
+//! kind at its visible points ([`estimate_direct`]). Cherenkov lights are reached by connecting the
+//! point to their cones ([`NeeLights`], `crate::cherenkov::connection`): a delta light per segment and
+//! wavelength, with one shadow ray per distinct emitting point.
 //!
 //! Every function takes its random numbers as arguments or draws them in a documented order, so the
 //! callers' sample sequences stay fixed. MIS uses the power heuristic.
 
 use super::{Light, LightContext};
+use crate::cherenkov::Connector;
 use crate::distribution::Distribution1D;
 use crate::sampler::Sampler;
 use crate::scene::RenderScene;
@@ -16,7 +18,7 @@ use cherenkov_core::interaction::NONE;
 use cherenkov_core::math::{Vec2, Vec3};
 use cherenkov_core::ray::{spawn_ray, spawn_ray_to};
 use cherenkov_core::sampling::power_heuristic;
-use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
+use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
 use cherenkov_core::SurfaceHit;
 use cherenkov_geometry::Geometry;
 use cherenkov_shading::{Bsdf, TransportMode};
@@ -72,6 +74,51 @@ impl LightSampler {
     }
 }
 
+/// The lights next-event estimation reaches when it connects to Cherenkov cones: the light choice
+/// (every light by its power, Cherenkov lights that the connection can render included) and each
+/// Cherenkov light's connector (`None` for other lights, and for Cherenkov lights part of whose
+/// light leaves off the cone: photons render those). Built once per scene, on first use
+/// ([`RenderScene::nee_lights`]). Without Cherenkov lights its choice is exactly
+/// [`RenderScene::light_sampler`]'s.
+#[derive(Debug)]
+pub struct NeeLights {
+    /// The light choice.
+    pub sampler: LightSampler,
+    /// Per light, its connector.
+    pub connectors: Vec<Option<Connector>>,
+}
+
+impl NeeLights {
+    /// The lights of a scene.
+    pub fn new(lights: &[Light], geometry: &Geometry) -> NeeLights {
+        let connectors: Vec<Option<Connector>> = lights
+            .iter()
+            .map(|l| match l {
+                Light::Cherenkov(c) => c
+                    .connection_input()
+                    .map(Connector::new)
+                    .filter(|c| !c.segments().is_empty()),
+                _ => None,
+            })
+            .collect();
+        let powers: Vec<f32> = lights
+            .iter()
+            .zip(&connectors)
+            .map(|(l, c)| match l {
+                Light::Cherenkov(ch) if c.is_some() => ch.power(),
+                _ => l.power(geometry),
+            })
+            .collect();
+        NeeLights {
+            sampler: LightSampler {
+                distribution: Distribution1D::new(&powers),
+                count: lights.len(),
+            },
+            connectors,
+        }
+    }
+}
+
 /// A scattering point to be lit: the surface hit, the direction towards the viewer (unit) and the BSDF.
 #[derive(Clone, Copy)]
 pub struct ShadingPoint<'a> {
@@ -110,6 +157,8 @@ pub struct BsdfRay {
 /// point on it with `u_light2` and traces a shadow ray (counted in `shadow_rays`). Returns
 /// `beta * f * L * weight / pdf` with the power-heuristic weight against BSDF sampling (1 for delta
 /// lights), or `None` if nothing arrives. BSDFs without a non-specular lobe get no light sample.
+///
+/// Cherenkov lights are connected to ([`NeeLights`]): `u_light2` then chooses the segment.
 #[inline]
 pub fn sample_ld(
     scene: &RenderScene,
@@ -120,13 +169,40 @@ pub fn sample_ld(
     w: &SampledWavelengths,
     shadow_rays: &mut u64,
 ) -> Option<SampledSpectrum> {
+    let nee = scene.nee_lights();
+    sample_ld_from(
+        scene,
+        &nee.sampler,
+        Some(nee),
+        sp,
+        beta,
+        (u_light, u_light2),
+        w,
+        shadow_rays,
+    )
+}
+
+/// [`sample_ld`] choosing lights with `sampler`, connecting to Cherenkov lights if `nee` is given.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn sample_ld_from(
+    scene: &RenderScene,
+    sampler: &LightSampler,
+    nee: Option<&NeeLights>,
+    sp: &ShadingPoint,
+    beta: SampledSpectrum,
+    (u_light, u_light2): (f32, Vec2),
+    w: &SampledWavelengths,
+    shadow_rays: &mut u64,
+) -> Option<SampledSpectrum> {
     if !sp.bsdf.flags().has_non_specular() {
         return None;
     }
-    let (idx, pmf) = scene.light_sampler.sample(u_light)?;
+    let (idx, pmf) = sampler.sample(u_light)?;
     let light = &scene.lights[idx];
     if !light.reachable_by_nee() {
-        return None;
+        let connector = nee?.connectors[idx].as_ref()?;
+        return connect(scene, connector, sp, beta, pmf, u_light2, w, shadow_rays);
     }
     let ls = light.sample_li(&scene.geometry, &sp.light_context(), u_light2, w)?;
     let f = sp.bsdf.f(sp.wo, ls.wi, TransportMode::Radiance) * ls.wi.dot(sp.hit.ns).abs();
@@ -146,11 +222,79 @@ pub fn sample_ld(
     Some(beta * f * ls.l * (weight / (pmf * ls.pdf)))
 }
 
+/// The connection of `sp` to the cones of one Cherenkov light, chosen with probability `pmf`:
+/// `beta * f * |cos| * E / (pmf * segment pmf)` over the wavelengths of `w`, each from its own
+/// emitting point, with one shadow ray per distinct point.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn connect(
+    scene: &RenderScene,
+    connector: &Connector,
+    sp: &ShadingPoint,
+    beta: SampledSpectrum,
+    pmf: f32,
+    u: Vec2,
+    w: &SampledWavelengths,
+    shadow_rays: &mut u64,
+) -> Option<SampledSpectrum> {
+    let p = sp.hit.p;
+    let cs = connector.sample(p, w, u)?;
+    if !(cs.pmf > 0.0) {
+        return None;
+    }
+    let mut out = SampledSpectrum::zero();
+    let mut done = [false; N_WAVELENGTHS];
+    for k in 0..N_WAVELENGTHS {
+        if done[k] || !(cs.irradiance[k] > 0.0) {
+            continue;
+        }
+        let x = cs.points[k];
+        let mut group = [false; N_WAVELENGTHS];
+        for j in k..N_WAVELENGTHS {
+            if !done[j] && cs.irradiance[j] > 0.0 && cs.points[j] == x {
+                group[j] = true;
+                done[j] = true;
+            }
+        }
+        let wi = (x - p).normalize_or_zero();
+        if wi == Vec3::ZERO {
+            continue;
+        }
+        let f = sp.bsdf.f(sp.wo, wi, TransportMode::Radiance) * wi.dot(sp.hit.ns).abs();
+        if (0..N_WAVELENGTHS).all(|j| !group[j] || !(f[j] > 0.0)) {
+            continue;
+        }
+        *shadow_rays += 1;
+        if scene.occluded(&spawn_ray_to(p, sp.hit.ng, x)) {
+            continue;
+        }
+        for j in 0..N_WAVELENGTHS {
+            if group[j] {
+                out[j] = f[j] * cs.irradiance[j];
+            }
+        }
+    }
+    (!out.is_black()).then(|| beta * out * (1.0 / (pmf * cs.pmf)))
+}
+
 /// Radiance emitted towards `wo` by the area light at `hit` (if the hit is on one) and its MIS weight
 /// for a ray sampled as `ray` says: (radiance, weight), or `None` if nothing is emitted.
 #[inline]
 pub fn emitted_at_hit(
     scene: &RenderScene,
+    hit: &SurfaceHit,
+    wo: Vec3,
+    w: &SampledWavelengths,
+    ray: &BsdfRay,
+) -> Option<(SampledSpectrum, f32)> {
+    emitted_at_hit_from(scene, &scene.nee_lights().sampler, hit, wo, w, ray)
+}
+
+/// [`emitted_at_hit`] for light choice by `sampler`.
+#[inline]
+fn emitted_at_hit_from(
+    scene: &RenderScene,
+    sampler: &LightSampler,
     hit: &SurfaceHit,
     wo: Vec3,
     w: &SampledWavelengths,
@@ -169,7 +313,7 @@ pub fn emitted_at_hit(
     let weight = if ray.specular {
         1.0
     } else {
-        let light_pdf = scene.light_sampler.pmf(hit.light as usize)
+        let light_pdf = sampler.pmf(hit.light as usize)
             * scene
                 .geometry
                 .pdf_toward(hit.prim, ray.from.p, hit.p, hit.ng);
@@ -187,6 +331,18 @@ pub fn escaped<'a>(
     w: &'a SampledWavelengths,
     ray: &'a BsdfRay,
 ) -> impl Iterator<Item = (SampledSpectrum, f32)> + 'a {
+    escaped_from(scene, &scene.nee_lights().sampler, dir, w, ray)
+}
+
+/// [`escaped`] for light choice by `sampler`.
+#[inline]
+fn escaped_from<'a>(
+    scene: &'a RenderScene,
+    sampler: &'a LightSampler,
+    dir: Vec3,
+    w: &'a SampledWavelengths,
+    ray: &'a BsdfRay,
+) -> impl Iterator<Item = (SampledSpectrum, f32)> + 'a {
     scene.infinite_lights.iter().filter_map(move |&i| {
         let light = &scene.lights[i];
         let le = light.le_escaped(dir, w);
@@ -196,8 +352,8 @@ pub fn escaped<'a>(
         let weight = if ray.specular {
             1.0
         } else {
-            let light_pdf = scene.light_sampler.pmf(i)
-                * light.pdf_li(&scene.geometry, &ray.from, dir, ray.from.p, dir);
+            let light_pdf =
+                sampler.pmf(i) * light.pdf_li(&scene.geometry, &ray.from, dir, ray.from.p, dir);
             power_heuristic(ray.pdf, light_pdf)
         };
         Some((le, weight))
@@ -206,22 +362,28 @@ pub fn escaped<'a>(
 
 /// Direct light at `sp` from one light sample and one BSDF sample combined by MIS (the reflected
 /// radiance, not yet multiplied by the path throughput). Draws, in order, `get_1d` and `get_2d` for
-/// the light sample, then `get_1d` and `get_2d` for the BSDF sample, whatever happens.
+/// the light sample, then `get_1d` and `get_2d` for the BSDF sample, whatever happens. With
+/// `cherenkov`, the light sample connects to Cherenkov cones too ([`NeeLights`]); without, it chooses
+/// among the other lights only ([`RenderScene::light_sampler`]).
 pub fn estimate_direct(
     scene: &RenderScene,
     sp: &ShadingPoint,
     w: &SampledWavelengths,
     sampler: &mut Sampler,
+    cherenkov: bool,
 ) -> SampledSpectrum {
     let mut ld = SampledSpectrum::zero();
     let (u_l, u_l2) = (sampler.get_1d(), sampler.get_2d());
     let mut shadow_rays = 0;
-    if let Some(l) = sample_ld(
+    let nee = cherenkov.then(|| scene.nee_lights());
+    let light_sampler = nee.map_or(&scene.light_sampler, |n| &n.sampler);
+    if let Some(l) = sample_ld_from(
         scene,
+        light_sampler,
+        nee,
         sp,
         SampledSpectrum::one(),
-        u_l,
-        u_l2,
+        (u_l, u_l2),
         w,
         &mut shadow_rays,
     ) {
@@ -247,12 +409,14 @@ pub fn estimate_direct(
     };
     match scene.intersect_surface(&spawn_ray(sp.hit.p, sp.hit.ng, bs.wi)) {
         Some(lh) => {
-            if let Some((le, weight)) = emitted_at_hit(scene, &lh, -bs.wi, w, &ray) {
+            if let Some((le, weight)) =
+                emitted_at_hit_from(scene, light_sampler, &lh, -bs.wi, w, &ray)
+            {
                 ld += f * le * weight;
             }
         }
         None => {
-            for (le, weight) in escaped(scene, bs.wi, w, &ray) {
+            for (le, weight) in escaped_from(scene, light_sampler, bs.wi, w, &ray) {
                 ld += f * le * weight;
             }
         }

@@ -11,7 +11,7 @@
 //!   the renderer's version; threads, output paths, time limits and checkpointing are not part of it.
 //!   The text is stored in the file, so a refusal can say which setting differs.
 
-use crate::integrator::sppm::{RadiusUpdate, SppmSettings};
+use crate::integrator::sppm::{CherenkovEstimator, RadiusUpdate, SppmSettings};
 use cherenkov_film::PixelBounds;
 use cherenkov_scene::description::{LightKind, Loc, ParamValue, Scene, TextureKind};
 use sha2::{Digest, Sha256};
@@ -106,10 +106,16 @@ pub fn sppm_settings_text(
         RadiusUpdate::Global => "global",
         RadiusUpdate::Pixel => "pixel",
     };
+    // Photons only (the default) adds no line, so identities of renders before the estimator existed
+    // stay what they were.
+    let cherenkov = match settings.cherenkov {
+        CherenkovEstimator::Photons => String::new(),
+        e => format!("cherenkovestimator={}\n", e.name()),
+    };
     format!(
         "renderer=cherenkov-render {}\nintegrator=sppm\niterations={}\nphotons={}\nradius={radius}\n\
          alpha={:?}\nmaxdepth={}\nseed={}\nradiusupdate={update}\nresolution={}x{}\n\
-         pixels={},{}..{},{}\n",
+         pixels={},{}..{},{}\n{cherenkov}",
         env!("CARGO_PKG_VERSION"),
         settings.iterations,
         settings.photons_per_iteration.max(1),
@@ -223,6 +229,7 @@ mod tests {
             seed: 3,
             radius_update: RadiusUpdate::Global,
             time_limit: None,
+            cherenkov: Default::default(),
         }
     }
 
@@ -289,7 +296,7 @@ mod tests {
     #[test]
     fn every_image_setting_changes_the_identity_but_time_limits_do_not() {
         let base = sppm_settings_text(&settings(), (4, 4), BOUNDS);
-        let changes: [fn(&mut SppmSettings); 8] = [
+        let changes: [fn(&mut SppmSettings); 10] = [
             |s| s.iterations = 9,
             |s| s.photons_per_iteration = 999,
             |s| s.radius = None,
@@ -298,6 +305,8 @@ mod tests {
             |s| s.max_depth = 6,
             |s| s.seed = 4,
             |s| s.radius_update = RadiusUpdate::Pixel,
+            |s| s.cherenkov = CherenkovEstimator::Both,
+            |s| s.cherenkov = CherenkovEstimator::Connection,
         ];
         for change in changes {
             let mut s = settings();

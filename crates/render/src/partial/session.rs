@@ -206,6 +206,7 @@ mod tests {
             seed: 1,
             radius_update: RadiusUpdate::Global,
             time_limit: None,
+            cherenkov: Default::default(),
         }
     }
 

@@ -51,6 +51,7 @@ pub fn sppm_settings(
         seed,
         radius_update: RadiusUpdate::Global,
         time_limit: None,
+        cherenkov: Default::default(),
     }
 }
 

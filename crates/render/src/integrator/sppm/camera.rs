@@ -201,9 +201,11 @@ fn camera_path(ctx: &Iteration, x: u32, y: u32) -> (SampledSpectrum, Option<Visi
             bsdf: &bsdf,
         };
         if sharp {
-            ld += beta * estimate_direct(scene, &sp, w, &mut sampler);
+            ld +=
+                beta * estimate_direct(scene, &sp, w, &mut sampler, settings.cherenkov.connects());
         } else if bsdf.flags().has_non_specular() {
-            ld += beta * estimate_direct(scene, &sp, w, &mut sampler);
+            ld +=
+                beta * estimate_direct(scene, &sp, w, &mut sampler, settings.cherenkov.connects());
             let n_face = if hit.ng.dot(wo) >= 0.0 {
                 hit.ng
             } else {

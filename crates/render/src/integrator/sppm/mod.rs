@@ -31,7 +31,9 @@
 //! longer than its path tracer's; see docs.)
 //!
 //! Photons of lights that next-event estimation reaches deposit from their second hit on; photons of
-//! other lights ([`crate::light::Light::reachable_by_nee`] false) from their first hit.
+//! other lights ([`crate::light::Light::reachable_by_nee`] false) from their first hit, unless the
+//! direct light connects to their cones ([`CherenkovEstimator`]): then from their second, or (connection
+//! only) they are not traced.
 
 mod camera;
 mod estimate;
@@ -63,6 +65,49 @@ pub enum RadiusUpdate {
     Pixel,
 }
 
+/// How SPPM renders the light of Cherenkov lights (`"string cherenkovestimator"`, `--cherenkov`;
+/// docs/cherenkov-light.md, "Connecting to the cone").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CherenkovEstimator {
+    /// Photons only: they deposit from their first hit.
+    #[default]
+    Photons,
+    /// The direct light at visible points by connecting to the cones, nothing else (no Cherenkov
+    /// photons are traced): the light's first bounce only.
+    Connection,
+    /// The direct light by the connection and the rest by photons, which then deposit from their
+    /// second hit on (their first hit is the connection's light), so nothing counts twice.
+    Both,
+}
+
+impl CherenkovEstimator {
+    /// The estimator named `photons`, `connection` or `both`.
+    pub fn parse(name: &str) -> Result<CherenkovEstimator, String> {
+        match name {
+            "photons" => Ok(CherenkovEstimator::Photons),
+            "connection" => Ok(CherenkovEstimator::Connection),
+            "both" => Ok(CherenkovEstimator::Both),
+            other => Err(format!(
+                "unknown cherenkovestimator '{other}' (expected photons, connection or both)"
+            )),
+        }
+    }
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            CherenkovEstimator::Photons => "photons",
+            CherenkovEstimator::Connection => "connection",
+            CherenkovEstimator::Both => "both",
+        }
+    }
+
+    /// True if the direct light at visible points connects to Cherenkov cones.
+    pub fn connects(self) -> bool {
+        self != CherenkovEstimator::Photons
+    }
+}
+
 /// SPPM settings (pbrt's `Integrator "sppm"` parameters plus ours).
 #[derive(Clone, Debug)]
 pub struct SppmSettings {
@@ -82,6 +127,8 @@ pub struct SppmSettings {
     pub radius_update: RadiusUpdate,
     /// Stop after the last whole iteration that ends within this time.
     pub time_limit: Option<Duration>,
+    /// How Cherenkov lights are rendered.
+    pub cherenkov: CherenkovEstimator,
 }
 
 /// Progress of an SPPM render.

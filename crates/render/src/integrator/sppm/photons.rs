@@ -3,7 +3,7 @@
 
 use super::camera::VisiblePoints;
 use super::wavelengths::{bsdf_at, keep_hero_wavelength, photon_hero_slot};
-use super::{Iteration, PHOTON_STREAM};
+use super::{CherenkovEstimator, Iteration, PHOTON_STREAM};
 use crate::light::LightSampler;
 use crate::sampler::Sampler;
 use cherenkov_core::math::Vec3;
@@ -24,6 +24,7 @@ fn trace_photons(
     photons: std::ops::Range<u64>,
     vis: &VisiblePoints,
     light_sampler: &LightSampler,
+    connected_lights: &[bool],
     deposits: &mut Vec<(u32, SampledSpectrum)>,
 ) {
     let Iteration {
@@ -38,6 +39,14 @@ fn trace_photons(
             return;
         };
         let light = &scene.lights[li];
+        // A Cherenkov light whose direct light the camera pass connects to deposits from the
+        // second hit on, or not at all with the connection alone.
+        let connected = !light.reachable_by_nee()
+            && settings.cherenkov.connects()
+            && connected_lights.get(li).copied().unwrap_or(false);
+        if connected && settings.cherenkov == CherenkovEstimator::Connection {
+            continue;
+        }
         // The photon carries the iteration's wavelengths rotated to its hero slot; its throughput is
         // rotated back (`unrotated`) where it meets a visible point.
         let hero = photon_hero_slot(j);
@@ -57,7 +66,11 @@ fn trace_photons(
             le.n.dot(le.ray.d.normalize()).abs()
         };
         let mut beta = le.l * (cos / denom);
-        let first_deposit = if light.reachable_by_nee() { 2 } else { 1 };
+        let first_deposit = if light.reachable_by_nee() || connected {
+            2
+        } else {
+            1
+        };
         let mut ray = le.ray;
         let mut hits = 0u32;
         // A photon whose direction depends on its wavelength (a Cherenkov cone) carries the first only.
@@ -182,6 +195,13 @@ pub(super) fn photon_pass(
 ) {
     let light_sampler =
         LightSampler::for_wavelengths(&ctx.scene.lights, &ctx.scene.geometry, ctx.w);
+    // Per light: a Cherenkov light the camera pass connects to (empty with photons only).
+    let connected: Vec<bool> = if ctx.settings.cherenkov.connects() {
+        let nee = ctx.scene.nee_lights();
+        nee.connectors.iter().map(|c| c.is_some()).collect()
+    } else {
+        Vec::new()
+    };
     let PhotonSums { phi, counts, lists } = sums;
     phi.fill([0.0; N_WAVELENGTHS]);
     counts.fill(0);
@@ -194,7 +214,14 @@ pub(super) fn photon_pass(
             let first = (c0 + k as u64) * PHOTON_CHUNK;
             let count = PHOTON_CHUNK.min(photons - first);
             deposits.clear();
-            trace_photons(ctx, first..first + count, vis, &light_sampler, deposits);
+            trace_photons(
+                ctx,
+                first..first + count,
+                vis,
+                &light_sampler,
+                &connected,
+                deposits,
+            );
         });
         for list in &lists[..(c1 - c0) as usize] {
             for (v, f) in list {
