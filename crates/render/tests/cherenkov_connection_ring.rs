@@ -1,0 +1,118 @@
+//! The ring of scenes/ring.pbrt rendered three ways agrees: the path tracer (which reaches the light
+//! only by connecting to the cones), SPPM with photons only and SPPM with the connection for the
+//! direct light and photons for the rest (`"string cherenkovestimator" "both"`): ring radius within
+//! 0.5 %, ring power within 2 %. And a Cherenkov-lit point whose direct light the connection gives
+//! receives no photons' first hits (nothing counted twice): SPPM with the connection alone and with
+//! both see the same ring here, where all light on the screen is direct.
+
+mod common;
+use cherenkov_film::Image;
+use cherenkov_render::integrator::sppm::CherenkovEstimator;
+use common::*;
+
+const RES: u32 = 48;
+
+fn ring() -> cherenkov_render::scene::RenderScene {
+    let text = std::fs::read_to_string(repo_root().join("scenes/ring.pbrt")).unwrap();
+    let text = text.replace("[ 128 ]", &format!("[ {RES} ]"));
+    build(&scene_from_str(&text, &repo_root().join("scenes")))
+}
+
+/// (power: the sum of luminance over the image, radius: the luminance-weighted mean screen radius).
+fn power_and_radius(img: &Image) -> (f64, f64) {
+    let (mut power, mut moment) = (0.0, 0.0);
+    let s = 2.4 / RES as f64;
+    for y in 0..img.height {
+        for x in 0..img.width {
+            let v = lum(img.pixels[(y * img.width + x) as usize]).max(0.0);
+            let r = (-1.2 + s * (x as f64 + 0.5)).hypot(-1.2 + s * (y as f64 + 0.5));
+            power += v;
+            moment += v * r;
+        }
+    }
+    (power, moment / power)
+}
+
+fn sppm_ring(estimator: CherenkovEstimator, iterations: u32) -> (f64, f64) {
+    let scene = ring();
+    let mut s = sppm_settings(iterations, 40_000, 0.03, 2, 1);
+    s.cherenkov = estimator;
+    power_and_radius(&sppm(&scene, &s))
+}
+
+#[test]
+fn path_tracer_and_sppm_rings_agree() {
+    let scene = ring();
+    let (p_path, r_path) = power_and_radius(&path(&scene, 8, 2, 1));
+    assert!(p_path > 0.0, "the path tracer renders the ring");
+    for (estimator, iterations) in [
+        (CherenkovEstimator::Photons, 16),
+        (CherenkovEstimator::Both, 16),
+        (CherenkovEstimator::Connection, 16),
+    ] {
+        let (p, r) = sppm_ring(estimator, iterations);
+        let (dp, dr) = (p / p_path - 1.0, r / r_path - 1.0);
+        println!(
+            "{}: power {p:.5e} vs path {p_path:.5e} ({:+.2} %), radius {r:.4} vs {r_path:.4} ({:+.3} %)",
+            estimator.name(),
+            100.0 * dp,
+            100.0 * dr
+        );
+        assert!(
+            dp.abs() < 0.02,
+            "{}: power {p} path {p_path}",
+            estimator.name()
+        );
+        assert!(
+            dr.abs() < 0.005,
+            "{}: radius {r} path {r_path}",
+            estimator.name()
+        );
+    }
+}
+
+/// A diffuse room inside a block of water, lit by a short beam: light bounces between the walls, so
+/// photons carry much of it, and the direct part must not be counted by both the connection and the
+/// photons' first hits.
+const ROOM: &str = r#"
+Film "rgb" "integer xresolution" [ 24 ] "integer yresolution" [ 24 ]
+LookAt 0 0 -0.9  0 0 1  0 1 0
+Camera "perspective" "float fov" [ 90 ]
+WorldBegin
+LightSource "cherenkov" "point3 from" [ 0 -0.2 -0.3 ] "point3 to" [ 0.3 0.2 1 ] "float maxlength" [ 0.05 ]
+    "integer particles" [ 8 ] "float rate" [ 1e18 ] "string transport" "straight"
+AttributeBegin
+    Material "diffuse" "rgb reflectance" [ 0.6 0.6 0.6 ]
+    Shape "trianglemesh" "integer indices" [ 0 1 2 0 2 3 4 6 5 4 7 6 0 4 5 0 5 1 3 2 6 3 6 7 0 3 7 0 7 4 1 5 6 1 6 2 ]
+    "point3 P" [ -1 -1 -1  1 -1 -1  1 1 -1  -1 1 -1  -1 -1 1  1 -1 1  1 1 1  -1 1 1 ]
+AttributeEnd
+AttributeBegin
+    Material "dielectric" "spectrum eta" "water"
+    Shape "trianglemesh" "integer indices" [ 0 1 2 0 2 3 4 6 5 4 7 6 0 4 5 0 5 1 3 2 6 3 6 7 0 3 7 0 7 4 1 5 6 1 6 2 ]
+    "point3 P" [ -2 -2 -2  2 -2 -2  2 2 -2  -2 2 -2  -2 -2 2  2 -2 2  2 2 2  -2 2 2 ]
+AttributeEnd
+"#;
+
+fn mean(img: &Image) -> f64 {
+    img.pixels.iter().map(|&p| lum(p)).sum::<f64>() / img.pixels.len() as f64
+}
+
+#[test]
+fn the_connection_and_photons_count_the_direct_light_once() {
+    let scene = build(&scene_from_str(ROOM, std::path::Path::new(".")));
+    let render = |e: CherenkovEstimator| {
+        let mut s = sppm_settings(16, 30_000, 0.1, 4, 2);
+        s.cherenkov = e;
+        mean(&sppm(&scene, &s))
+    };
+    let photons = render(CherenkovEstimator::Photons);
+    let both = render(CherenkovEstimator::Both);
+    let direct = render(CherenkovEstimator::Connection);
+    println!("room: photons {photons:.5e}, both {both:.5e}, connection only {direct:.5e}");
+    // The direct light is a good part of the image, and both estimators agree on the whole.
+    assert!(
+        direct > 0.2 * both && direct < 0.9 * both,
+        "{direct} {both}"
+    );
+    assert!((both / photons - 1.0).abs() < 0.03, "{both} {photons}");
+}
