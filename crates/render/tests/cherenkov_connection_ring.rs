@@ -1,7 +1,7 @@
 //! The ring of scenes/ring.pbrt rendered three ways agrees: the path tracer (which reaches the light
 //! only by connecting to the cones), SPPM with photons only and SPPM with the connection for the
 //! direct light and photons for the rest (`"string cherenkovestimator" "both"`): ring radius within
-//! 0.5 %, ring power within 2 %. And a Cherenkov-lit point whose direct light the connection gives
+//! 0.5 %, ring power within 2 % (in water of constant index). And a Cherenkov-lit point whose direct light the connection gives
 //! receives no photons' first hits (nothing counted twice): SPPM with the connection alone and with
 //! both see the same ring here, where all light on the screen is direct.
 
@@ -14,7 +14,17 @@ const RES: u32 = 48;
 
 fn ring() -> cherenkov_render::scene::RenderScene {
     let text = std::fs::read_to_string(repo_root().join("scenes/ring.pbrt")).unwrap();
-    let text = text.replace("[ 128 ]", &format!("[ {RES} ]"));
+    // A constant index and 20 cm of track: the ring is the same at every wavelength and a few
+    // pixels wide, so that a few samples per pixel measure its power (the shipped ring, 1 cm of
+    // track in dispersive water, is lit in each pixel by a narrow band of wavelengths and a sliver
+    // of its area only; docs/validation.md has its long runs).
+    let text = text
+        .replace("[ 128 ]", &format!("[ {RES} ]"))
+        .replace(
+            "\"float maxlength\" [ 0.01 ]",
+            "\"float maxlength\" [ 0.2 ]",
+        )
+        .replace("\"spectrum eta\" \"water\"", "\"float eta\" [ 1.33 ]");
     build(&scene_from_str(&text, &repo_root().join("scenes")))
 }
 
@@ -43,7 +53,7 @@ fn sppm_ring(estimator: CherenkovEstimator, iterations: u32) -> (f64, f64) {
 #[test]
 fn path_tracer_and_sppm_rings_agree() {
     let scene = ring();
-    let (p_path, r_path) = power_and_radius(&path(&scene, 8, 2, 1));
+    let (p_path, r_path) = power_and_radius(&path(&scene, 16, 2, 1));
     assert!(p_path > 0.0, "the path tracer renders the ring");
     for (estimator, iterations) in [
         (CherenkovEstimator::Photons, 16),

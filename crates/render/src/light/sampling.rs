@@ -202,7 +202,16 @@ fn sample_ld_from(
     let light = &scene.lights[idx];
     if !light.reachable_by_nee() {
         let connector = nee?.connectors[idx].as_ref()?;
-        return connect(scene, connector, sp, beta, pmf, u_light2, w, shadow_rays);
+        return connect(
+            scene,
+            connector,
+            sp,
+            beta,
+            pmf,
+            (u_light2, 0.0),
+            w,
+            shadow_rays,
+        );
     }
     let ls = light.sample_li(&scene.geometry, &sp.light_context(), u_light2, w)?;
     let f = sp.bsdf.f(sp.wo, ls.wi, TransportMode::Radiance) * ls.wi.dot(sp.hit.ns).abs();
@@ -222,9 +231,36 @@ fn sample_ld_from(
     Some(beta * f * ls.l * (weight / (pmf * ls.pdf)))
 }
 
+/// The direct light at `sp` from every Cherenkov light that connects to its cones ([`NeeLights`]),
+/// one connection per light (not multiplied by the path throughput), leaving out emitting points
+/// nearer than `near` (photons light those). Draws one `get_2d` per such light, whatever happens.
+pub fn connect_cherenkov(
+    scene: &RenderScene,
+    sp: &ShadingPoint,
+    w: &SampledWavelengths,
+    near: f32,
+    sampler: &mut Sampler,
+) -> SampledSpectrum {
+    let mut l = SampledSpectrum::zero();
+    let mut shadow_rays = 0;
+    let specular = !sp.bsdf.flags().has_non_specular();
+    for c in scene.nee_lights().connectors.iter().flatten() {
+        let u = sampler.get_2d();
+        if specular {
+            continue;
+        }
+        let one = SampledSpectrum::one();
+        if let Some(x) = connect(scene, c, sp, one, 1.0, (u, near), w, &mut shadow_rays) {
+            l += x;
+        }
+    }
+    l
+}
+
 /// The connection of `sp` to the cones of one Cherenkov light, chosen with probability `pmf`:
 /// `beta * f * |cos| * E / (pmf * segment pmf)` over the wavelengths of `w`, each from its own
-/// emitting point, with one shadow ray per distinct point.
+/// emitting point, with one shadow ray per distinct point; the segment is chosen with `u`, and
+/// points nearer than `near` are left out.
 #[inline]
 #[allow(clippy::too_many_arguments)]
 fn connect(
@@ -233,7 +269,7 @@ fn connect(
     sp: &ShadingPoint,
     beta: SampledSpectrum,
     pmf: f32,
-    u: Vec2,
+    (u, near): (Vec2, f32),
     w: &SampledWavelengths,
     shadow_rays: &mut u64,
 ) -> Option<SampledSpectrum> {
@@ -257,7 +293,7 @@ fn connect(
             }
         }
         let wi = (x - p).normalize_or_zero();
-        if wi == Vec3::ZERO {
+        if wi == Vec3::ZERO || (x - p).length_squared() < near * near {
             continue;
         }
         let f = sp.bsdf.f(sp.wo, wi, TransportMode::Radiance) * wi.dot(sp.hit.ns).abs();

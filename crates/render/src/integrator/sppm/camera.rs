@@ -4,13 +4,14 @@
 use super::wavelengths::bsdf_at;
 use super::{Iteration, CAMERA_STREAM};
 use crate::integrator::grid::VisiblePointGrid;
-use crate::light::sampling::{estimate_direct, ShadingPoint};
+use crate::light::sampling::{connect_cherenkov, estimate_direct, ShadingPoint};
 use crate::light::Light;
 use crate::sampler::Sampler;
 use cherenkov_core::interaction::NONE;
 use cherenkov_core::math::{Vec2, Vec3};
 use cherenkov_core::ray::{spawn_ray, Ray};
-use cherenkov_core::spectrum::SampledSpectrum;
+use cherenkov_core::rng::hash_key;
+use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
 use cherenkov_film::PixelBounds;
 use cherenkov_shading::{Bsdf, TransportMode};
 use rayon::prelude::*;
@@ -121,21 +122,75 @@ fn key_of(v: &VisiblePoint, r2: f32) -> VisiblePointKey {
 }
 
 /// Camera pass over the pixels of `b` in parallel: pixel `i` (row-major) gets its direct estimate in
-/// `lds[i]` and its visible point in `vps[i]`.
+/// `lds[i]`, the part of it made at wavelengths of its own in `direct_rgb[i]` (linear sRGB; the
+/// connection to Cherenkov cones, [`cherenkov_direct`]) and its visible point in `vps[i]`.
 pub(super) fn camera_pass(
     ctx: &Iteration,
     b: PixelBounds,
     lds: &mut [SampledSpectrum],
+    direct_rgb: &mut [[f32; 3]],
     vps: &mut [Option<VisiblePoint>],
 ) {
     lds.par_iter_mut()
+        .zip(direct_rgb.par_iter_mut())
         .zip(vps.par_iter_mut())
         .enumerate()
         .with_min_len(CAMERA_PIXELS_PER_TASK)
-        .for_each(|(i, (ld, vp))| {
+        .for_each(|(i, ((ld, rgb), vp))| {
             let (x, y) = super::pixel_at(b, i);
-            (*ld, *vp) = camera_path(ctx, x, y);
+            (*ld, *rgb, *vp) = camera_path(ctx, x, y);
         });
+}
+
+/// The direct light of Cherenkov lights at a camera vertex by connecting to their cones (SPPM with
+/// the connection): (in the iteration's wavelengths, in linear sRGB). Where the throughput `beta` is
+/// the same at every wavelength and no wavelength was singled out on the way (nothing along the
+/// camera path depends on the wavelength), the connection is made at wavelengths of the pixel's own
+/// (stratified over the iterations: the base-2 radical inverse of the iteration shifted by a hash
+/// of the seed and the pixel), with the BSDF evaluated there again with `u_mat`: the rings of a
+/// dispersive medium then average over many wavelengths per pixel instead of the iteration's four
+/// (the image of one iteration is four sharp rings otherwise). Elsewhere it is made at the
+/// iteration's.
+fn cherenkov_direct(
+    ctx: &Iteration,
+    (x, y): (u32, u32),
+    hit: &cherenkov_core::SurfaceHit,
+    sp: &ShadingPoint,
+    (beta, single): (SampledSpectrum, bool),
+    u_mat: f32,
+    sampler: &mut Sampler,
+) -> (SampledSpectrum, [f32; 3]) {
+    let scene = ctx.scene;
+    let shift = hash_key(&[
+        ctx.settings.seed,
+        ((y as u64) << 32) | x as u64,
+        PIXEL_WAVELENGTHS,
+    ]);
+    let bits = ctx.index.reverse_bits().wrapping_add((shift >> 32) as u32);
+    let u_lambda = (bits as f32 / 4_294_967_296.0).min(1.0 - f32::EPSILON / 2.0);
+    let flat = (1..beta.0.len()).all(|k| beta[k] == beta[0]);
+    if flat && !single {
+        let mut wl = SampledWavelengths::sample_visible(u_lambda);
+        let bsdf = scene.materials.bsdf(hit.material, hit, &mut wl, u_mat);
+        if !wl.secondary_terminated() {
+            let own = ShadingPoint {
+                hit,
+                wo: sp.wo,
+                bsdf: &bsdf,
+            };
+            let l = connect_cherenkov(scene, &own, &wl, ctx.near, sampler);
+            let rgb = if l.is_black() {
+                [0.0; 3]
+            } else {
+                crate::color::to_linear_srgb(beta * l, &wl)
+            };
+            return (SampledSpectrum::zero(), rgb);
+        }
+    }
+    (
+        beta * connect_cherenkov(scene, sp, ctx.w, ctx.near, sampler),
+        [0.0; 3],
+    )
 }
 
 /// Glossy lobes narrower than this (microfacet alpha) make no visible point: photons would have to arrive
@@ -143,13 +198,22 @@ pub(super) fn camera_pass(
 /// came out 15-24 % too dark), so the camera path samples them instead.
 pub const SHARP_GLOSSY_ALPHA: f32 = 0.01;
 
-/// Camera pass for one pixel: the direct estimate and the visible point, if any.
-fn camera_path(ctx: &Iteration, x: u32, y: u32) -> (SampledSpectrum, Option<VisiblePoint>) {
+/// Last word of the key of a pixel's wavelength shift for the connection: "CONE" in ASCII.
+const PIXEL_WAVELENGTHS: u64 = 0x434f_4e45;
+
+/// Camera pass for one pixel: the direct estimate (and its part in linear sRGB) and the visible
+/// point, if any.
+fn camera_path(
+    ctx: &Iteration,
+    x: u32,
+    y: u32,
+) -> (SampledSpectrum, [f32; 3], Option<VisiblePoint>) {
     let Iteration {
         scene,
         settings,
         w,
         index: iteration,
+        ..
     } = *ctx;
     let mut sampler = Sampler::for_key(&[
         settings.seed,
@@ -162,6 +226,8 @@ fn camera_path(ctx: &Iteration, x: u32, y: u32) -> (SampledSpectrum, Option<Visi
     let mut ray: Ray = scene.camera.generate_ray(p_raster, sampler.get_2d());
     let mut beta = SampledSpectrum::splat(fs.weight);
     let mut ld = SampledSpectrum::zero();
+    let mut rgb = [0.0f32; 3];
+    let connects = settings.cherenkov.connects();
     let mut single = false;
     let mut depth = 0u32;
     let mut specular = true;
@@ -200,12 +266,18 @@ fn camera_path(ctx: &Iteration, x: u32, y: u32) -> (SampledSpectrum, Option<Visi
             wo,
             bsdf: &bsdf,
         };
-        if sharp {
-            ld +=
-                beta * estimate_direct(scene, &sp, w, &mut sampler, settings.cherenkov.connects());
-        } else if bsdf.flags().has_non_specular() {
-            ld +=
-                beta * estimate_direct(scene, &sp, w, &mut sampler, settings.cherenkov.connects());
+        if sharp || bsdf.flags().has_non_specular() {
+            ld += beta * estimate_direct(scene, &sp, w, &mut sampler, false);
+            if connects {
+                let (l, c) =
+                    cherenkov_direct(ctx, (x, y), &hit, &sp, (beta, single), u, &mut sampler);
+                ld += l;
+                for (acc, v) in rgb.iter_mut().zip(c) {
+                    *acc += v;
+                }
+            }
+        }
+        if !sharp && bsdf.flags().has_non_specular() {
             let n_face = if hit.ng.dot(wo) >= 0.0 {
                 hit.ng
             } else {
@@ -213,6 +285,7 @@ fn camera_path(ctx: &Iteration, x: u32, y: u32) -> (SampledSpectrum, Option<Visi
             };
             return (
                 ld,
+                rgb,
                 Some(VisiblePoint {
                     p: hit.p,
                     n_face,
@@ -237,5 +310,5 @@ fn camera_path(ctx: &Iteration, x: u32, y: u32) -> (SampledSpectrum, Option<Visi
         specular = bs.flags.is_specular();
         ray = spawn_ray(hit.p, hit.ng, bs.wi);
     }
-    (ld, None)
+    (ld, rgb, None)
 }

@@ -62,11 +62,12 @@ pub(super) fn density_scale(photons: u64, r2: f32) -> f32 {
 }
 
 /// Adds the iteration's estimate (flux sums times `scale`, [`density_scale`]) to `film`, one sample
-/// of weight 1 per pixel in pixel order; `rgb` is the colour buffer (one entry a pixel).
+/// of weight 1 per pixel in pixel order; `rgb` is the colour buffer (one entry a pixel). The direct
+/// light is `lds` (at the iteration's wavelengths) plus `direct_rgb` (already in colour).
 pub(super) fn add_global_estimate(
     film: &mut Film,
     w: &SampledWavelengths,
-    lds: &[SampledSpectrum],
+    (lds, direct_rgb): (&[SampledSpectrum], &[[f32; 3]]),
     vps: &[Option<VisiblePoint>],
     sums: &PhotonSums,
     scale: f32,
@@ -77,7 +78,8 @@ pub(super) fn add_global_estimate(
         .enumerate()
         .with_min_len(COLOUR_PIXELS_PER_TASK)
         .for_each(|(i, out)| {
-            *out = crate::color::to_linear_srgb(lds[i] + indirect(vps, &sums.phi, i) * scale, w);
+            let c = crate::color::to_linear_srgb(lds[i] + indirect(vps, &sums.phi, i) * scale, w);
+            *out = std::array::from_fn(|k| c[k] + direct_rgb[i][k]);
         });
     let b = film.bounds();
     for (i, c) in rgb.iter().enumerate() {
@@ -91,13 +93,14 @@ pub(super) fn add_global_estimate(
 pub(super) fn update_pixel_radii(
     states: &mut [PixelRadius],
     w: &SampledWavelengths,
-    lds: &[SampledSpectrum],
+    (lds, direct_rgb): (&[SampledSpectrum], &[[f32; 3]]),
     vps: &[Option<VisiblePoint>],
     sums: &PhotonSums,
     alpha: f64,
 ) {
     for (i, s) in states.iter_mut().enumerate() {
-        let ld = crate::color::to_linear_srgb(lds[i], w);
+        let c = crate::color::to_linear_srgb(lds[i], w);
+        let ld: [f32; 3] = std::array::from_fn(|k| c[k] + direct_rgb[i][k]);
         let tau_i = crate::color::to_linear_srgb(indirect(vps, &sums.phi, i), w);
         for (acc, v) in s.ld.iter_mut().zip(ld) {
             *acc += v as f64;

@@ -76,7 +76,10 @@ pub enum CherenkovEstimator {
     /// photons are traced): the light's first bounce only.
     Connection,
     /// The direct light by the connection and the rest by photons, which then deposit from their
-    /// second hit on (their first hit is the connection's light), so nothing counts twice.
+    /// second hit on (their first hit is the connection's light), so nothing counts twice. Within
+    /// the render's initial radius of the emitting point the direct light is the photons' (their
+    /// first hit deposits there, the connection skips it): the connection's irradiance grows as
+    /// 1/rho near a track, with a variance that does not converge, where photons blur it.
     Both,
 }
 
@@ -219,6 +222,10 @@ struct Iteration<'a> {
     settings: &'a SppmSettings,
     index: u32,
     w: &'a SampledWavelengths,
+    /// With the connection to Cherenkov cones and photons both: receivers nearer than this to the
+    /// emitting point get their direct light from photons, the others from the connection (the
+    /// render's initial radius; [`CherenkovEstimator::Both`]).
+    near: f32,
 }
 
 /// The pixel at row-major index `i` of `b`.
@@ -262,6 +269,7 @@ pub fn render_sppm(
     // Buffers reused by every iteration (no per-iteration allocation or page faults).
     let mut pixel_state = vec![PixelRadius::new(r0); npix];
     let mut lds = vec![SampledSpectrum::zero(); npix];
+    let mut direct_rgb = vec![[0.0f32; 3]; npix];
     let mut vis = VisiblePoints::new(npix);
     let mut sums = PhotonSums::new(npix, per_pixel);
     let mut rgb = vec![[0.0f32; 3]; npix];
@@ -282,11 +290,16 @@ pub fn render_sppm(
             settings,
             index: it,
             w: &w,
+            near: if settings.cherenkov == CherenkovEstimator::Both {
+                r0
+            } else {
+                0.0
+            },
         };
         let global_r2 = radius_squared(r0 as f64, settings.alpha, it) as f32;
 
         let t0 = Instant::now();
-        camera_pass(&ctx, b, &mut lds, &mut vis.vps);
+        camera_pass(&ctx, b, &mut lds, &mut direct_rgb, &mut vis.vps);
         stats.camera_time += t0.elapsed();
 
         let t1 = Instant::now();
@@ -303,10 +316,25 @@ pub fn render_sppm(
         stats.photon_time += t1.elapsed();
 
         if per_pixel {
-            update_pixel_radii(&mut pixel_state, &w, &lds, &vis.vps, &sums, settings.alpha);
+            update_pixel_radii(
+                &mut pixel_state,
+                &w,
+                (&lds, &direct_rgb),
+                &vis.vps,
+                &sums,
+                settings.alpha,
+            );
         } else {
             let scale = density_scale(photons_per, global_r2);
-            add_global_estimate(film, &w, &lds, &vis.vps, &sums, scale, &mut rgb);
+            add_global_estimate(
+                film,
+                &w,
+                (&lds, &direct_rgb),
+                &vis.vps,
+                &sums,
+                scale,
+                &mut rgb,
+            );
         }
         stats.iterations.end = it + 1;
         last_iteration = it_start.elapsed();

@@ -32,6 +32,7 @@ fn trace_photons(
         settings,
         w,
         index: iteration,
+        ..
     } = *ctx;
     for j in photons {
         let mut sampler = Sampler::for_key(&[settings.seed, iteration as u64, j, PHOTON_STREAM]);
@@ -81,7 +82,11 @@ fn trace_photons(
         while let Some(hit) = scene.intersect_surface(&ray) {
             hits += 1;
             let wi = -ray.d.normalize();
-            if hits >= first_deposit {
+            // With the connection and photons both, the first hit nearer than `near` to the
+            // emitting point is the photons' (the connection skips it).
+            let near_first =
+                connected && hits == 1 && (hit.p - le.ray.o).length_squared() < ctx.near * ctx.near;
+            if hits >= first_deposit || near_first {
                 // The photon's throughput in the iteration's wavelength order.
                 let flux = beta.unrotated(hero);
                 deposit(settings.max_depth, vis, &hit, wi, hits, flux, deposits);
