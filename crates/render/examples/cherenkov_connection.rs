@@ -7,8 +7,8 @@
 //!    iterations done and noise (two seeds: RMS of the difference / sqrt 2, over the mean), and the
 //!    path tracer's mean against SPPM's.
 //!
-//! `cargo run --release -p cherenkov-render --example cherenkov_connection [SECONDS] [RES]`
-//! (default 10 s per render, 96 pixels).
+//! `cargo run --release -p cherenkov-render --example cherenkov_connection [SECONDS] [RES] [ring|scenes]`
+//! (default 10 s per render, 96 pixels, both parts; the reference takes 6 x SECONDS).
 
 use cherenkov_film::Image;
 use cherenkov_render::integrator::sppm::CherenkovEstimator;
@@ -115,8 +115,17 @@ fn main() {
     let seconds: f64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(10.0);
     let res: u32 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(96);
     let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let part = args.get(3).map(String::as_str);
+    if part != Some("scenes") {
+        ring(&scenes, seconds, res);
+    }
+    if part != Some("ring") {
+        shipped(&scenes, seconds, res);
+    }
+}
 
-    // 1. The ring against a long path-traced reference.
+/// Part 1: the ring against a long path-traced reference.
+fn ring(scenes: &Path, seconds: f64, res: u32) {
     let (desc, scene) = load(&scenes.join("ring.pbrt"), res);
     let reference = Overrides {
         integrator: Some("path".into()),
@@ -147,8 +156,10 @@ fn main() {
         "ring: photons' error / both's error at equal time = {:.1}",
         errors[0] / errors[1]
     );
+}
 
-    // 2. The shipped Cherenkov scenes.
+/// Part 2: the shipped Cherenkov scenes.
+fn shipped(scenes: &Path, seconds: f64, res: u32) {
     for name in [
         "cornell-beam",
         "cornell-cylinders",

@@ -86,6 +86,9 @@ pub struct NeeLights {
     pub sampler: LightSampler,
     /// Per light, its connector.
     pub connectors: Vec<Option<Connector>>,
+    /// Choice among the lights with connectors alone, by power (SPPM's [`connect_cherenkov`]), and
+    /// their indices.
+    cherenkov: (Distribution1D, Vec<usize>),
 }
 
 impl NeeLights {
@@ -109,12 +112,17 @@ impl NeeLights {
                 _ => l.power(geometry),
             })
             .collect();
+        let with: Vec<usize> = (0..lights.len())
+            .filter(|&i| connectors[i].is_some())
+            .collect();
+        let cherenkov_powers: Vec<f32> = with.iter().map(|&i| powers[i]).collect();
         NeeLights {
             sampler: LightSampler {
                 distribution: Distribution1D::new(&powers),
                 count: lights.len(),
             },
             connectors,
+            cherenkov: (Distribution1D::new(&cherenkov_powers), with),
         }
     }
 }
@@ -231,9 +239,10 @@ fn sample_ld_from(
     Some(beta * f * ls.l * (weight / (pmf * ls.pdf)))
 }
 
-/// The direct light at `sp` from every Cherenkov light that connects to its cones ([`NeeLights`]),
-/// one connection per light (not multiplied by the path throughput), leaving out emitting points
-/// nearer than `near` (photons light those). Draws one `get_2d` per such light, whatever happens.
+/// The direct light at `sp` from the Cherenkov lights that connect to their cones ([`NeeLights`]):
+/// one light chosen by power, one connection (not multiplied by the path throughput), leaving out
+/// emitting points nearer than `near` (photons light those). Draws one `get_1d` and one `get_2d`
+/// when the scene has such lights, whatever happens.
 pub fn connect_cherenkov(
     scene: &RenderScene,
     sp: &ShadingPoint,
@@ -241,20 +250,25 @@ pub fn connect_cherenkov(
     near: f32,
     sampler: &mut Sampler,
 ) -> SampledSpectrum {
-    let mut l = SampledSpectrum::zero();
-    let mut shadow_rays = 0;
-    let specular = !sp.bsdf.flags().has_non_specular();
-    for c in scene.nee_lights().connectors.iter().flatten() {
-        let u = sampler.get_2d();
-        if specular {
-            continue;
-        }
-        let one = SampledSpectrum::one();
-        if let Some(x) = connect(scene, c, sp, one, 1.0, (u, near), w, &mut shadow_rays) {
-            l += x;
-        }
+    let nee = scene.nee_lights();
+    let (choice, lights) = &nee.cherenkov;
+    if lights.is_empty() {
+        return SampledSpectrum::zero();
     }
-    l
+    let (uc, u) = (sampler.get_1d(), sampler.get_2d());
+    if !sp.bsdf.flags().has_non_specular() {
+        return SampledSpectrum::zero();
+    }
+    let (k, pmf, _) = choice.sample_discrete(uc);
+    let Some(c) = nee.connectors[lights[k]].as_ref() else {
+        return SampledSpectrum::zero();
+    };
+    if !(pmf > 0.0) {
+        return SampledSpectrum::zero();
+    }
+    let mut shadow_rays = 0;
+    let one = SampledSpectrum::one();
+    connect(scene, c, sp, one, pmf, (u, near), w, &mut shadow_rays).unwrap_or_default()
 }
 
 /// The connection of `sp` to the cones of one Cherenkov light, chosen with probability `pmf`:
