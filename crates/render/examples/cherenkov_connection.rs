@@ -8,7 +8,7 @@
 //!    path tracer's mean against SPPM's.
 //!
 //! `cargo run --release -p cherenkov-render --example cherenkov_connection [SECONDS] [RES] [ring|scenes]`
-//! (default 10 s per render, 96 pixels, both parts; the reference takes 6 x SECONDS).
+//! [SCENE] (default 10 s per render, 96 pixels, both parts, every scene; the reference takes 6 x SECONDS).
 
 use cherenkov_film::Image;
 use cherenkov_render::integrator::sppm::CherenkovEstimator;
@@ -120,7 +120,7 @@ fn main() {
         ring(&scenes, seconds, res);
     }
     if part != Some("ring") {
-        shipped(&scenes, seconds, res);
+        shipped(&scenes, seconds, res, args.get(4).map(String::as_str));
     }
 }
 
@@ -159,7 +159,7 @@ fn ring(scenes: &Path, seconds: f64, res: u32) {
 }
 
 /// Part 2: the shipped Cherenkov scenes.
-fn shipped(scenes: &Path, seconds: f64, res: u32) {
+fn shipped(scenes: &Path, seconds: f64, res: u32, only: Option<&str>) {
     for name in [
         "cornell-beam",
         "cornell-cylinders",
@@ -167,6 +167,9 @@ fn shipped(scenes: &Path, seconds: f64, res: u32) {
         "water-shower",
         "track-file",
     ] {
+        if only.is_some_and(|o| o != name) {
+            continue;
+        }
         let (desc, scene) = load(&scenes.join(format!("{name}.pbrt")), res);
         let mut means = Vec::new();
         for e in [CherenkovEstimator::Photons, CherenkovEstimator::Both] {

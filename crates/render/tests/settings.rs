@@ -80,3 +80,41 @@ fn render_gives_the_integrators_own_images() {
         "the sphere is lit"
     );
 }
+
+#[test]
+fn the_cherenkov_estimator_is_read_from_the_scene_and_the_flag_wins() {
+    use cherenkov_render::integrator::sppm::CherenkovEstimator;
+    let estimator = |text: &str, o: &Overrides| {
+        let desc = scene_from_str(text, Path::new("."));
+        match RenderSettings::from_scene(&desc, o).map(|s| s.integrator) {
+            Ok(IntegratorSettings::Sppm(s)) => Ok(s.cherenkov),
+            Ok(other) => panic!("{other:?}"),
+            Err(e) => Err(e),
+        }
+    };
+    let none = Overrides::default();
+    assert_eq!(estimator(SCENE, &none), Ok(CherenkovEstimator::Photons));
+    let both = SCENE.replace(
+        "\"float radius\" [ 0.2 ]",
+        "\"float radius\" [ 0.2 ] \"string cherenkovestimator\" \"both\"",
+    );
+    assert_eq!(estimator(&both, &none), Ok(CherenkovEstimator::Both));
+    let flag = Overrides {
+        cherenkov: Some(CherenkovEstimator::Connection),
+        ..Default::default()
+    };
+    assert_eq!(estimator(&both, &flag), Ok(CherenkovEstimator::Connection));
+    let bad = SCENE.replace(
+        "\"float radius\" [ 0.2 ]",
+        "\"float radius\" [ 0.2 ] \"string cherenkovestimator\" \"beams\"",
+    );
+    let e = estimator(&bad, &none).unwrap_err();
+    assert!(
+        e.starts_with("<test>:3:") && e.contains("beams") && e.contains("both"),
+        "{e}"
+    );
+    assert_eq!(
+        CherenkovEstimator::parse("photons").map(CherenkovEstimator::name),
+        Ok("photons")
+    );
+}
