@@ -126,3 +126,44 @@ fn the_connection_and_photons_count_the_direct_light_once() {
     );
     assert!((both / photons - 1.0).abs() < 0.03, "{both} {photons}");
 }
+
+#[test]
+fn sppm_with_the_connection_is_deterministic_and_its_iterations_merge() {
+    use cherenkov_film::Film;
+    use cherenkov_render::integrator::sppm::render_sppm;
+    let scene = build(&scene_from_str(ROOM, std::path::Path::new(".")));
+    let with_threads = |n: usize, f: &(dyn Fn() -> Image + Sync)| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .expect("pool")
+            .install(f)
+    };
+    let bits = |img: &Image| -> Vec<u32> {
+        img.pixels
+            .iter()
+            .flat_map(|p| p.map(f32::to_bits))
+            .collect()
+    };
+    for e in [CherenkovEstimator::Both, CherenkovEstimator::Connection] {
+        let mut s = sppm_settings(4, 8_000, 0.1, 4, 3);
+        s.cherenkov = e;
+        let a = with_threads(1, &|| sppm(&scene, &s));
+        let b = with_threads(2, &|| sppm(&scene, &s));
+        assert_eq!(bits(&a), bits(&b), "{}", e.name());
+        let mut first = Film::new(&scene.film);
+        let mut second = Film::new(&scene.film);
+        render_sppm(&scene, &s, 0..1, &mut first, &|_| {}, &|| false);
+        render_sppm(&scene, &s, 1..4, &mut second, &|_| {}, &|| false);
+        first.merge(&second);
+        for (p, q) in a.pixels.iter().zip(&first.image(0.0).pixels) {
+            for c in 0..3 {
+                assert!(
+                    (p[c] - q[c]).abs() <= 1e-6 * p[c].abs().max(1e-6),
+                    "{}: {p:?} vs {q:?}",
+                    e.name()
+                );
+            }
+        }
+    }
+}

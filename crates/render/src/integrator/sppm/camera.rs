@@ -187,8 +187,15 @@ fn cherenkov_direct(
             return (SampledSpectrum::zero(), rgb);
         }
     }
+    // Wavelengths the throughput dropped (a dispersive event kept one) need no shadow rays.
+    let mut w = *ctx.w;
+    for k in 0..beta.0.len() {
+        if beta[k] == 0.0 {
+            w.pdf[k] = 0.0;
+        }
+    }
     (
-        beta * connect_cherenkov(scene, sp, ctx.w, ctx.near, sampler),
+        beta * connect_cherenkov(scene, sp, &w, ctx.near, sampler),
         [0.0; 3],
     )
 }
