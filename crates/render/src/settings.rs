@@ -14,7 +14,9 @@
 //! let (film, stats) = render(&scene, &settings, &|_| {}, &|| false)?;
 //! ```
 
-use crate::integrator::sppm::{render_sppm, RadiusUpdate, SppmProgress, SppmSettings, SppmStats};
+use crate::integrator::sppm::{
+    render_sppm, CherenkovEstimator, RadiusUpdate, SppmProgress, SppmSettings, SppmStats,
+};
 use crate::render::{render_path_until, PathSettings, Progress};
 use crate::scene::RenderScene;
 use cherenkov_film::Film;
@@ -42,6 +44,8 @@ pub struct Overrides {
     pub time_limit: Option<Duration>,
     /// Worker threads (all cores when unset); never changes the image.
     pub threads: Option<usize>,
+    /// SPPM: how Cherenkov lights are rendered (`--cherenkov photons|connection|both`).
+    pub cherenkov: Option<CherenkovEstimator>,
 }
 
 /// An integrator with its parameters.
@@ -147,7 +151,16 @@ impl RenderSettings {
                 (IntegratorSettings::Path(s), None)
             }
             "sppm" => {
-                let (s, every) = sppm_from_scene(scene, o, seed, max_depth)?;
+                let (mut s, every) = sppm_from_scene(scene, o, seed, max_depth)?;
+                if !scene.media.is_empty() && s.cherenkov != CherenkovEstimator::Photons {
+                    warnings.push(format!(
+                        "{}: cherenkov estimator \"{}\" is not available in scenes with participating \
+                         media yet; their Cherenkov light is rendered with photons",
+                        scene.integrator.loc,
+                        s.cherenkov.name()
+                    ));
+                    s.cherenkov = CherenkovEstimator::Photons;
+                }
                 (IntegratorSettings::Sppm(s), every)
             }
             other => {
@@ -201,6 +214,16 @@ fn sppm_from_scene(
             ))
         }
     };
+    let cherenkov = match o.cherenkov {
+        Some(e) => e,
+        None => match p.get("cherenkovestimator") {
+            Some(q) => {
+                let name = p.string("cherenkovestimator").unwrap_or("");
+                CherenkovEstimator::parse(name).map_err(|e| format!("{}: {e}", q.loc))?
+            }
+            None => CherenkovEstimator::default(),
+        },
+    };
     let alpha = p.float("alpha").unwrap_or(2.0 / 3.0);
     if !(alpha > 0.0 && alpha <= 1.0) {
         return Err(format!(
@@ -217,6 +240,7 @@ fn sppm_from_scene(
         seed,
         radius_update,
         time_limit: o.time_limit,
+        cherenkov,
     };
     let write_every = p
         .int("imagewritefrequency")

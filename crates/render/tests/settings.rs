@@ -110,3 +110,41 @@ fn a_stop_request_ends_a_path_traced_render_after_the_pass_under_way() {
     assert_eq!(passes.load(Ordering::Relaxed), 1);
     assert!(spp_done > 0 && spp_done < 1 << 20, "{spp_done} spp");
 }
+
+#[test]
+fn the_cherenkov_estimator_is_read_from_the_scene_and_the_flag_wins() {
+    use cherenkov_render::integrator::sppm::CherenkovEstimator;
+    let estimator = |text: &str, o: &Overrides| {
+        let desc = scene_from_str(text, Path::new("."));
+        match RenderSettings::from_scene(&desc, o).map(|s| s.integrator) {
+            Ok(IntegratorSettings::Sppm(s)) => Ok(s.cherenkov),
+            Ok(other) => panic!("{other:?}"),
+            Err(e) => Err(e),
+        }
+    };
+    let none = Overrides::default();
+    assert_eq!(estimator(SCENE, &none), Ok(CherenkovEstimator::Photons));
+    let both = SCENE.replace(
+        "\"float radius\" [ 0.2 ]",
+        "\"float radius\" [ 0.2 ] \"string cherenkovestimator\" \"both\"",
+    );
+    assert_eq!(estimator(&both, &none), Ok(CherenkovEstimator::Both));
+    let flag = Overrides {
+        cherenkov: Some(CherenkovEstimator::Connection),
+        ..Default::default()
+    };
+    assert_eq!(estimator(&both, &flag), Ok(CherenkovEstimator::Connection));
+    let bad = SCENE.replace(
+        "\"float radius\" [ 0.2 ]",
+        "\"float radius\" [ 0.2 ] \"string cherenkovestimator\" \"beams\"",
+    );
+    let e = estimator(&bad, &none).unwrap_err();
+    assert!(
+        e.starts_with("<test>:3:") && e.contains("beams") && e.contains("both"),
+        "{e}"
+    );
+    assert_eq!(
+        CherenkovEstimator::parse("photons").map(CherenkovEstimator::name),
+        Ok("photons")
+    );
+}

@@ -1,6 +1,6 @@
-//! What the renderer does not render yet is said, never silently dropped: Cherenkov lights under the
-//! path tracer give a warning that names what is left out; participating media are rendered by both
-//! integrators and give none.
+//! What the renderer does not render yet is said, never silently dropped: Cherenkov light off the cone
+//! under the path tracer gives a warning that names what is left out; participating media are rendered
+//! by both integrators and give none.
 
 mod common;
 use common::*;
@@ -40,12 +40,22 @@ Shape "sphere" "float radius" [ 1 ]
 "#;
 
 #[test]
-fn the_path_tracer_says_it_leaves_cherenkov_lights_black() {
+fn the_path_tracer_says_which_cherenkov_lights_it_leaves_black() {
+    // Light on the cone only: the path tracer connects to it (docs/cherenkov-light.md,
+    // "Connecting to the cone") and has nothing to say.
     let scene = build(&scene_from_str(CHERENKOV_SCENE, Path::new(".")));
+    assert!(scene.integrator_warnings("path").is_empty());
+    assert!(scene.integrator_warnings("sppm").is_empty());
+    // The paper's isotropic light below threshold is off the cone: the path tracer leaves it black.
+    let paper = CHERENKOV_SCENE.replace(
+        "\"float energy\" [ 2 ]",
+        "\"float energy\" [ 0.2 ] \"string sampling\" \"paper\"",
+    );
+    let scene = build(&scene_from_str(&paper, Path::new(".")));
     let w = scene.integrator_warnings("path");
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(
-        w[0].contains("Cherenkov") && w[0].contains("sppm"),
+        w[0].contains("Cherenkov") && w[0].contains("isotropic") && w[0].contains("sppm"),
         "{}",
         w[0]
     );
@@ -53,4 +63,40 @@ fn the_path_tracer_says_it_leaves_cherenkov_lights_black() {
     // A scene without Cherenkov lights has nothing to say to the path tracer.
     let plain = build(&scene_from_str(MEDIUM_SCENE, Path::new(".")));
     assert!(plain.integrator_warnings("path").is_empty());
+}
+
+#[test]
+fn cherenkov_light_in_a_scene_with_media_says_what_it_cannot_do_yet() {
+    use cherenkov_render::integrator::sppm::CherenkovEstimator;
+    use cherenkov_render::settings::{IntegratorSettings, Overrides, RenderSettings};
+    // The water sphere is also a fog: the scene has media.
+    let text = CHERENKOV_SCENE.replace(
+        "Material \"dielectric\"",
+        "MakeNamedMedium \"fog\" \"string type\" \"homogeneous\" \"rgb sigma_a\" [ 0.1 0.1 0.1 ]\n\
+         MediumInterface \"fog\" \"\"\nMaterial \"dielectric\"",
+    );
+    let desc = scene_from_str(&text, Path::new("."));
+    let scene = build(&desc);
+    assert!(scene.has_media());
+    let w = scene.integrator_warnings("path");
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].contains("media") && w[0].contains("sppm"), "{}", w[0]);
+    // SPPM's connection is not there in media yet: photons render the light, and it says so.
+    let o = Overrides {
+        integrator: Some("sppm".into()),
+        cherenkov: Some(CherenkovEstimator::Both),
+        ..Default::default()
+    };
+    let s = RenderSettings::from_scene(&desc, &o).unwrap();
+    let IntegratorSettings::Sppm(sppm) = &s.integrator else {
+        panic!("{:?}", s.integrator)
+    };
+    assert_eq!(sppm.cherenkov, CherenkovEstimator::Photons);
+    assert!(
+        s.warnings
+            .iter()
+            .any(|w| w.contains("both") && w.contains("photons")),
+        "{:?}",
+        s.warnings
+    );
 }

@@ -14,8 +14,10 @@
 //! Particles that slow down (`"string transport" "randomwalk"`) and tracks read from a file
 //! (`"string tracks"`, [`track_file`]) emit along steps whose beta falls ([`slowing`]).
 
+pub mod connection;
 pub mod light;
 pub mod report;
+pub mod segment_tree;
 pub mod slowing;
 pub mod substances;
 pub mod track_file;
@@ -24,6 +26,7 @@ pub mod tracks;
 pub use cherenkov_scene::cherenkov_light::{
     CherenkovLightDesc, Sampling, Subluminal, SurfaceDirection, Transport,
 };
+pub use connection::Connector;
 pub use light::{CherenkovLight, TrackReport};
 pub use report::track_summary;
 pub use substances::SceneSubstances;

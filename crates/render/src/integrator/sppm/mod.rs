@@ -31,7 +31,9 @@
 //! longer than its path tracer's; see docs.)
 //!
 //! Photons of lights that next-event estimation reaches deposit from their second hit on; photons of
-//! other lights ([`crate::light::Light::reachable_by_nee`] false) from their first hit.
+//! other lights ([`crate::light::Light::reachable_by_nee`] false) from their first hit, unless the
+//! direct light connects to their cones ([`CherenkovEstimator`]): then from their second, or (connection
+//! only) they are not traced.
 
 mod beam_grid;
 mod camera;
@@ -67,6 +69,52 @@ pub enum RadiusUpdate {
     Pixel,
 }
 
+/// How SPPM renders the light of Cherenkov lights (`"string cherenkovestimator"`, `--cherenkov`;
+/// docs/cherenkov-light.md, "Connecting to the cone").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CherenkovEstimator {
+    /// Photons only: they deposit from their first hit.
+    #[default]
+    Photons,
+    /// The direct light at visible points by connecting to the cones, nothing else (no Cherenkov
+    /// photons are traced): the light's first bounce only.
+    Connection,
+    /// The direct light by the connection and the rest by photons, which then deposit from their
+    /// second hit on (their first hit is the connection's light), so nothing counts twice. Within
+    /// the render's initial radius of the emitting point the direct light is the photons' (their
+    /// first hit deposits there, the connection skips it): the connection's irradiance grows as
+    /// 1/rho near a track, with a variance that does not converge, where photons blur it.
+    Both,
+}
+
+impl CherenkovEstimator {
+    /// The estimator named `photons`, `connection` or `both`.
+    pub fn parse(name: &str) -> Result<CherenkovEstimator, String> {
+        match name {
+            "photons" => Ok(CherenkovEstimator::Photons),
+            "connection" => Ok(CherenkovEstimator::Connection),
+            "both" => Ok(CherenkovEstimator::Both),
+            other => Err(format!(
+                "unknown cherenkovestimator '{other}' (expected photons, connection or both)"
+            )),
+        }
+    }
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            CherenkovEstimator::Photons => "photons",
+            CherenkovEstimator::Connection => "connection",
+            CherenkovEstimator::Both => "both",
+        }
+    }
+
+    /// True if the direct light at visible points connects to Cherenkov cones.
+    pub fn connects(self) -> bool {
+        self != CherenkovEstimator::Photons
+    }
+}
+
 /// SPPM settings (pbrt's `Integrator "sppm"` parameters plus ours).
 #[derive(Clone, Debug)]
 pub struct SppmSettings {
@@ -86,6 +134,8 @@ pub struct SppmSettings {
     pub radius_update: RadiusUpdate,
     /// Stop after the last whole iteration that ends within this time.
     pub time_limit: Option<Duration>,
+    /// How Cherenkov lights are rendered.
+    pub cherenkov: CherenkovEstimator,
 }
 
 /// Progress of an SPPM render.
@@ -176,6 +226,10 @@ struct Iteration<'a> {
     settings: &'a SppmSettings,
     index: u32,
     w: &'a SampledWavelengths,
+    /// With the connection to Cherenkov cones and photons both: receivers nearer than this to the
+    /// emitting point get their direct light from photons, the others from the connection (the
+    /// render's initial radius; [`CherenkovEstimator::Both`]).
+    near: f32,
 }
 
 /// The pixel at row-major index `i` of `b`.
@@ -219,6 +273,7 @@ pub fn render_sppm(
     // Buffers reused by every iteration (no per-iteration allocation or page faults).
     let mut pixel_state = vec![PixelRadius::new(r0); npix];
     let mut lds = vec![SampledSpectrum::zero(); npix];
+    let mut direct_rgb = vec![[0.0f32; 3]; npix];
     let mut vis = VisiblePoints::new(npix);
     let mut sums = PhotonSums::new(npix, per_pixel);
     let mut rgb = vec![[0.0f32; 3]; npix];
@@ -241,6 +296,11 @@ pub fn render_sppm(
             settings,
             index: it,
             w: &w,
+            near: if settings.cherenkov == CherenkovEstimator::Both {
+                r0
+            } else {
+                0.0
+            },
         };
         let global_r2 = radius_squared(r0 as f64, settings.alpha, it) as f32;
 
@@ -248,7 +308,7 @@ pub fn render_sppm(
         if media {
             volume::camera_pass(&ctx, b, &mut lds, &mut vis.vps, &mut volume);
         } else {
-            camera_pass(&ctx, b, &mut lds, &mut vis.vps);
+            camera_pass(&ctx, b, &mut lds, &mut direct_rgb, &mut vis.vps);
         }
         stats.camera_time += t0.elapsed();
 
@@ -280,10 +340,25 @@ pub fn render_sppm(
         stats.photon_time += t1.elapsed();
 
         if per_pixel {
-            update_pixel_radii(&mut pixel_state, &w, &lds, &vis.vps, &sums, settings.alpha);
+            update_pixel_radii(
+                &mut pixel_state,
+                &w,
+                (&lds, &direct_rgb),
+                &vis.vps,
+                &sums,
+                settings.alpha,
+            );
         } else {
             let scale = density_scale(photons_per, global_r2);
-            add_global_estimate(film, &w, &lds, &vis.vps, &sums, scale, &mut rgb);
+            add_global_estimate(
+                film,
+                &w,
+                (&lds, &direct_rgb),
+                &vis.vps,
+                &sums,
+                scale,
+                &mut rgb,
+            );
         }
         stats.iterations.end = it + 1;
         last_iteration = it_start.elapsed();
