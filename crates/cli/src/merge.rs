@@ -25,6 +25,10 @@ pub struct Args {
     /// Exposure for PNG output, in stops.
     #[arg(long, default_value_t = 0.0)]
     pub exposure: f32,
+    /// Colour space of EXR output: srgb (linear, the default), rec2020 (linear) or acescg; marked in
+    /// the header. PNG is always sRGB (docs/architecture.md, "Colour").
+    #[arg(long, default_value = "srgb", value_parser = cherenkov_film::Gamut::parse)]
+    pub gamut: cherenkov_film::Gamut,
     /// Print only errors and warnings.
     #[arg(long, short = 'q')]
     pub quiet: bool,
@@ -102,7 +106,7 @@ fn merge(args: &Args) -> Result<(), String> {
             .write(o)?;
         } else {
             let meta: Vec<(&str, String)> = metadata.iter().map(|(k, v)| (*k, v.clone())).collect();
-            cherenkov_film::write_image(o, &image, args.exposure, &meta)?;
+            cherenkov_film::write_image_in(o, &image, args.exposure, &meta, args.gamut)?;
         }
     }
     if !args.quiet {

@@ -75,6 +75,10 @@ pub struct Args {
     /// Exposure for PNG output, in stops.
     #[arg(long, default_value_t = 0.0)]
     pub exposure: f32,
+    /// Colour space of EXR output: srgb (linear, the default), rec2020 (linear) or acescg; marked in
+    /// the header. PNG is always sRGB (docs/architecture.md, "Colour").
+    #[arg(long, default_value = "srgb", value_parser = cherenkov_film::Gamut::parse)]
+    pub gamut: cherenkov_film::Gamut,
     /// No progress bar.
     #[arg(long, short = 'q')]
     pub quiet: bool,
@@ -325,7 +329,7 @@ fn render(args: &Args) -> Result<(), String> {
     };
     for o in outputs.iter().filter(|o| !is_partial_path(o)) {
         let meta: Vec<(&str, String)> = metadata.iter().map(|(k, v)| (*k, v.clone())).collect();
-        cherenkov_film::write_image(o, &image, args.exposure, &meta)?;
+        cherenkov_film::write_image_in(o, &image, args.exposure, &meta, args.gamut)?;
     }
     if !args.quiet {
         eprintln!(
@@ -592,7 +596,8 @@ fn render_sppm_cmd(
         if let Some(n) = write_every {
             if st.done.len() >= last_image + u64::from(n) && !st.done.includes(&target) {
                 for o in outputs.iter().filter(|o| !is_partial_path(o)) {
-                    cherenkov_film::write_image(o, &st.film.image(0.0), args.exposure, &[])?;
+                    let image = st.film.image(0.0);
+                    cherenkov_film::write_image_in(o, &image, args.exposure, &[], args.gamut)?;
                 }
                 last_image = st.done.len();
             }

@@ -4,8 +4,9 @@
 //! the data window placed inside the full-resolution display window. Both are read here.
 
 use super::atomic::write_atomically;
+use super::gamut::Gamut;
 use crate::image::Image;
-use exr::meta::attribute::{AttributeValue, IntegerBounds, Text};
+use exr::meta::attribute::{AttributeValue, Chromaticities, IntegerBounds, Text};
 use exr::meta::header::{ImageAttributes, LayerAttributes};
 use exr::prelude::traits::{ReadChannels, ReadLayers, WritableImage};
 use exr::prelude::{Encoding, Layer, SpecificChannels, Vec2};
@@ -48,6 +49,19 @@ pub fn write_exr_window(
     full: (u32, u32),
     metadata: &[(&str, String)],
 ) -> Result<(), String> {
+    write_exr_in(path, image, (origin, full), metadata, Gamut::Srgb)
+}
+
+/// As [`write_exr_window`] (`window` = (origin, full size)) with the pixels converted from the film's
+/// linear sRGB to `gamut`; the header's `chromaticities` attribute names the gamut's primaries and
+/// white (written for a gamut other than sRGB, whose primaries are EXR's default).
+pub fn write_exr_in(
+    path: &Path,
+    image: &Image,
+    (origin, full): ((u32, u32), (u32, u32)),
+    metadata: &[(&str, String)],
+    gamut: Gamut,
+) -> Result<(), String> {
     if !image.is_consistent() {
         return Err(format!(
             "{}: image of {}x{} has {} pixels",
@@ -74,10 +88,15 @@ pub fn write_exr_window(
             .other
             .insert(text(key), AttributeValue::Text(text(value)));
     }
+    if gamut != Gamut::Srgb {
+        attributes
+            .other
+            .insert(text("gamut"), AttributeValue::Text(text(gamut.name())));
+    }
     let width = image.width as usize;
     let pixels = &image.pixels;
     let channels = SpecificChannels::rgb(|p: Vec2<usize>| {
-        let [r, g, b] = pixels[p.y() * width + p.x()];
+        let [r, g, b] = gamut.convert(pixels[p.y() * width + p.x()]);
         (r, g, b)
     });
     let layer = Layer::new(
@@ -87,7 +106,17 @@ pub fn write_exr_window(
         channels,
     );
     let display = IntegerBounds::new((0, 0), full);
-    let exr_image = exr::image::Image::new(ImageAttributes::new(display), layer);
+    let mut image_attributes = ImageAttributes::new(display);
+    if gamut != Gamut::Srgb {
+        let [r, g, b, w] = gamut.chromaticities().map(|[x, y]| Vec2(x, y));
+        image_attributes.chromaticities = Some(Chromaticities {
+            red: r,
+            green: g,
+            blue: b,
+            white: w,
+        });
+    }
+    let exr_image = exr::image::Image::new(image_attributes, layer);
     write_atomically(path, |file| {
         exr_image
             .write()

@@ -2,9 +2,11 @@
 
 pub mod atomic;
 pub mod exr_file;
+pub mod gamut;
 pub mod png_file;
 
 use crate::image::Image;
+use gamut::Gamut;
 use std::path::Path;
 
 /// Writes `image` in the format its extension names: `.exr` (32-bit float with `metadata` as string
@@ -15,11 +17,26 @@ pub fn write_image(
     exposure_stops: f32,
     metadata: &[(&str, String)],
 ) -> Result<(), String> {
+    write_image_in(path, image, exposure_stops, metadata, Gamut::Srgb)
+}
+
+/// As [`write_image`], an EXR in `gamut` (the PNG is sRGB whatever the gamut: its out-of-gamut colours
+/// are mapped as [`png_file::into_gamut`] says).
+pub fn write_image_in(
+    path: &Path,
+    image: &Image,
+    exposure_stops: f32,
+    metadata: &[(&str, String)],
+    gamut: Gamut,
+) -> Result<(), String> {
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     match ext.as_deref() {
-        Some("exr") => exr_file::write_exr(path, image, metadata),
+        Some("exr") => {
+            let window = ((0, 0), (image.width, image.height));
+            exr_file::write_exr_in(path, image, window, metadata, gamut)
+        }
         Some("png") => png_file::write_png(path, image, exposure_stops),
         Some(other) => Err(format!(
             "{}: unknown image format '.{other}' (use .exr or .png)",
