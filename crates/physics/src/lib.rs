@@ -14,7 +14,7 @@
 //!
 //! Modules, one concept each: [`constants`], [`particle`], [`refractive_index`], [`material`],
 //! [`density_effect`], [`substance`], [`band`], [`frank_tamm`], [`wavelength_sampler`], [`cone`],
-//! [`stopping_power`], [`delta_ray`], [`estar`], [`csda`], [`scattering`], [`mod@transport`], [`rng`],
+//! [`stopping_power`], [`delta_ray`], [`source_spectra`], [`estar`], [`csda`], [`scattering`], [`mod@transport`], [`rng`],
 //! [`vector`], [`quadrature`], [`yield_table`], [`water_optics`].
 
 pub mod band;
@@ -31,6 +31,7 @@ pub mod quadrature;
 pub mod refractive_index;
 pub mod rng;
 pub mod scattering;
+pub mod source_spectra;
 pub mod stopping_power;
 pub mod substance;
 pub mod transport;
