@@ -63,7 +63,7 @@ impl EnergySpectrum {
             edges.push((i + 1) as f64 * h);
             cdf.push(sum);
         }
-        if !(sum > 0.0) {
+        if sum <= 0.0 {
             return None;
         }
         for c in &mut cdf {
