@@ -319,6 +319,19 @@ impl CherenkovLight {
     /// the wavelength); the pdfs of the choices are folded into `l` except in paper mode.
     #[inline]
     pub fn sample_le(&self, u1: Vec2, u2: Vec2, w: &SampledWavelengths) -> Option<LightLeSample> {
+        self.sample_le_segment(u1, u2, w).map(|(le, _)| le)
+    }
+
+    /// [`sample_le`](Self::sample_le), with the index of the emitting segment in the order of
+    /// [`emitting_segments`](Self::emitting_segments) (SPPM in media starts the photon in that
+    /// segment's participating medium).
+    #[inline]
+    pub fn sample_le_segment(
+        &self,
+        u1: Vec2,
+        u2: Vec2,
+        w: &SampledWavelengths,
+    ) -> Option<(LightLeSample, usize)> {
         let s = &self.inner;
         let lambda = w.lambda[0] as f64;
         if let Some(slow) = &s.slowing {
@@ -326,12 +339,15 @@ impl CherenkovLight {
             let value = p.photons_per_nm * s.rate_per_track * HC_EV_NM / lambda * JOULE_PER_EV;
             let mut l = SampledSpectrum::zero();
             l[0] = (value * s.power_factor) as f32;
-            return (l[0] > 0.0 && l[0].is_finite()).then(|| LightLeSample {
-                ray: Ray::new(p.origin, p.direction),
-                l,
-                n: Vec3::ZERO,
-                pdf_pos: 1.0,
-                pdf_dir: 1.0,
+            return (l[0] > 0.0 && l[0].is_finite()).then(|| {
+                let le = LightLeSample {
+                    ray: Ray::new(p.origin, p.direction),
+                    l,
+                    n: Vec3::ZERO,
+                    pdf_pos: 1.0,
+                    pdf_dir: 1.0,
+                };
+                (le, p.segment)
             });
         }
         let (seg, value, pdf_pos, pdf_dir, cone) = match s.sampling {
@@ -414,13 +430,34 @@ impl CherenkovLight {
         if !(l[0] > 0.0 && l[0].is_finite()) {
             return None;
         }
-        Some(LightLeSample {
+        let le = LightLeSample {
             ray: Ray::new(o, d),
             l,
             n: Vec3::ZERO,
             pdf_pos,
             pdf_dir,
-        })
+        };
+        Some((le, seg))
+    }
+
+    /// The segments photons are emitted from, as (start, unit direction, length) in scene units, in
+    /// the order of the indices [`sample_le_segment`](Self::sample_le_segment) returns: the slowing
+    /// steps for random walks and track files, the straight tracks' segments otherwise.
+    pub fn emitting_segments(&self) -> Vec<(Vec3, Vec3, f32)> {
+        let s = &self.inner;
+        match &s.slowing {
+            Some(slow) => slow
+                .segments
+                .iter()
+                .map(|g| (g.start, g.dir, g.length))
+                .collect(),
+            None => s
+                .tracks
+                .segments
+                .iter()
+                .map(|g| (g.start, g.dir, g.length))
+                .collect(),
+        }
     }
 }
 

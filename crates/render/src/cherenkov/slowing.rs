@@ -71,6 +71,8 @@ pub struct SlowPhoton {
     /// Photons per nm of all tracks that this sample stands for (the segment's photons per nm at the
     /// wavelength over the probability of choosing it).
     pub photons_per_nm: f64,
+    /// Index of the segment it was emitted from (into [`SlowingTracks::segments`]).
+    pub segment: usize,
 }
 
 /// Random-walk settings for `particle` in a scene whose media have `indices`: Geant4's step limits, the
@@ -292,6 +294,7 @@ impl SlowingTracks {
             cos_theta: cos,
             beta,
             photons_per_nm: e.photons_per_nm(s.length as f64 * self.cm_per_unit) / probability,
+            segment: i,
         })
     }
 }

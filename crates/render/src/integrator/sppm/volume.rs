@@ -98,6 +98,8 @@ pub(super) struct VolumeState {
     grid: PhotonGrid,
     /// Per light, the medium its photons start in ([`photon_start_media`]).
     light_media: Vec<MediumId>,
+    /// Per Cherenkov light, the medium of each emitting segment ([`cherenkov_start_media`]).
+    cherenkov_media: Vec<Vec<MediumId>>,
 }
 
 impl VolumeState {
@@ -106,6 +108,11 @@ impl VolumeState {
         VolumeState {
             light_media: if npix > 0 {
                 photon_start_media(scene)
+            } else {
+                Vec::new()
+            },
+            cherenkov_media: if npix > 0 {
+                cherenkov_start_media(scene)
             } else {
                 Vec::new()
             },
@@ -166,32 +173,60 @@ pub(super) fn photon_start_media(scene: &RenderScene) -> Vec<MediumId> {
                 Light::Spot(l) => l.position,
                 _ => return scene.light_medium(li, Vec3::ZERO, Vec3::ZERO),
             };
-            let mut votes: Vec<(MediumId, u32)> = Vec::new();
-            for d in dirs {
-                let mut ray = Ray::new(p, d);
-                for _ in 0..=MAX_INTERFACE_CROSSINGS {
-                    let Some(hit) = scene.intersect(&ray) else {
-                        break;
-                    };
-                    if let Some(mi) = scene.medium_interface(hit.prim) {
-                        let m = mi.toward(hit.ng, -d);
-                        match votes.iter_mut().find(|(v, _)| *v == m) {
-                            Some((_, n)) => *n += 1,
-                            None => votes.push((m, 1)),
-                        }
-                        break;
-                    }
-                    ray = spawn_ray(hit.p, hit.ng, d);
+            vote_medium(scene, p, &dirs)
+        })
+        .collect()
+}
+
+/// The medium at `p` by the vote of [`photon_start_media`]: rays in the 14 directions `dirs`, each
+/// taking the side of the first transition surface it meets, and the majority of those that met
+/// one (ties to the first medium met, in direction order); `RenderScene::medium_at` if none did.
+fn vote_medium(scene: &RenderScene, p: Vec3, dirs: &[Vec3; 14]) -> MediumId {
+    let mut votes: Vec<(MediumId, u32)> = Vec::new();
+    for &d in dirs {
+        let mut ray = Ray::new(p, d);
+        for _ in 0..=MAX_INTERFACE_CROSSINGS {
+            let Some(hit) = scene.intersect(&ray) else {
+                break;
+            };
+            if let Some(mi) = scene.medium_interface(hit.prim) {
+                let m = mi.toward(hit.ng, -d);
+                match votes.iter_mut().find(|(v, _)| *v == m) {
+                    Some((_, n)) => *n += 1,
+                    None => votes.push((m, 1)),
                 }
+                break;
             }
-            // The most votes; ties go to the first medium met (direction order).
-            let mut best: Option<(MediumId, u32)> = None;
-            for &(m, n) in &votes {
-                if best.is_none_or(|(_, b)| n > b) {
-                    best = Some((m, n));
-                }
-            }
-            best.map_or_else(|| scene.medium_at(p), |(m, _)| m)
+            ray = spawn_ray(hit.p, hit.ng, d);
+        }
+    }
+    let mut best: Option<(MediumId, u32)> = None;
+    for &(m, n) in &votes {
+        if best.is_none_or(|(_, b)| n > b) {
+            best = Some((m, n));
+        }
+    }
+    best.map_or_else(|| scene.medium_at(p), |(m, _)| m)
+}
+
+/// Per light, the medium each of a Cherenkov light's emitting segments lies in
+/// (`CherenkovLight::emitting_segments` order; empty for other lights): the vote of
+/// [`vote_medium`] at the segment's midpoint. Tracks are split where they cross a dielectric, so a
+/// segment lies in one substance; a water volume declared on a dielectric (`"string interior"` or
+/// pbrt's `MediumInterface`) bounds one participating medium the same way. A segment crossing a
+/// transition that is not a dielectric (an `interface` shape) takes its midpoint's medium whole.
+pub(super) fn cherenkov_start_media(scene: &RenderScene) -> Vec<Vec<MediumId>> {
+    let dirs = locate_directions();
+    scene
+        .lights
+        .iter()
+        .map(|l| match l {
+            Light::Cherenkov(c) => c
+                .emitting_segments()
+                .iter()
+                .map(|&(o, d, len)| vote_medium(scene, o + d * (0.5 * len), &dirs))
+                .collect(),
+            _ => Vec::new(),
         })
         .collect()
 }
@@ -470,7 +505,10 @@ pub(super) fn photon_pass(
     phi.fill([0.0; N_WAVELENGTHS]);
     counts.fill(0);
     vol.photons.clear();
-    let light_media = &vol.light_media;
+    let starts = StartMedia {
+        lights: &vol.light_media,
+        cherenkov: &vol.cherenkov_media,
+    };
     let chunks = photons.div_ceil(PHOTON_CHUNK);
     let mut c0 = 0u64;
     while c0 < chunks {
@@ -491,7 +529,7 @@ pub(super) fn photon_pass(
                     first..first + count,
                     vis,
                     &light_sampler,
-                    light_media,
+                    starts,
                     out,
                 );
             });
@@ -521,14 +559,23 @@ struct Deposits<'a> {
     volume: &'a mut Vec<VolumePhoton>,
 }
 
-/// Traces photons `photons` through media and surfaces (light `i` starting in `light_media[i]`):
-/// surface deposits and volume photons to `out`, in order.
+/// Where photons start: per light ([`photon_start_media`]) and, for Cherenkov lights, per emitting
+/// segment ([`cherenkov_start_media`]).
+#[derive(Clone, Copy)]
+struct StartMedia<'a> {
+    lights: &'a [MediumId],
+    cherenkov: &'a [Vec<MediumId>],
+}
+
+/// Traces photons `photons` through media and surfaces (light `i` starting in `starts.lights[i]`, a
+/// Cherenkov light's photon in its emitting segment's medium): surface deposits and volume photons
+/// to `out`, in order.
 fn trace_photons(
     ctx: &Iteration,
     photons: std::ops::Range<u64>,
     vis: &VisiblePoints,
     light_sampler: &LightSampler,
-    light_media: &[MediumId],
+    starts: StartMedia,
     out: Deposits,
 ) {
     let Deposits { deposits, volume } = out;
@@ -549,8 +596,15 @@ fn trace_photons(
         let wr = w.rotated(hero);
         let w = &wr;
         let (u1, u2) = (sampler.get_2d(), sampler.get_2d());
-        let Some(le) = light.sample_le(&scene.geometry, u1, u2, w) else {
-            continue;
+        let (le, segment_medium) = match light {
+            Light::Cherenkov(c) => match c.sample_le_segment(u1, u2, w) {
+                Some((le, k)) => (le, starts.cherenkov.get(li).and_then(|m| m.get(k)).copied()),
+                None => continue,
+            },
+            _ => match light.sample_le(&scene.geometry, u1, u2, w) {
+                Some(le) => (le, None),
+                None => continue,
+            },
         };
         let denom = pmf * le.pdf_pos * le.pdf_dir;
         if !(denom > 0.0) || le.l.is_black() {
@@ -578,7 +632,7 @@ fn trace_photons(
             Light::Area(a) if scene.medium_interface(a.prim).is_some() => {
                 scene.light_medium(li, le.ray.d, le.n)
             }
-            _ => light_media[li],
+            _ => segment_medium.unwrap_or(starts.lights[li]),
         };
         let mut ray = le.ray;
         let (mut vertices, mut crossings) = (0u32, 0u32);
