@@ -524,14 +524,7 @@ pub(super) fn photon_pass(
                 deposits.clear();
                 volume.clear();
                 let out = Deposits { deposits, volume };
-                trace_photons(
-                    ctx,
-                    first..first + count,
-                    vis,
-                    &light_sampler,
-                    starts,
-                    out,
-                );
+                trace_photons(ctx, first..first + count, vis, &light_sampler, starts, out);
             });
         for list in &lists[..n] {
             for (v, f) in list {
