@@ -796,3 +796,90 @@ fn gather_segment(
     });
     sum
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::medium::VACUUM;
+    use std::path::Path;
+
+    /// A closed box [lo, hi] with outward normals.
+    fn tank(lo: [f32; 3], hi: [f32; 3]) -> String {
+        let p: Vec<String> = (0..8)
+            .map(|i| {
+                let c = |a: usize| if i >> a & 1 == 0 { lo[a] } else { hi[a] };
+                format!("{} {} {}", c(0), c(1), c(2))
+            })
+            .collect();
+        // Vertex i has x from bit 0, y from bit 1, z from bit 2; faces wound outward.
+        "Shape \"trianglemesh\" \"integer indices\" [ 0 2 1 1 2 3 4 5 6 5 7 6 0 1 4 1 5 4 \
+         2 6 3 3 6 7 0 4 2 2 4 6 1 3 5 3 7 5 ] \"point3 P\" [ "
+            .to_string()
+            + &p.join(" ")
+            + " ]"
+    }
+
+    fn scene(transport: &str) -> RenderScene {
+        let text = format!(
+            "Camera \"perspective\" WorldBegin
+             MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"
+                 \"rgb sigma_a\" [ 0.1 0.1 0.1 ] \"rgb sigma_s\" [ 0.2 0.2 0.2 ]
+             LightSource \"cherenkov\" \"string particle\" \"electron\" \"float energy\" [ 2 ]
+                 \"point3 from\" [ 0 0 -1.5 ] \"point3 to\" [ 0 0 1 ] \"float maxlength\" [ 3 ]
+                 \"integer particles\" [ 4 ] {transport}
+             AttributeBegin Material \"dielectric\" \"string interior\" \"water\" {} AttributeEnd
+             AttributeBegin Material \"dielectric\" \"string interior\" \"fog\" \"float eta\" [ 1.4 ]
+                 {} AttributeEnd",
+            tank([-0.5, -0.5, -1.6], [0.5, 0.5, -0.4]),
+            tank([-0.5, -0.5, 0.4], [0.5, 0.5, 1.6]),
+        );
+        let desc = cherenkov_scene::parse_str(&text, "t.pbrt", Path::new(".")).unwrap();
+        RenderScene::build(&desc).unwrap()
+    }
+
+    /// Every emitting segment of a beam through a water tank, vacuum and a fog-filled glass tank
+    /// starts its photons in the medium it lies in; before, all of them started in vacuum.
+    /// `both`: the tracks reach the fog tank (straight tracks do; a 2 MeV electron's random walk stops
+    /// within about a centimetre of water).
+    fn check(transport: &str, both: bool) {
+        let scene = scene(transport);
+        let water = scene.medium_at(Vec3::new(0.0, 0.0, -1.0));
+        let fog = scene.medium_at(Vec3::new(0.0, 0.0, 1.0));
+        assert!(water != VACUUM && fog != VACUUM && water != fog);
+        let media = cherenkov_start_media(&scene);
+        let Light::Cherenkov(c) = &scene.lights[0] else {
+            panic!("not a Cherenkov light")
+        };
+        let segments = c.emitting_segments();
+        assert_eq!(media[0].len(), segments.len());
+        let mut seen = [0usize; 3];
+        for (&(o, d, len), &m) in segments.iter().zip(&media[0]) {
+            let z = (o + d * (0.5 * len)).z;
+            let want = if z < -0.4 {
+                seen[0] += 1;
+                water
+            } else if z > 0.4 {
+                seen[2] += 1;
+                fog
+            } else {
+                seen[1] += 1;
+                VACUUM
+            };
+            assert_eq!(m, want, "segment at z = {z}");
+        }
+        assert!(
+            seen[0] > 0 && (seen[2] > 0 || !both),
+            "segments per region {seen:?}"
+        );
+    }
+
+    #[test]
+    fn straight_segments_start_in_their_medium() {
+        check("", true);
+    }
+
+    #[test]
+    fn random_walk_steps_start_in_their_medium() {
+        check("\"string transport\" \"randomwalk\"", false);
+    }
+}
