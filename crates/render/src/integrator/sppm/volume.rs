@@ -215,6 +215,7 @@ fn vote_medium(scene: &RenderScene, p: Vec3, dirs: &[Vec3; 14]) -> MediumId {
 /// segment lies in one substance; a water volume declared on a dielectric (`"string interior"` or
 /// pbrt's `MediumInterface`) bounds one participating medium the same way. A segment crossing a
 /// transition that is not a dielectric (an `interface` shape) takes its midpoint's medium whole.
+/// The segments are located in parallel (14 rays each; the result does not depend on the threads).
 pub(super) fn cherenkov_start_media(scene: &RenderScene) -> Vec<Vec<MediumId>> {
     let dirs = locate_directions();
     scene
@@ -223,7 +224,7 @@ pub(super) fn cherenkov_start_media(scene: &RenderScene) -> Vec<Vec<MediumId>> {
         .map(|l| match l {
             Light::Cherenkov(c) => c
                 .emitting_segments()
-                .iter()
+                .par_iter()
                 .map(|&(o, d, len)| vote_medium(scene, o + d * (0.5 * len), &dirs))
                 .collect(),
             _ => Vec::new(),
@@ -828,7 +829,7 @@ mod tests {
                  \"point3 from\" [ 0 0 -1.5 ] \"point3 to\" [ 0 0 1 ] \"float maxlength\" [ 3 ]
                  \"integer particles\" [ 4 ] {transport}
              AttributeBegin Material \"dielectric\" \"string interior\" \"water\" {} AttributeEnd
-             AttributeBegin Material \"dielectric\" \"string interior\" \"fog\" \"float eta\" [ 1.4 ]
+             AttributeBegin MediumInterface \"fog\" \"\" Material \"dielectric\" \"float eta\" [ 1.4 ]
                  {} AttributeEnd",
             tank([-0.5, -0.5, -1.6], [0.5, 0.5, -0.4]),
             tank([-0.5, -0.5, 0.4], [0.5, 0.5, 1.6]),
@@ -837,7 +838,8 @@ mod tests {
         RenderScene::build(&desc).unwrap()
     }
 
-    /// Every emitting segment of a beam through a water tank, vacuum and a fog-filled glass tank
+    /// Every emitting segment of a beam through a water tank (`"string interior"`), vacuum and a
+    /// fog-filled glass tank (pbrt's explicit `MediumInterface`)
     /// starts its photons in the medium it lies in; before, all of them started in vacuum.
     /// `both`: the tracks reach the fog tank (straight tracks do; a 2 MeV electron's random walk stops
     /// within about a centimetre of water).
