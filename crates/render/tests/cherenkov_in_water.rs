@@ -19,8 +19,9 @@
 //! same seed share every iteration's wavelength, so their ratio per band cancels that common factor;
 //! its remaining deviation (delta method over the wavelength density) is computed here, and 4 of it
 //! must stay below 1 %, the tolerance of the assertion (the ratio to 1 % of the closed form).
-//! (Measured: X, Y, Z within 0.2 %; Z, the blue band, 0.1 % above, the same over seeds: the water's
-//! in-scattered light, gathered by the camera's 2 mm, is in the render and not in the closed form.)
+//! (Measured: X +0.07 %, Y -0.13 %, Z +0.09 %. Z, the blue band, stays 0.1 % above for other seeds,
+//! more than its wavelength noise; not explained yet: the in-scattered light the camera gathers over
+//! its 2 mm is estimated at below 1e-4.)
 //!
 //! Before photons started in their emission point's medium, a Cherenkov light's photons started in
 //! the medium "at the light" (vacuum here) and never met the water: the ratio was 1 in every band.
