@@ -98,6 +98,8 @@ pub(super) struct VolumeState {
     grid: PhotonGrid,
     /// Per light, the medium its photons start in ([`photon_start_media`]).
     light_media: Vec<MediumId>,
+    /// Per Cherenkov light, the medium of each emitting segment ([`cherenkov_start_media`]).
+    cherenkov_media: Vec<Vec<MediumId>>,
 }
 
 impl VolumeState {
@@ -106,6 +108,11 @@ impl VolumeState {
         VolumeState {
             light_media: if npix > 0 {
                 photon_start_media(scene)
+            } else {
+                Vec::new()
+            },
+            cherenkov_media: if npix > 0 {
+                cherenkov_start_media(scene)
             } else {
                 Vec::new()
             },
@@ -166,32 +173,61 @@ pub(super) fn photon_start_media(scene: &RenderScene) -> Vec<MediumId> {
                 Light::Spot(l) => l.position,
                 _ => return scene.light_medium(li, Vec3::ZERO, Vec3::ZERO),
             };
-            let mut votes: Vec<(MediumId, u32)> = Vec::new();
-            for d in dirs {
-                let mut ray = Ray::new(p, d);
-                for _ in 0..=MAX_INTERFACE_CROSSINGS {
-                    let Some(hit) = scene.intersect(&ray) else {
-                        break;
-                    };
-                    if let Some(mi) = scene.medium_interface(hit.prim) {
-                        let m = mi.toward(hit.ng, -d);
-                        match votes.iter_mut().find(|(v, _)| *v == m) {
-                            Some((_, n)) => *n += 1,
-                            None => votes.push((m, 1)),
-                        }
-                        break;
-                    }
-                    ray = spawn_ray(hit.p, hit.ng, d);
+            vote_medium(scene, p, &dirs)
+        })
+        .collect()
+}
+
+/// The medium at `p` by the vote of [`photon_start_media`]: rays in the 14 directions `dirs`, each
+/// taking the side of the first transition surface it meets, and the majority of those that met
+/// one (ties to the first medium met, in direction order); `RenderScene::medium_at` if none did.
+fn vote_medium(scene: &RenderScene, p: Vec3, dirs: &[Vec3; 14]) -> MediumId {
+    let mut votes: Vec<(MediumId, u32)> = Vec::new();
+    for &d in dirs {
+        let mut ray = Ray::new(p, d);
+        for _ in 0..=MAX_INTERFACE_CROSSINGS {
+            let Some(hit) = scene.intersect(&ray) else {
+                break;
+            };
+            if let Some(mi) = scene.medium_interface(hit.prim) {
+                let m = mi.toward(hit.ng, -d);
+                match votes.iter_mut().find(|(v, _)| *v == m) {
+                    Some((_, n)) => *n += 1,
+                    None => votes.push((m, 1)),
                 }
+                break;
             }
-            // The most votes; ties go to the first medium met (direction order).
-            let mut best: Option<(MediumId, u32)> = None;
-            for &(m, n) in &votes {
-                if best.is_none_or(|(_, b)| n > b) {
-                    best = Some((m, n));
-                }
-            }
-            best.map_or_else(|| scene.medium_at(p), |(m, _)| m)
+            ray = spawn_ray(hit.p, hit.ng, d);
+        }
+    }
+    let mut best: Option<(MediumId, u32)> = None;
+    for &(m, n) in &votes {
+        if best.is_none_or(|(_, b)| n > b) {
+            best = Some((m, n));
+        }
+    }
+    best.map_or_else(|| scene.medium_at(p), |(m, _)| m)
+}
+
+/// Per light, the medium each of a Cherenkov light's emitting segments lies in
+/// (`CherenkovLight::emitting_segments` order; empty for other lights): the vote of
+/// [`vote_medium`] at the segment's midpoint. Tracks are split where they cross a dielectric, so a
+/// segment lies in one substance; a water volume declared on a dielectric (`"string interior"` or
+/// pbrt's `MediumInterface`) bounds one participating medium the same way. A segment crossing a
+/// transition that is not a dielectric (an `interface` shape) takes its midpoint's medium whole.
+/// The segments are located in parallel (14 rays each; the result does not depend on the threads).
+pub(super) fn cherenkov_start_media(scene: &RenderScene) -> Vec<Vec<MediumId>> {
+    let dirs = locate_directions();
+    scene
+        .lights
+        .iter()
+        .map(|l| match l {
+            Light::Cherenkov(c) => c
+                .emitting_segments()
+                .par_iter()
+                .map(|&(o, d, len)| vote_medium(scene, o + d * (0.5 * len), &dirs))
+                .collect(),
+            _ => Vec::new(),
         })
         .collect()
 }
@@ -470,7 +506,10 @@ pub(super) fn photon_pass(
     phi.fill([0.0; N_WAVELENGTHS]);
     counts.fill(0);
     vol.photons.clear();
-    let light_media = &vol.light_media;
+    let starts = StartMedia {
+        lights: &vol.light_media,
+        cherenkov: &vol.cherenkov_media,
+    };
     let chunks = photons.div_ceil(PHOTON_CHUNK);
     let mut c0 = 0u64;
     while c0 < chunks {
@@ -486,14 +525,7 @@ pub(super) fn photon_pass(
                 deposits.clear();
                 volume.clear();
                 let out = Deposits { deposits, volume };
-                trace_photons(
-                    ctx,
-                    first..first + count,
-                    vis,
-                    &light_sampler,
-                    light_media,
-                    out,
-                );
+                trace_photons(ctx, first..first + count, vis, &light_sampler, starts, out);
             });
         for list in &lists[..n] {
             for (v, f) in list {
@@ -521,14 +553,23 @@ struct Deposits<'a> {
     volume: &'a mut Vec<VolumePhoton>,
 }
 
-/// Traces photons `photons` through media and surfaces (light `i` starting in `light_media[i]`):
-/// surface deposits and volume photons to `out`, in order.
+/// Where photons start: per light ([`photon_start_media`]) and, for Cherenkov lights, per emitting
+/// segment ([`cherenkov_start_media`]).
+#[derive(Clone, Copy)]
+struct StartMedia<'a> {
+    lights: &'a [MediumId],
+    cherenkov: &'a [Vec<MediumId>],
+}
+
+/// Traces photons `photons` through media and surfaces (light `i` starting in `starts.lights[i]`, a
+/// Cherenkov light's photon in its emitting segment's medium): surface deposits and volume photons
+/// to `out`, in order.
 fn trace_photons(
     ctx: &Iteration,
     photons: std::ops::Range<u64>,
     vis: &VisiblePoints,
     light_sampler: &LightSampler,
-    light_media: &[MediumId],
+    starts: StartMedia,
     out: Deposits,
 ) {
     let Deposits { deposits, volume } = out;
@@ -549,8 +590,15 @@ fn trace_photons(
         let wr = w.rotated(hero);
         let w = &wr;
         let (u1, u2) = (sampler.get_2d(), sampler.get_2d());
-        let Some(le) = light.sample_le(&scene.geometry, u1, u2, w) else {
-            continue;
+        let (le, segment_medium) = match light {
+            Light::Cherenkov(c) => match c.sample_le_segment(u1, u2, w) {
+                Some((le, k)) => (le, starts.cherenkov.get(li).and_then(|m| m.get(k)).copied()),
+                None => continue,
+            },
+            _ => match light.sample_le(&scene.geometry, u1, u2, w) {
+                Some(le) => (le, None),
+                None => continue,
+            },
         };
         let denom = pmf * le.pdf_pos * le.pdf_dir;
         if !(denom > 0.0) || le.l.is_black() {
@@ -578,7 +626,7 @@ fn trace_photons(
             Light::Area(a) if scene.medium_interface(a.prim).is_some() => {
                 scene.light_medium(li, le.ray.d, le.n)
             }
-            _ => light_media[li],
+            _ => segment_medium.unwrap_or(starts.lights[li]),
         };
         let mut ray = le.ray;
         let (mut vertices, mut crossings) = (0u32, 0u32);
@@ -748,4 +796,92 @@ fn gather_segment(
         sum += tr * phase.p(-s.d, -ph.d) * ph.flux;
     });
     sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::medium::VACUUM;
+    use std::path::Path;
+
+    /// A closed box [lo, hi] with outward normals.
+    fn tank(lo: [f32; 3], hi: [f32; 3]) -> String {
+        let p: Vec<String> = (0..8)
+            .map(|i| {
+                let c = |a: usize| if i >> a & 1 == 0 { lo[a] } else { hi[a] };
+                format!("{} {} {}", c(0), c(1), c(2))
+            })
+            .collect();
+        // Vertex i has x from bit 0, y from bit 1, z from bit 2; faces wound outward.
+        "Shape \"trianglemesh\" \"integer indices\" [ 0 2 1 1 2 3 4 5 6 5 7 6 0 1 4 1 5 4 \
+         2 6 3 3 6 7 0 4 2 2 4 6 1 3 5 3 7 5 ] \"point3 P\" [ "
+            .to_string()
+            + &p.join(" ")
+            + " ]"
+    }
+
+    fn scene(transport: &str) -> RenderScene {
+        let text = format!(
+            "Camera \"perspective\" WorldBegin
+             MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"
+                 \"rgb sigma_a\" [ 0.1 0.1 0.1 ] \"rgb sigma_s\" [ 0.2 0.2 0.2 ]
+             LightSource \"cherenkov\" \"string particle\" \"electron\" \"float energy\" [ 2 ]
+                 \"point3 from\" [ 0 0 -1.5 ] \"point3 to\" [ 0 0 1 ] \"float maxlength\" [ 3 ]
+                 \"integer particles\" [ 4 ] {transport}
+             AttributeBegin Material \"dielectric\" \"string interior\" \"water\" {} AttributeEnd
+             AttributeBegin MediumInterface \"fog\" \"\" Material \"dielectric\" \"float eta\" [ 1.4 ]
+                 {} AttributeEnd",
+            tank([-0.5, -0.5, -1.6], [0.5, 0.5, -0.4]),
+            tank([-0.5, -0.5, 0.4], [0.5, 0.5, 1.6]),
+        );
+        let desc = cherenkov_scene::parse_str(&text, "t.pbrt", Path::new(".")).unwrap();
+        RenderScene::build(&desc).unwrap()
+    }
+
+    /// Every emitting segment of a beam through a water tank (`"string interior"`), vacuum and a
+    /// fog-filled glass tank (pbrt's explicit `MediumInterface`)
+    /// starts its photons in the medium it lies in; before, all of them started in vacuum.
+    /// `both`: the tracks reach the fog tank (straight tracks do; a 2 MeV electron's random walk stops
+    /// within about a centimetre of water).
+    fn check(transport: &str, both: bool) {
+        let scene = scene(transport);
+        let water = scene.medium_at(Vec3::new(0.0, 0.0, -1.0));
+        let fog = scene.medium_at(Vec3::new(0.0, 0.0, 1.0));
+        assert!(water != VACUUM && fog != VACUUM && water != fog);
+        let media = cherenkov_start_media(&scene);
+        let Light::Cherenkov(c) = &scene.lights[0] else {
+            panic!("not a Cherenkov light")
+        };
+        let segments = c.emitting_segments();
+        assert_eq!(media[0].len(), segments.len());
+        let mut seen = [0usize; 3];
+        for (&(o, d, len), &m) in segments.iter().zip(&media[0]) {
+            let z = (o + d * (0.5 * len)).z;
+            let want = if z < -0.4 {
+                seen[0] += 1;
+                water
+            } else if z > 0.4 {
+                seen[2] += 1;
+                fog
+            } else {
+                seen[1] += 1;
+                VACUUM
+            };
+            assert_eq!(m, want, "segment at z = {z}");
+        }
+        assert!(
+            seen[0] > 0 && (seen[2] > 0 || !both),
+            "segments per region {seen:?}"
+        );
+    }
+
+    #[test]
+    fn straight_segments_start_in_their_medium() {
+        check("", true);
+    }
+
+    #[test]
+    fn random_walk_steps_start_in_their_medium() {
+        check("\"string transport\" \"randomwalk\"", false);
+    }
 }
