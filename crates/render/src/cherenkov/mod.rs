@@ -16,6 +16,7 @@
 
 pub mod connection;
 pub mod light;
+pub mod refracted;
 pub mod report;
 pub mod segment_tree;
 pub mod slowing;
