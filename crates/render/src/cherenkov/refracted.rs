@@ -243,7 +243,7 @@ pub fn connect_refracted(
             }
             match refine(root, x_at, d, b1, b2, cos, sin, q0, nrm, n1, n2, p, scale) {
                 Some(mut pt) => {
-                    pt.photons = per_unit * pt.photons;
+                    pt.photons *= per_unit;
                     if pt.photons > 0.0 && pt.photons.is_finite() {
                         out.points[out.count] = pt;
                         out.count += 1;
