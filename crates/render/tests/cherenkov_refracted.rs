@@ -188,3 +188,39 @@ fn refracted_connection_matches_refracted_photons() {
         );
     }
 }
+
+#[test]
+fn no_root_fails_on_a_grid_of_receivers() {
+    // The track, and one that crosses the surface (only its part below emits into the air).
+    let crossing = EmittingSegment {
+        length: 1.5,
+        ..segment()
+    };
+    for seg in [segment(), crossing] {
+        let (mut connected, mut multiple, mut failed) = (0, 0, 0);
+        let k = 60;
+        for i in 0..k {
+            for j in 0..k {
+                let p = DVec3::new(
+                    -1.0 + 3.0 * (i as f64 + 0.5) / k as f64,
+                    -1.5 + 3.0 * (j as f64 + 0.5) / k as f64,
+                    0.02 + 0.6 * ((i * 7 + j * 3) % 11) as f64 / 10.0,
+                );
+                let r = connect_refracted(&seg, 1.33, N_AIR, LAMBDA, 1.0, &plane(), p);
+                failed += r.failed as usize;
+                connected += (r.count > 0) as usize;
+                multiple += (r.count > 1) as usize;
+                for pt in &r.points[..r.count] {
+                    assert!(pt.emit.z < 0.0 && pt.photons > 0.0);
+                }
+            }
+        }
+        eprintln!(
+            "length {}: {connected} of {} receivers connect, {multiple} with several points, {failed} failed",
+            seg.length,
+            k * k
+        );
+        assert_eq!(failed, 0);
+        assert!(connected > k * k / 20, "{connected}");
+    }
+}
