@@ -224,3 +224,43 @@ fn no_root_fails_on_a_grid_of_receivers() {
         assert!(connected > k * k / 20, "{connected}");
     }
 }
+
+#[test]
+fn index_matched_interface_gives_the_straight_connection() {
+    // n1 = n2: no refraction, no reflection; the Jacobian must reduce to N' / (2 pi rho sin theta).
+    let seg = segment();
+    let n = 1.33;
+    let mut checked = 0;
+    for p in [
+        DVec3::new(0.1, 0.2, 0.3),
+        DVec3::new(0.5, -0.3, 0.1),
+        DVec3::new(0.3, 0.6, 0.6),
+    ] {
+        let r = connect_refracted(&seg, n, n, LAMBDA, 1.0, &plane(), p);
+        let straight = cherenkov_render::cherenkov::connection::connect_segment(
+            &seg,
+            n,
+            LAMBDA,
+            1.0,
+            p.as_vec3(),
+        );
+        match straight {
+            Some(c) if c.point.z < 0.0 => {
+                assert_eq!(r.count, 1, "{p:?}");
+                let pt = r.points[0];
+                assert!((pt.t - c.t).abs() < 1e-5, "{} {}", pt.t, c.t);
+                assert!((pt.transmittance - 1.0).abs() < 1e-12);
+                let rel = (pt.photons - c.photons).abs() / c.photons;
+                assert!(
+                    rel < 1e-4,
+                    "{p:?}: refracted {} straight {}",
+                    pt.photons,
+                    c.photons
+                );
+                checked += 1;
+            }
+            _ => assert_eq!(r.count, 0, "{p:?}"),
+        }
+    }
+    assert!(checked >= 2, "{checked}");
+}

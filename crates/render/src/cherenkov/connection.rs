@@ -254,6 +254,36 @@ impl Connector {
         (c.photons > 0.0 && c.photons.is_finite()).then_some(c)
     }
 
+    /// The connections of segment `i` to `p` at `lambda` through the planar interface `plane`, `p`
+    /// being in index `n1` (refracted.rs), with irradiances in spectral power per scene unit^2 as
+    /// [`Connector::connect`]'s.
+    pub fn connect_refracted(
+        &self,
+        i: usize,
+        p: Vec3,
+        lambda: f64,
+        n1: f64,
+        plane: &super::refracted::Plane,
+    ) -> super::refracted::Refracted {
+        let seg = &self.tree.segments()[i];
+        let Some(index) = self.indices.get(seg.medium as usize) else {
+            return super::refracted::Refracted::default();
+        };
+        let mut r = super::refracted::connect_refracted(
+            seg,
+            index.n(lambda),
+            n1,
+            lambda,
+            self.cm_per_unit,
+            plane,
+            p.as_dvec3(),
+        );
+        for pt in &mut r.points[..r.count] {
+            pt.photons *= self.watts_nm / lambda;
+        }
+        r
+    }
+
     /// The total irradiance at `p` normal to the rays, summed over all segments (no visibility): the
     /// exact value that [`Connector::sample`] estimates, for tests. Spectral power per scene unit^2.
     pub fn irradiance(&self, p: Vec3, lambda: f64) -> f64 {
