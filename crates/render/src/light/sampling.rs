@@ -316,6 +316,8 @@ fn connect(
         }
         *shadow_rays += 1;
         if scene.occluded(&spawn_ray_to(p, sp.hit.ng, x)) {
+            // Blocked: the light may still arrive through one flat dielectric face.
+            through_interface(scene, connector, cs.segment, sp, x, &group, w, &mut out, shadow_rays);
             continue;
         }
         for j in 0..N_WAVELENGTHS {
@@ -325,6 +327,80 @@ fn connect(
         }
     }
     (!out.is_black()).then(|| beta * out * (1.0 / (pmf * cs.pmf)))
+}
+
+/// The connection of `sp` to segment `seg` through one planar specular interface
+/// (`crate::cherenkov::refracted`), when the straight shadow ray toward the cone point `x` is blocked:
+/// if its first hit is a flat face (shading normal = geometric normal) of a smooth dielectric, the
+/// refracted connections at the wavelengths of `group` (track in the segment's medium, `sp` taken to
+/// be in index 1) are shadow-tested on both legs and `f |cos| E` is added to `out`.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn through_interface(
+    scene: &RenderScene,
+    connector: &Connector,
+    seg: u32,
+    sp: &ShadingPoint,
+    x: Vec3,
+    group: &[bool; N_WAVELENGTHS],
+    w: &SampledWavelengths,
+    out: &mut SampledSpectrum,
+    shadow_rays: &mut u64,
+) {
+    use crate::cherenkov::refracted::Plane;
+    use cherenkov_shading::BsdfFlags;
+    let p = sp.hit.p;
+    let Some(hit) = scene.intersect(&spawn_ray_to(p, sp.hit.ng, x)) else {
+        return;
+    };
+    if hit.material == NONE || (hit.ns - hit.ng).length_squared() > 1e-10 {
+        return;
+    }
+    let mut wl = *w;
+    let face = scene.materials.bsdf(hit.material, &hit, &mut wl, 0.5);
+    let specular = BsdfFlags(BsdfFlags::SPECULAR.0 | BsdfFlags::TRANSMISSION.0);
+    if !face.flags().contains(specular) || face.flags().contains(BsdfFlags::DIFFUSE) {
+        return;
+    }
+    let plane = Plane {
+        point: hit.p.as_dvec3(),
+        normal: hit.ng.as_dvec3(),
+    };
+    for k in 0..N_WAVELENGTHS {
+        if !group[k] {
+            continue;
+        }
+        let r = connector.connect_refracted(seg as usize, p, w.lambda[k] as f64, 1.0, &plane);
+        for pt in &r.points[..r.count] {
+            let y = pt.on_plane.as_vec3();
+            let wi = (y - p).normalize_or_zero();
+            let f = sp.bsdf.f(sp.wo, wi, TransportMode::Radiance)[k] * wi.dot(sp.hit.ns).abs();
+            if !(f > 0.0) {
+                continue;
+            }
+            // The leg to the interface must reach it on this plane, at y (not beside the face).
+            *shadow_rays += 2;
+            let mut to_y = spawn_ray_to(p, sp.hit.ng, y);
+            to_y.t_max = 1.0 + 1e-3;
+            let Some(at) = scene.intersect(&to_y) else {
+                continue;
+            };
+            let tol = 1e-4 * (1.0 + (y - p).length());
+            if (at.p - y).length() > tol || at.ng.dot(hit.ng).abs() < 1.0 - 1e-5 {
+                continue;
+            }
+            let e = pt.emit.as_vec3();
+            let leg = cherenkov_core::ray::Ray {
+                o: e,
+                d: y - e,
+                t_max: 1.0 - 1e-4,
+            };
+            if scene.occluded(&leg) {
+                continue;
+            }
+            out[k] += f * pt.photons as f32;
+        }
+    }
 }
 
 /// Radiance emitted towards `wo` by the area light at `hit` (if the hit is on one) and its MIS weight
