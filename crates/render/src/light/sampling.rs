@@ -219,6 +219,7 @@ fn sample_ld_from(
             (u_light2, 0.0),
             w,
             shadow_rays,
+            true,
         );
     }
     let ls = light.sample_li(&scene.geometry, &sp.light_context(), u_light2, w)?;
@@ -268,13 +269,27 @@ pub fn connect_cherenkov(
     }
     let mut shadow_rays = 0;
     let one = SampledSpectrum::one();
-    connect(scene, c, sp, one, pmf, (u, near), w, &mut shadow_rays).unwrap_or_default()
+    // No refracted connection: SPPM's photons carry light that crossed a specular face (their
+    // first hit is the face, they deposit from the second on), so it would count twice.
+    connect(
+        scene,
+        c,
+        sp,
+        one,
+        pmf,
+        (u, near),
+        w,
+        &mut shadow_rays,
+        false,
+    )
+    .unwrap_or_default()
 }
 
 /// The connection of `sp` to the cones of one Cherenkov light, chosen with probability `pmf`:
 /// `beta * f * |cos| * E / (pmf * segment pmf)` over the wavelengths of `w`, each from its own
 /// emitting point, with one shadow ray per distinct point; the segment is chosen with `u`, and
-/// points nearer than `near` are left out.
+/// points nearer than `near` are left out. With `refract` (the path tracer) it adds the light
+/// through one flat dielectric face ([`through_interface`]).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 fn connect(
@@ -286,11 +301,26 @@ fn connect(
     (u, near): (Vec2, f32),
     w: &SampledWavelengths,
     shadow_rays: &mut u64,
+    refract: bool,
 ) -> Option<SampledSpectrum> {
     let p = sp.hit.p;
-    let cs = connector.sample(p, w, u)?;
+    // Light through one flat dielectric face (zero where there is none: scenes without such
+    // faces render as before, bit for bit).
+    let refracted = if refract {
+        through_interface(scene, connector, sp, (u, near), w, shadow_rays)
+    } else {
+        SampledSpectrum::zero()
+    };
+    let with_refracted = |direct: Option<SampledSpectrum>| match direct {
+        _ if refracted.is_black() => direct,
+        Some(d) => Some(d + beta * refracted * (1.0 / pmf)),
+        None => Some(beta * refracted * (1.0 / pmf)),
+    };
+    let Some(cs) = connector.sample(p, w, u) else {
+        return with_refracted(None);
+    };
     if !(cs.pmf > 0.0) {
-        return None;
+        return with_refracted(None);
     }
     let mut out = SampledSpectrum::zero();
     let mut done = [false; N_WAVELENGTHS];
@@ -316,8 +346,6 @@ fn connect(
         }
         *shadow_rays += 1;
         if scene.occluded(&spawn_ray_to(p, sp.hit.ng, x)) {
-            // Blocked: the light may still arrive through one flat dielectric face.
-            through_interface(scene, connector, cs.segment, sp, x, &group, w, &mut out, shadow_rays);
             continue;
         }
         for j in 0..N_WAVELENGTHS {
@@ -326,59 +354,72 @@ fn connect(
             }
         }
     }
-    (!out.is_black()).then(|| beta * out * (1.0 / (pmf * cs.pmf)))
+    with_refracted((!out.is_black()).then(|| beta * out * (1.0 / (pmf * cs.pmf))))
 }
 
-/// The connection of `sp` to segment `seg` through one planar specular interface
-/// (`crate::cherenkov::refracted`), when the straight shadow ray toward the cone point `x` is blocked:
-/// if its first hit is a flat face (shading normal = geometric normal) of a smooth dielectric, the
-/// refracted connections at the wavelengths of `group` (track in the segment's medium, `sp` taken to
-/// be in index 1) are shadow-tested on both legs and `f |cos| E` is added to `out`.
-#[allow(clippy::too_many_arguments)]
+/// The connection of `sp` to the cones of `connector` through one planar specular interface
+/// (`crate::cherenkov::refracted`), not multiplied by the throughput nor divided by the light's
+/// pmf: a segment chosen uniformly with `u` (so every segment that reaches `sp` through the face can
+/// be chosen), a ray toward its midpoint to find the face; if that ray's first hit is a flat face
+/// (shading normal = geometric normal) of a smooth dielectric, the refracted connections at the
+/// carried wavelengths (track in the segment's medium, `sp` taken to be in index 1) are shadow-tested
+/// on both legs (the leg from `sp` must reach the face's plane at the crossing point) and
+/// `f |cos| E / (1 / segments)` is returned. Zero if there is no such face.
 #[inline(never)]
 fn through_interface(
     scene: &RenderScene,
     connector: &Connector,
-    seg: u32,
     sp: &ShadingPoint,
-    x: Vec3,
-    group: &[bool; N_WAVELENGTHS],
+    (u, near): (Vec2, f32),
     w: &SampledWavelengths,
-    out: &mut SampledSpectrum,
     shadow_rays: &mut u64,
-) {
+) -> SampledSpectrum {
     use crate::cherenkov::refracted::Plane;
     use cherenkov_shading::BsdfFlags;
+    let mut out = SampledSpectrum::zero();
+    let count = connector.segments().len();
+    if count == 0 {
+        return out;
+    }
+    // Marginally uniform, whatever the tree's descent did with u.
+    let j = (((u.x * 7919.0 + u.y).fract() * count as f32) as usize).min(count - 1);
+    let seg = connector.segments()[j];
     let p = sp.hit.p;
-    let Some(hit) = scene.intersect(&spawn_ray_to(p, sp.hit.ng, x)) else {
-        return;
+    let mid = seg.start + seg.dir * (0.5 * seg.length);
+    *shadow_rays += 1;
+    let Some(hit) = scene.intersect(&spawn_ray_to(p, sp.hit.ng, mid)) else {
+        return out;
     };
     if hit.material == NONE || (hit.ns - hit.ng).length_squared() > 1e-10 {
-        return;
+        return out;
     }
     let mut wl = *w;
     let face = scene.materials.bsdf(hit.material, &hit, &mut wl, 0.5);
     let specular = BsdfFlags(BsdfFlags::SPECULAR.0 | BsdfFlags::TRANSMISSION.0);
     if !face.flags().contains(specular) || face.flags().contains(BsdfFlags::DIFFUSE) {
-        return;
+        return out;
     }
     let plane = Plane {
         point: hit.p.as_dvec3(),
         normal: hit.ng.as_dvec3(),
     };
     for k in 0..N_WAVELENGTHS {
-        if !group[k] {
+        if !(w.pdf[k] > 0.0) {
             continue;
         }
-        let r = connector.connect_refracted(seg as usize, p, w.lambda[k] as f64, 1.0, &plane);
+        let r = connector.connect_refracted(j, p, w.lambda[k] as f64, 1.0, &plane);
         for pt in &r.points[..r.count] {
             let y = pt.on_plane.as_vec3();
+            let e = pt.emit.as_vec3();
             let wi = (y - p).normalize_or_zero();
+            if wi == Vec3::ZERO || (e - p).length_squared() < near * near {
+                continue;
+            }
             let f = sp.bsdf.f(sp.wo, wi, TransportMode::Radiance)[k] * wi.dot(sp.hit.ns).abs();
             if !(f > 0.0) {
                 continue;
             }
-            // The leg to the interface must reach it on this plane, at y (not beside the face).
+            // The leg from p must meet the face's plane at y (not pass beside the face).
             *shadow_rays += 2;
             let mut to_y = spawn_ray_to(p, sp.hit.ng, y);
             to_y.t_max = 1.0 + 1e-3;
@@ -389,7 +430,6 @@ fn through_interface(
             if (at.p - y).length() > tol || at.ng.dot(hit.ng).abs() < 1.0 - 1e-5 {
                 continue;
             }
-            let e = pt.emit.as_vec3();
             let leg = cherenkov_core::ray::Ray {
                 o: e,
                 d: y - e,
@@ -398,9 +438,10 @@ fn through_interface(
             if scene.occluded(&leg) {
                 continue;
             }
-            out[k] += f * pt.photons as f32;
+            out[k] += f * pt.photons as f32 * count as f32;
         }
     }
+    out
 }
 
 /// Radiance emitted towards `wo` by the area light at `hit` (if the hit is on one) and its MIS weight
