@@ -190,6 +190,14 @@ impl RenderScene {
                  Cherenkov cones yet: {in_media} Cherenkov light(s) stay black; render it with \
                  --integrator sppm"
             )]
+        } else if integrator == "path" && off_cone == 0 && self.cherenkov_inside_dielectrics() > 0 {
+            let n = self.cherenkov_inside_dielectrics();
+            vec![format!(
+                "the path tracer reaches the light of {n} Cherenkov light(s) inside dielectrics only \
+                 where it crosses at most one flat face; light that needs more specular bounces (total \
+                 internal reflection, curved glass) is missing from this render; render it with \
+                 --integrator sppm for all of it"
+            )]
         } else if integrator == "path" && off_cone > 0 {
             vec![format!(
                 "the path tracer connects only to Cherenkov cones: {off_cone} Cherenkov light(s) of \
@@ -199,6 +207,22 @@ impl RenderScene {
         } else {
             Vec::new()
         }
+    }
+
+    /// How many Cherenkov lights emit from inside a dielectric (a segment in a substance other than the
+    /// ambient vacuum), whose light reaches the rest of the scene through its surfaces.
+    fn cherenkov_inside_dielectrics(&self) -> usize {
+        self.lights
+            .iter()
+            .filter(|l| match l {
+                Light::Cherenkov(c) => c.connection_input().is_some_and(|ci| {
+                    ci.segments
+                        .iter()
+                        .any(|g| g.medium != crate::cherenkov::substances::AMBIENT as u32)
+                }),
+                _ => false,
+            })
+            .count()
     }
 
     /// True if the hit point is cut away by its shape's alpha.

@@ -41,11 +41,22 @@ Shape "sphere" "float radius" [ 1 ]
 
 #[test]
 fn the_path_tracer_says_which_cherenkov_lights_it_leaves_black() {
-    // Light on the cone only: the path tracer connects to it (docs/cherenkov-light.md,
-    // "Connecting to the cone") and has nothing to say.
+    // Light on the cone, from a track inside a water sphere: the path tracer connects to it
+    // (docs/cherenkov-light.md, "Connecting to the cone") through at most one flat face, and says
+    // that what needs more specular bounces is missing.
     let scene = build(&scene_from_str(CHERENKOV_SCENE, Path::new(".")));
-    assert!(scene.integrator_warnings("path").is_empty());
+    let w = scene.integrator_warnings("path");
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("one flat face") && w[0].contains("sppm"),
+        "{}",
+        w[0]
+    );
     assert!(scene.integrator_warnings("sppm").is_empty());
+    // The same track in vacuum reaches every surface straight: nothing to say.
+    let bare = CHERENKOV_SCENE.replace("Shape \"sphere\" \"float radius\" [ 1 ]", "");
+    let scene = build(&scene_from_str(&bare, Path::new(".")));
+    assert!(scene.integrator_warnings("path").is_empty());
     // The paper's isotropic light below threshold is off the cone: the path tracer leaves it black.
     let paper = CHERENKOV_SCENE.replace(
         "\"float energy\" [ 2 ]",
