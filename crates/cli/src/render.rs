@@ -13,8 +13,8 @@ use cherenkov_render::integrator::sppm::{
     CherenkovEstimator, RadiusUpdate, SppmProgress, SppmSettings,
 };
 use cherenkov_render::partial::{
-    render_session, scene_hash, sppm_settings_text, IterationSet, Partial, PartialView, PauseState,
-    Pauses, RenderIdentity, SessionState, Shard, ShardMode,
+    render_session, scene_hash, sppm_settings_text, IterationSet, Partial, PauseState, Pauses,
+    RenderIdentity, SessionState, Shard, ShardMode,
 };
 use cherenkov_render::render::{render_path, PathSettings, Progress};
 use cherenkov_render::scene::RenderScene;
@@ -437,27 +437,6 @@ fn stop_on_signals() -> Result<Arc<AtomicBool>, String> {
     Ok(flag)
 }
 
-/// The partial file of a film holding `done`.
-fn partial_of<'a>(
-    identity: &'a RenderIdentity,
-    settings: &SppmSettings,
-    st: &PauseState<'a>,
-) -> PartialView<'a> {
-    PartialView {
-        identity,
-        seed: settings.seed,
-        total_iterations: settings.iterations,
-        photons_per_iteration: settings.photons_per_iteration.max(1),
-        photons: st.photons,
-        iterations: st.done,
-        rejected: st.film.rejected_samples(),
-        render_seconds: st.seconds,
-        full: st.film.full_resolution(),
-        bounds: st.film.bounds(),
-        sums: st.film.sums(),
-    }
-}
-
 /// Renders SPPM; `None` if a signal stopped it (the checkpoint then holds the progress).
 fn render_sppm_cmd(
     args: &Args,
@@ -589,7 +568,7 @@ fn render_sppm_cmd(
                 Cadence::Time(d) => last_checkpoint.0.elapsed() >= d,
             };
             if due {
-                partial_of(identity, settings, st).write(path)?;
+                st.partial(identity, settings).write(path)?;
                 last_checkpoint = (Instant::now(), st.done.len());
             }
         }
@@ -617,7 +596,10 @@ fn render_sppm_cmd(
     bar.finish_and_clear();
     // The checkpoint ends up holding everything rendered, however the session ended.
     if let (Some(path), Some(identity)) = (&args.checkpoint, &identity) {
-        partial_of(identity, settings, &state.pause_state()).write(path)?;
+        state
+            .pause_state()
+            .partial(identity, settings)
+            .write(path)?;
     }
     if end.stopped {
         if let Some(path) = &args.checkpoint {
@@ -631,7 +613,7 @@ fn render_sppm_cmd(
         return Ok(None);
     }
     if let Some(identity) = &identity {
-        let partial = partial_of(identity, settings, &state.pause_state());
+        let partial = state.pause_state().partial(identity, settings);
         for o in outputs.iter().filter(|o| is_partial_path(o)) {
             partial.write(o)?;
         }

@@ -10,10 +10,10 @@ use crate::errors::{partial_error, scene_error, warn_all, TrackError};
 use crate::run::{image_array, metadata_dict, run_released, Progress, Ticker};
 use crate::tracks::{self, Columns};
 use cherenkov_film::Film;
-use cherenkov_render::integrator::sppm::{RadiusUpdate, SppmSettings};
+use cherenkov_render::integrator::sppm::RadiusUpdate;
 use cherenkov_render::partial::{
-    render_session, scene_hash, sppm_settings_text, IterationSet, PartialView, PauseState, Pauses,
-    RenderIdentity, SessionState, Shard, ShardMode,
+    render_session, scene_hash, sppm_settings_text, IterationSet, Pauses, RenderIdentity,
+    SessionState, Shard, ShardMode,
 };
 use cherenkov_render::scene::RenderScene;
 use cherenkov_render::settings::{
@@ -303,27 +303,6 @@ fn tick(ticker: &Ticker, p: RenderProgress) {
     }
 }
 
-/// The partial file of a film holding `st.done`, as the command writes it.
-fn partial_of<'a>(
-    identity: &'a RenderIdentity,
-    settings: &SppmSettings,
-    st: &PauseState<'a>,
-) -> PartialView<'a> {
-    PartialView {
-        identity,
-        seed: settings.seed,
-        total_iterations: settings.iterations,
-        photons_per_iteration: settings.photons_per_iteration.max(1),
-        photons: st.photons,
-        iterations: st.done,
-        rejected: st.film.rejected_samples(),
-        render_seconds: st.seconds,
-        full: st.film.full_resolution(),
-        bounds: st.film.bounds(),
-        sums: st.film.sums(),
-    }
-}
-
 #[pymethods]
 impl Scene {
     /// Reads a scene file (pbrt-v3 or pbrt-v4 syntax).
@@ -571,7 +550,9 @@ impl Scene {
         if end.stopped {
             return Err(scene_error("the shard's render was stopped"));
         }
-        partial_of(&identity, settings, &state.pause_state())
+        state
+            .pause_state()
+            .partial(&identity, settings)
             .write(&output)
             .map_err(partial_error)?;
         let d = PyDict::new(py);

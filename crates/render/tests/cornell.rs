@@ -7,31 +7,9 @@ mod common;
 use cherenkov_film::{read_exr, Image};
 use common::*;
 
-fn downsample(img: &Image, f: u32) -> Image {
-    let (w, h) = (img.width / f, img.height / f);
-    let mut out = Image::new(w, h);
-    for y in 0..h {
-        for x in 0..w {
-            let mut s = [0.0f64; 3];
-            for dy in 0..f {
-                for dx in 0..f {
-                    let p = img.pixels[((y * f + dy) * img.width + x * f + dx) as usize];
-                    for c in 0..3 {
-                        s[c] += p[c] as f64;
-                    }
-                }
-            }
-            let n = (f * f) as f64;
-            out.pixels[(y * w + x) as usize] =
-                [(s[0] / n) as f32, (s[1] / n) as f32, (s[2] / n) as f32];
-        }
-    }
-    out
-}
-
 fn reference(name: &str) -> Image {
     let p = repo_root().join("tests/data/references").join(name);
-    downsample(&read_exr(&p).unwrap_or_else(|e| panic!("{e}")), 4)
+    read_exr(&p).unwrap_or_else(|e| panic!("{e}")).downsample(4)
 }
 
 fn cornell(header: &str) -> cherenkov_render::scene::RenderScene {

@@ -15,21 +15,6 @@ fn cornell_glass() -> cherenkov_render::scene::RenderScene {
     build(&scene)
 }
 
-fn with_threads<T: Send>(n: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .expect("pool")
-        .install(f)
-}
-
-fn bits(img: &cherenkov_film::Image) -> Vec<u32> {
-    img.pixels
-        .iter()
-        .flat_map(|p| p.map(f32::to_bits))
-        .collect()
-}
-
 #[test]
 fn path_tracer_is_bit_identical_for_one_and_two_threads() {
     let scene = cornell_glass();

@@ -259,31 +259,9 @@ fn a_red_light_seen_through_water_turns_blue_with_depth() {
     );
 }
 
-fn downsample(img: &Image, f: u32) -> Image {
-    let (w, h) = (img.width / f, img.height / f);
-    let mut out = Image::new(w, h);
-    for y in 0..h {
-        for x in 0..w {
-            let mut s = [0.0f64; 3];
-            for dy in 0..f {
-                for dx in 0..f {
-                    let p = img.pixels[((y * f + dy) * img.width + x * f + dx) as usize];
-                    for c in 0..3 {
-                        s[c] += p[c] as f64;
-                    }
-                }
-            }
-            let n = (f * f) as f64;
-            out.pixels[(y * w + x) as usize] =
-                [(s[0] / n) as f32, (s[1] / n) as f32, (s[2] / n) as f32];
-        }
-    }
-    out
-}
-
 fn reference(name: &str, f: u32) -> Image {
     let p = repo_root().join("tests/data/references").join(name);
-    downsample(&read_exr(&p).unwrap_or_else(|e| panic!("{e}")), f)
+    read_exr(&p).unwrap_or_else(|e| panic!("{e}")).downsample(f)
 }
 
 fn scene_at(dir: &str, header: &str, res: u32) -> cherenkov_render::scene::RenderScene {
@@ -317,21 +295,6 @@ fn fog_cornell_box_matches_pbrt_v3_volpath() {
         e * 100.0
     );
     assert!(e < 0.04, "fog Cornell box vs pbrt-v3: {e}");
-}
-
-fn with_threads<T: Send>(n: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .expect("pool")
-        .install(f)
-}
-
-fn bits(img: &Image) -> Vec<u32> {
-    img.pixels
-        .iter()
-        .flat_map(|p| p.map(f32::to_bits))
-        .collect()
 }
 
 #[test]

@@ -147,28 +147,6 @@ fn sppm_multiple_scattering_in_a_fog_ball_matches_the_path_tracer() {
     assert!((s / p - 1.0).abs() < 0.06, "SPPM {s} vs volpath {p}");
 }
 
-fn downsample(img: &Image, f: u32) -> Image {
-    let (w, h) = (img.width / f, img.height / f);
-    let mut out = Image::new(w, h);
-    for y in 0..h {
-        for x in 0..w {
-            let mut s = [0.0f64; 3];
-            for dy in 0..f {
-                for dx in 0..f {
-                    let p = img.pixels[((y * f + dy) * img.width + x * f + dx) as usize];
-                    for c in 0..3 {
-                        s[c] += p[c] as f64;
-                    }
-                }
-            }
-            let n = (f * f) as f64;
-            out.pixels[(y * w + x) as usize] =
-                [(s[0] / n) as f32, (s[1] / n) as f32, (s[2] / n) as f32];
-        }
-    }
-    out
-}
-
 fn cornell_fog(res: u32) -> cherenkov_render::scene::RenderScene {
     let dir = repo_root().join("crates/scene/tests/data/cornell-fog");
     let mut scene = cherenkov_scene::parse_file(&dir.join("cornell-fog-128-ref.pbrt"))
@@ -184,11 +162,9 @@ fn cornell_fog(res: u32) -> cherenkov_render::scene::RenderScene {
 #[test]
 fn sppm_matches_pbrt_v3_volpath_on_the_fog_cornell_box() {
     let scene = cornell_fog(32);
-    let reference = downsample(
-        &read_exr(&repo_root().join("tests/data/references/cornell-fog-128-ref.exr"))
-            .unwrap_or_else(|e| panic!("{e}")),
-        4,
-    );
+    let reference = read_exr(&repo_root().join("tests/data/references/cornell-fog-128-ref.exr"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .downsample(4);
     let img = sppm(&scene, &sppm_settings(128, 12_000, 0.06, 10, 8));
     let e = cherenkov_film::compare::luminance_block_error(&img, &reference, 4);
     let ratio = mean(&img) / mean(&reference);
@@ -197,21 +173,6 @@ fn sppm_matches_pbrt_v3_volpath_on_the_fog_cornell_box() {
         e * 100.0
     );
     assert!(e < 0.05, "block error {e}");
-}
-
-fn with_threads<T: Send>(n: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .expect("pool")
-        .install(f)
-}
-
-fn bits(img: &Image) -> Vec<u32> {
-    img.pixels
-        .iter()
-        .flat_map(|p| p.map(f32::to_bits))
-        .collect()
 }
 
 #[test]

@@ -34,6 +34,29 @@ pub struct PauseState<'a> {
     pub seconds: f64,
 }
 
+impl<'a> PauseState<'a> {
+    /// The partial file of this state (docs/partial-format.md): what a checkpoint or a shard writes.
+    pub fn partial(
+        &self,
+        identity: &'a super::RenderIdentity,
+        settings: &SppmSettings,
+    ) -> super::PartialView<'a> {
+        super::PartialView {
+            identity,
+            seed: settings.seed,
+            total_iterations: settings.iterations,
+            photons_per_iteration: settings.photons_per_iteration.max(1),
+            photons: self.photons,
+            iterations: self.done,
+            rejected: self.film.rejected_samples(),
+            render_seconds: self.seconds,
+            full: self.film.full_resolution(),
+            bounds: self.film.bounds(),
+            sums: self.film.sums(),
+        }
+    }
+}
+
 /// How a session ended.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SessionEnd {

@@ -77,3 +77,20 @@ pub fn mean_lum(img: &Image, x0: u32, y0: u32, x1: u32, y1: u32) -> f64 {
     }
     s / ((x1 - x0) * (y1 - y0)) as f64
 }
+
+/// Runs `f` on a pool of `n` threads (determinism tests).
+pub fn with_threads<T: Send>(n: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .expect("pool")
+        .install(f)
+}
+
+/// The image's pixels as bit patterns, for bit-identity checks.
+pub fn bits(img: &Image) -> Vec<u32> {
+    img.pixels
+        .iter()
+        .flat_map(|p| p.map(f32::to_bits))
+        .collect()
+}
