@@ -236,6 +236,27 @@ fn beam_in_a_water_tank_reaches_the_screen_attenuated_by_the_water_per_band() {
             100.0 * err,
             100.0 * sd
         );
+        // Absolute values too, not only their ratio (a factor shared by both renders cancels in it):
+        // each render's band against its closed form, within 1 % plus 4 deviations of the wavelength
+        // estimator (which the ratio cancels but an absolute value keeps).
+        for (got_abs, want_abs, spectrum) in [(got_w[c], ew, &sp.water), (got_b[c], eb, &sp.bare)] {
+            let mut var_abs = 0.0;
+            for i in 0..sp.lambda.len() {
+                let g = spectrum[i][c] / want_abs;
+                var_abs += g * g / wavelength_pdf(sp.lambda[i]) * 0.1;
+            }
+            let sd_abs = ((var_abs - 1.0).max(0.0) / (4 * ITERATIONS) as f64).sqrt();
+            let e = got_abs / want_abs - 1.0;
+            eprintln!(
+                "band {band}: absolute {got_abs:.5e} vs {want_abs:.5e}: {:+.2} % (sd {:.2} %)",
+                100.0 * e,
+                100.0 * sd_abs
+            );
+            assert!(
+                e.abs() < 0.01 + 4.0 * sd_abs,
+                "band {band}: absolute {got_abs} vs closed form {want_abs}"
+            );
+        }
         assert!(4.0 * sd < 0.01, "band {band}: the test cannot resolve 1 %");
         assert!(err.abs() < 0.01, "band {band}: {got} vs {want}");
         // The water takes a visible share out of each band: a ratio of 1 (photons that never enter
