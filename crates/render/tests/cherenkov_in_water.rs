@@ -240,11 +240,11 @@ fn beam_in_a_water_tank_reaches_the_screen_attenuated_by_the_water_per_band() {
         // each render's band against its closed form, within 1 % plus 4 deviations of the wavelength
         // estimator (which the ratio cancels but an absolute value keeps).
         for (got_abs, want_abs, spectrum) in [(got_w[c], ew, &sp.water), (got_b[c], eb, &sp.bare)] {
-            let mut var_abs = 0.0;
-            for i in 0..sp.lambda.len() {
-                let g = spectrum[i][c] / want_abs;
-                var_abs += g * g / wavelength_pdf(sp.lambda[i]) * 0.1;
-            }
+            let var_abs: f64 = spectrum
+                .iter()
+                .zip(&sp.lambda)
+                .map(|(f, &l)| (f[c] / want_abs).powi(2) / wavelength_pdf(l) * 0.1)
+                .sum();
             let sd_abs = ((var_abs - 1.0).max(0.0) / (4 * ITERATIONS) as f64).sqrt();
             let e = got_abs / want_abs - 1.0;
             eprintln!(
