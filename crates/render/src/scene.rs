@@ -176,21 +176,7 @@ impl RenderScene {
             .iter()
             .filter(|l| matches!(l, Light::Cherenkov(c) if c.connection_input().is_none()))
             .count();
-        let in_media = if self.has_media() {
-            self.lights
-                .iter()
-                .filter(|l| matches!(l, Light::Cherenkov(_)))
-                .count()
-        } else {
-            0
-        };
-        if integrator == "path" && in_media > 0 {
-            vec![format!(
-                "the volumetric path tracer (this scene has participating media) does not connect to \
-                 Cherenkov cones yet: {in_media} Cherenkov light(s) stay black; render it with \
-                 --integrator sppm"
-            )]
-        } else if integrator == "path" && off_cone == 0 && self.cherenkov_inside_dielectrics() > 0 {
+        if integrator == "path" && off_cone == 0 && self.cherenkov_inside_dielectrics() > 0 {
             let n = self.cherenkov_inside_dielectrics();
             vec![format!(
                 "the path tracer reaches the light of {n} Cherenkov light(s) inside dielectrics only \

@@ -196,6 +196,59 @@ fn image_xyz(img: &cherenkov_film::Image) -> [f64; 3] {
     s.map(|v| v / img.pixels.len() as f64)
 }
 
+/// Asserts that a rendered band value `got` equals the band of `spectrum` (per 0.1 nm) within 1 %
+/// plus 4 deviations of the wavelength estimator over `draws` wavelength samples.
+fn check_absolute(
+    band: &str,
+    c: usize,
+    got: f64,
+    spectrum: &[[f64; 3]],
+    lambda: &[f64],
+    draws: u64,
+) {
+    let want: f64 = spectrum.iter().map(|f| f[c] * 0.1).sum();
+    let var: f64 = spectrum
+        .iter()
+        .zip(lambda)
+        .map(|(f, &l)| (f[c] / want).powi(2) / wavelength_pdf(l) * 0.1)
+        .sum();
+    let sd = ((var - 1.0).max(0.0) / draws as f64).sqrt();
+    let e = got / want - 1.0;
+    eprintln!(
+        "band {band}: absolute {got:.5e} vs {want:.5e}: {:+.2} % (sd {:.2} %)",
+        100.0 * e,
+        100.0 * sd
+    );
+    assert!(
+        e.abs() < 0.01 + 4.0 * sd,
+        "band {band}: absolute {got} vs closed form {want}"
+    );
+}
+
+/// The volumetric path tracer reaches the same light by connecting the screen to the cone
+/// (docs/media.md, "Cherenkov light inside media"): its shadow leg through the water takes the
+/// transmittance exp(-S (a + b) s) in closed form, so each band must equal the closed form itself,
+/// absolutely (1 % plus the wavelength noise of its 4 wavelengths per sample). Before the path
+/// tracer connected in media it rendered this scene black.
+#[test]
+fn path_tracer_connects_through_the_water_to_the_closed_form_per_band() {
+    const SPP: u32 = 512;
+    let desc = scene_from_str(&scene_text(true), Path::new("."));
+    let scene = build(&desc);
+    let got = image_xyz(&path(&scene, SPP, 1, 3));
+    let sp = spectra();
+    for (c, band) in ["X", "Y", "Z"].iter().enumerate() {
+        check_absolute(
+            band,
+            c,
+            got[c],
+            &sp.water,
+            &sp.lambda,
+            4 * (SPP * W * H) as u64,
+        );
+    }
+}
+
 #[test]
 fn beam_in_a_water_tank_reaches_the_screen_attenuated_by_the_water_per_band() {
     let render = |water: bool| {
@@ -239,22 +292,14 @@ fn beam_in_a_water_tank_reaches_the_screen_attenuated_by_the_water_per_band() {
         // Absolute values too, not only their ratio (a factor shared by both renders cancels in it):
         // each render's band against its closed form, within 1 % plus 4 deviations of the wavelength
         // estimator (which the ratio cancels but an absolute value keeps).
-        for (got_abs, want_abs, spectrum) in [(got_w[c], ew, &sp.water), (got_b[c], eb, &sp.bare)] {
-            let var_abs: f64 = spectrum
-                .iter()
-                .zip(&sp.lambda)
-                .map(|(f, &l)| (f[c] / want_abs).powi(2) / wavelength_pdf(l) * 0.1)
-                .sum();
-            let sd_abs = ((var_abs - 1.0).max(0.0) / (4 * ITERATIONS) as f64).sqrt();
-            let e = got_abs / want_abs - 1.0;
-            eprintln!(
-                "band {band}: absolute {got_abs:.5e} vs {want_abs:.5e}: {:+.2} % (sd {:.2} %)",
-                100.0 * e,
-                100.0 * sd_abs
-            );
-            assert!(
-                e.abs() < 0.01 + 4.0 * sd_abs,
-                "band {band}: absolute {got_abs} vs closed form {want_abs}"
+        for (got_abs, spectrum) in [(got_w[c], &sp.water), (got_b[c], &sp.bare)] {
+            check_absolute(
+                band,
+                c,
+                got_abs,
+                spectrum,
+                &sp.lambda,
+                4 * ITERATIONS as u64,
             );
         }
         assert!(4.0 * sd < 0.01, "band {band}: the test cannot resolve 1 %");

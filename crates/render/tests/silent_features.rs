@@ -89,9 +89,15 @@ fn cherenkov_light_in_a_scene_with_media_says_what_it_cannot_do_yet() {
     let desc = scene_from_str(&text, Path::new("."));
     let scene = build(&desc);
     assert!(scene.has_media());
+    // The path tracer connects to the cones in media (docs/media.md); what it says is what it says
+    // without the fog: it reaches the light inside the sphere through one flat face at most.
     let w = scene.integrator_warnings("path");
     assert_eq!(w.len(), 1, "{w:?}");
-    assert!(w[0].contains("media") && w[0].contains("sppm"), "{}", w[0]);
+    assert!(
+        w[0].contains("dielectrics") && !w[0].contains("media") && w[0].contains("sppm"),
+        "{}",
+        w[0]
+    );
     // SPPM's connection is not there in media yet: photons render the light, and it says so.
     let o = Overrides {
         integrator: Some("sppm".into()),

@@ -9,10 +9,11 @@
 //! `max_depth` counts scattering events in media and at surfaces; interfaces do not count.
 
 use super::path::PathStats;
-use crate::light::sampling::ShadingPoint;
+use crate::light::sampling::{connect, Legs, Receiver, ShadingPoint};
 use crate::light::{Light, LightContext};
 use crate::medium::{
-    mis_mean, sample_interaction, MediumEvent, MediumId, PathWeights, PhaseFunction, ShadowWeights,
+    mis_mean, sample_interaction, transmittance, MediumEvent, MediumId, PathWeights, PhaseFunction,
+    ShadowWeights,
 };
 use crate::sampler::Sampler;
 use crate::scene::{RenderScene, MAX_INTERFACE_CROSSINGS};
@@ -29,16 +30,6 @@ struct Vertex {
     ctx: LightContext,
     /// Reached by a specular lobe or the camera: emitters count fully.
     specular: bool,
-}
-
-/// What scatters light at a path vertex: a surface's BSDF or a medium's phase function.
-enum Scatterer<'a> {
-    Surface(&'a ShadingPoint<'a>),
-    Medium {
-        p: Vec3,
-        wo: Vec3,
-        phase: PhaseFunction,
-    },
 }
 
 /// Radiance arriving along `ray` (which starts in the camera's medium) at the path's wavelengths.
@@ -77,7 +68,7 @@ pub fn li(
                     break;
                 }
                 depth += 1;
-                let at = Scatterer::Medium { p, wo: -d, phase };
+                let at = Receiver::Medium { p, wo: -d, phase };
                 l += sample_ld(scene, &at, medium, &pw, w, sampler, stats);
                 let Some(next) = phase_bounce(p, -d, phase, sampler, &mut pw) else {
                     break;
@@ -190,7 +181,7 @@ fn surface_bounce(
     if bsdf.flags().has_non_specular() {
         *l += sample_ld(
             scene,
-            &Scatterer::Surface(&sp),
+            &Receiver::Surface(&sp),
             medium,
             pw,
             w,
@@ -268,7 +259,7 @@ fn emitted(
     if depth == 0 || prev.specular {
         return pw.beta * le / mis_mean(pw.r_u, w);
     }
-    let light_pdf = scene.light_sampler.pmf(hit.light as usize)
+    let light_pdf = scene.nee_lights().sampler.pmf(hit.light as usize)
         * scene
             .geometry
             .pdf_toward(hit.prim, prev.ctx.p, hit.p, hit.ng);
@@ -294,7 +285,7 @@ fn escaped(
         if depth == 0 || prev.specular {
             l += pw.beta * le / mis_mean(pw.r_u, w);
         } else {
-            let light_pdf = scene.light_sampler.pmf(i)
+            let light_pdf = scene.nee_lights().sampler.pmf(i)
                 * light.pdf_li(&scene.geometry, &prev.ctx, dir, prev.ctx.p, dir);
             l += pw.beta * le / mis_mean(pw.r_u + pw.r_l * light_pdf, w);
         }
@@ -305,9 +296,11 @@ fn escaped(
 /// Next-event estimation at a surface or medium vertex: one light sample, its shadow ray through
 /// media and interfaces, weighted by the balance heuristic against BSDF / phase sampling over the
 /// hero wavelengths (pbrt-v4's `SampleLd` in volpath). `medium` is the medium the path arrived in.
+/// A Cherenkov light is reached by connecting to its cones ([`connect`]), attenuated by the media
+/// on the way ([`MediaLegs`]); it is a delta light, so its sample has no MIS against scattering.
 fn sample_ld(
     scene: &RenderScene,
-    at: &Scatterer,
+    at: &Receiver,
     medium: MediumId,
     pw: &PathWeights,
     w: &SampledWavelengths,
@@ -316,30 +309,43 @@ fn sample_ld(
 ) -> SampledSpectrum {
     let (u, u2) = (sampler.get_1d(), sampler.get_2d());
     let zero = SampledSpectrum::zero();
-    let Some((idx, pmf)) = scene.light_sampler.sample(u) else {
+    let nee = scene.nee_lights();
+    let Some((idx, pmf)) = nee.sampler.sample(u) else {
         return zero;
     };
     let light = &scene.lights[idx];
     if !light.reachable_by_nee() {
-        return zero;
+        let Some(connector) = nee.connectors[idx].as_ref() else {
+            return zero;
+        };
+        let mut legs = MediaLegs { medium, sampler };
+        let mut shadow_rays = 0;
+        let l = connect(
+            scene,
+            connector,
+            at,
+            &mut legs,
+            pw.beta,
+            pmf,
+            (u2, 0.0),
+            w,
+            &mut shadow_rays,
+            true,
+        );
+        stats.shadow_rays += shadow_rays;
+        return l.map_or(zero, |l| l / mis_mean(pw.r_u, w));
     }
-    let ctx = match at {
-        Scatterer::Surface(sp) => sp.light_context(),
-        Scatterer::Medium { p, .. } => LightContext {
-            p: *p,
-            ng: Vec3::ZERO,
-        },
-    };
+    let ctx = at.light_context();
     let Some(ls) = light.sample_li(&scene.geometry, &ctx, u2, w) else {
         return zero;
     };
     let (f, scatter_pdf, ray_medium) = match at {
-        Scatterer::Surface(sp) => (
+        Receiver::Surface(sp) => (
             sp.bsdf.f(sp.wo, ls.wi, TransportMode::Radiance) * ls.wi.dot(sp.hit.ns).abs(),
             sp.bsdf.pdf(sp.wo, ls.wi, TransportMode::Radiance),
             scene.medium_after(sp.hit, ls.wi, medium),
         ),
-        Scatterer::Medium { wo, phase, .. } => (phase.p(*wo, ls.wi), phase.pdf(*wo, ls.wi), medium),
+        Receiver::Medium { wo, phase, .. } => (phase.p(*wo, ls.wi), phase.pdf(*wo, ls.wi), medium),
     };
     if f.is_black() {
         return zero;
@@ -358,4 +364,69 @@ fn sample_ld(
         mis_mean(r_l + r_u, w)
     };
     pw.beta * f * sw.tr * ls.l / denom
+}
+
+/// The legs of a connection to a Cherenkov cone in a scene with media: each wavelength's
+/// transmittance estimate on its own ([`RenderScene::transmittance_between`]: exact in homogeneous
+/// media, ratio tracking in grids), through the media and null interfaces between the receiver and
+/// the emitting point. The connection's pdf does not depend on the hero wavelength, so the
+/// estimates need no spectral MIS of their own; the path's is `mis_mean(r_u)`.
+struct MediaLegs<'a> {
+    /// The medium the path arrived in at the receiver.
+    medium: MediumId,
+    sampler: &'a mut Sampler,
+}
+
+impl MediaLegs<'_> {
+    /// The medium a leg from the receiver leaves into, along `wi`.
+    fn leaving(&self, scene: &RenderScene, rx: &Receiver, wi: Vec3) -> MediumId {
+        match rx {
+            Receiver::Surface(sp) => scene.medium_after(sp.hit, wi, self.medium),
+            Receiver::Medium { .. } => self.medium,
+        }
+    }
+}
+
+impl Legs for MediaLegs<'_> {
+    fn direct(
+        &mut self,
+        scene: &RenderScene,
+        rx: &Receiver,
+        x: Vec3,
+        w: &SampledWavelengths,
+    ) -> SampledSpectrum {
+        let ctx = rx.light_context();
+        let medium = self.leaving(scene, rx, x - ctx.p);
+        scene.transmittance_between(ctx.p, ctx.ng, medium, x, w, self.sampler)
+    }
+
+    fn through_face(
+        &mut self,
+        scene: &RenderScene,
+        rx: &Receiver,
+        (y, e): (Vec3, Vec3),
+        face: &SurfaceHit,
+        (w, k): (&SampledWavelengths, usize),
+    ) -> f32 {
+        let ctx = rx.light_context();
+        let outside = self.leaving(scene, rx, y - ctx.p);
+        let inside = scene.medium_after(face, y - ctx.p, outside);
+        let mut tr = 1.0;
+        for (m, from, to) in [(outside, ctx.p, y), (inside, e, y)] {
+            let Some(m) = scene.medium(m) else {
+                continue;
+            };
+            let len = (to - from).length();
+            if !(len > 0.0) {
+                continue;
+            }
+            let mut sw = ShadowWeights::new();
+            let seg = (from, (to - from) / len, len);
+            if !transmittance(m, seg, w, self.sampler, &mut sw) {
+                return 0.0;
+            }
+            tr *= sw.tr[k];
+        }
+        tr
+    }
 }

@@ -12,6 +12,7 @@
 use super::{Light, LightContext};
 use crate::cherenkov::Connector;
 use crate::distribution::Distribution1D;
+use crate::medium::PhaseFunction;
 use crate::sampler::Sampler;
 use crate::scene::RenderScene;
 use cherenkov_core::interaction::NONE;
@@ -213,7 +214,8 @@ fn sample_ld_from(
         return connect(
             scene,
             connector,
-            sp,
+            &Receiver::Surface(sp),
+            &mut Unattenuated,
             beta,
             pmf,
             (u_light2, 0.0),
@@ -274,7 +276,8 @@ pub fn connect_cherenkov(
     connect(
         scene,
         c,
-        sp,
+        &Receiver::Surface(sp),
+        &mut Unattenuated,
         one,
         pmf,
         (u, near),
@@ -285,17 +288,131 @@ pub fn connect_cherenkov(
     .unwrap_or_default()
 }
 
-/// The connection of `sp` to the cones of one Cherenkov light, chosen with probability `pmf`:
-/// `beta * f * |cos| * E / (pmf * segment pmf)` over the wavelengths of `w`, each from its own
-/// emitting point, with one shadow ray per distinct point; the segment is chosen with `u`, and
-/// points nearer than `near` are left out. With `refract` (the path tracer) it adds the light
-/// through one flat dielectric face ([`through_interface`]).
+/// A point that a connection to the cones lights: a surface point with its BSDF, or a scattering
+/// point in a medium with its phase function.
+#[derive(Clone, Copy)]
+pub enum Receiver<'a> {
+    /// A surface point.
+    Surface(&'a ShadingPoint<'a>),
+    /// A scattering point in a medium; `wo` points back along the arriving path.
+    Medium {
+        /// The point.
+        p: Vec3,
+        /// Unit direction back along the arriving path.
+        wo: Vec3,
+        /// The phase function there.
+        phase: PhaseFunction,
+    },
+}
+
+impl Receiver<'_> {
+    /// The point as lights see it (position, and geometric normal: zero in a medium).
+    #[inline]
+    pub fn light_context(&self) -> LightContext {
+        match self {
+            Receiver::Surface(sp) => sp.light_context(),
+            Receiver::Medium { p, .. } => LightContext {
+                p: *p,
+                ng: Vec3::ZERO,
+            },
+        }
+    }
+
+    /// The share of light arriving along the unit direction `wi` that is scattered toward the
+    /// viewer: the BSDF times |cos| against the shading normal, or the phase function.
+    #[inline]
+    pub fn scatter(&self, wi: Vec3) -> SampledSpectrum {
+        match self {
+            Receiver::Surface(sp) => {
+                sp.bsdf.f(sp.wo, wi, TransportMode::Radiance) * wi.dot(sp.hit.ns).abs()
+            }
+            Receiver::Medium { wo, phase, .. } => phase.p(*wo, wi),
+        }
+    }
+
+    /// Whether the point scatters light from a connection at all (a surface needs a non-specular
+    /// lobe; a medium always does).
+    #[inline]
+    fn can_scatter(&self) -> bool {
+        match self {
+            Receiver::Surface(sp) => sp.bsdf.flags().has_non_specular(),
+            Receiver::Medium { .. } => true,
+        }
+    }
+}
+
+/// What happens to connected light on its way from the emitting point to the receiver: the
+/// shadow test, and the transmittance of the media it crosses.
+pub trait Legs {
+    /// Transmittance of the straight leg from the receiver `rx` to the emitting point `x` at each
+    /// wavelength; zero if a surface blocks it.
+    fn direct(
+        &mut self,
+        scene: &RenderScene,
+        rx: &Receiver,
+        x: Vec3,
+        w: &SampledWavelengths,
+    ) -> SampledSpectrum;
+
+    /// Transmittance at wavelength `k` of the two legs of a connection through the flat face
+    /// `face`: from the receiver to the crossing point `y`, and from the emitting point `e` inside
+    /// the face's dielectric to `y`. The caller has checked that neither leg is blocked.
+    fn through_face(
+        &mut self,
+        scene: &RenderScene,
+        rx: &Receiver,
+        legs: (Vec3, Vec3),
+        face: &SurfaceHit,
+        at: (&SampledWavelengths, usize),
+    ) -> f32;
+}
+
+/// Legs in a scene without participating media: a shadow ray, and no attenuation.
+pub struct Unattenuated;
+
+impl Legs for Unattenuated {
+    #[inline]
+    fn direct(
+        &mut self,
+        scene: &RenderScene,
+        rx: &Receiver,
+        x: Vec3,
+        _: &SampledWavelengths,
+    ) -> SampledSpectrum {
+        let ctx = rx.light_context();
+        if scene.occluded(&spawn_ray_to(ctx.p, ctx.ng, x)) {
+            SampledSpectrum::zero()
+        } else {
+            SampledSpectrum::one()
+        }
+    }
+
+    #[inline]
+    fn through_face(
+        &mut self,
+        _: &RenderScene,
+        _: &Receiver,
+        _: (Vec3, Vec3),
+        _: &SurfaceHit,
+        _: (&SampledWavelengths, usize),
+    ) -> f32 {
+        1.0
+    }
+}
+
+/// The connection of `rx` to the cones of one Cherenkov light, chosen with probability `pmf`:
+/// `beta * f * T * E / (pmf * segment pmf)` over the wavelengths of `w` (f the receiver's
+/// [`Receiver::scatter`], T the transmittance of `legs`), each from its own emitting point, with one
+/// shadow ray per distinct point; the segment is chosen with `u`, and points nearer than `near` are
+/// left out. With `refract` (the path tracer) it adds the light through one flat dielectric face
+/// ([`through_interface`]).
 #[inline]
 #[allow(clippy::too_many_arguments)]
-fn connect(
+pub fn connect(
     scene: &RenderScene,
     connector: &Connector,
-    sp: &ShadingPoint,
+    rx: &Receiver,
+    legs: &mut dyn Legs,
     beta: SampledSpectrum,
     pmf: f32,
     (u, near): (Vec2, f32),
@@ -303,11 +420,14 @@ fn connect(
     shadow_rays: &mut u64,
     refract: bool,
 ) -> Option<SampledSpectrum> {
-    let p = sp.hit.p;
+    if !rx.can_scatter() {
+        return None;
+    }
+    let p = rx.light_context().p;
     // Light through one flat dielectric face (zero where there is none: scenes without such
     // faces render as before, bit for bit).
     let refracted = if refract {
-        through_interface(scene, connector, sp, (u, near), w, shadow_rays)
+        through_interface(scene, connector, rx, legs, (u, near), w, shadow_rays)
     } else {
         SampledSpectrum::zero()
     };
@@ -340,36 +460,38 @@ fn connect(
         if wi == Vec3::ZERO || (x - p).length_squared() < near * near {
             continue;
         }
-        let f = sp.bsdf.f(sp.wo, wi, TransportMode::Radiance) * wi.dot(sp.hit.ns).abs();
+        let f = rx.scatter(wi);
         if (0..N_WAVELENGTHS).all(|j| !group[j] || !(f[j] > 0.0)) {
             continue;
         }
         *shadow_rays += 1;
-        if scene.occluded(&spawn_ray_to(p, sp.hit.ng, x)) {
+        let tr = legs.direct(scene, rx, x, w);
+        if tr.is_black() {
             continue;
         }
         for j in 0..N_WAVELENGTHS {
             if group[j] {
-                out[j] = f[j] * cs.irradiance[j];
+                out[j] = f[j] * tr[j] * cs.irradiance[j];
             }
         }
     }
     with_refracted((!out.is_black()).then(|| beta * out * (1.0 / (pmf * cs.pmf))))
 }
 
-/// The connection of `sp` to the cones of `connector` through one planar specular interface
+/// The connection of `rx` to the cones of `connector` through one planar specular interface
 /// (`crate::cherenkov::refracted`), not multiplied by the throughput nor divided by the light's
-/// pmf: a segment chosen uniformly with `u` (so every segment that reaches `sp` through the face can
+/// pmf: a segment chosen uniformly with `u` (so every segment that reaches `rx` through the face can
 /// be chosen), a ray toward its midpoint to find the face; if that ray's first hit is a flat face
 /// (shading normal = geometric normal) of a smooth dielectric, the refracted connections at the
-/// carried wavelengths (track in the segment's medium, `sp` taken to be in index 1) are shadow-tested
-/// on both legs (the leg from `sp` must reach the face's plane at the crossing point) and
-/// `f |cos| E / (1 / segments)` is returned. Zero if there is no such face.
+/// carried wavelengths (track in the segment's medium, `rx` taken to be in index 1) are shadow-tested
+/// on both legs (the leg from `rx` must reach the face's plane at the crossing point), attenuated as
+/// `legs` says, and `f T E / (1 / segments)` is returned. Zero if there is no such face.
 #[inline(never)]
 fn through_interface(
     scene: &RenderScene,
     connector: &Connector,
-    sp: &ShadingPoint,
+    rx: &Receiver,
+    legs: &mut dyn Legs,
     (u, near): (Vec2, f32),
     w: &SampledWavelengths,
     shadow_rays: &mut u64,
@@ -384,10 +506,10 @@ fn through_interface(
     // Marginally uniform, whatever the tree's descent did with u.
     let j = (((u.x * 7919.0 + u.y).fract() * count as f32) as usize).min(count - 1);
     let seg = connector.segments()[j];
-    let p = sp.hit.p;
+    let LightContext { p, ng } = rx.light_context();
     let mid = seg.start + seg.dir * (0.5 * seg.length);
     *shadow_rays += 1;
-    let Some(hit) = scene.intersect(&spawn_ray_to(p, sp.hit.ng, mid)) else {
+    let Some(hit) = scene.intersect(&spawn_ray_to(p, ng, mid)) else {
         return out;
     };
     if hit.material == NONE || (hit.ns - hit.ng).length_squared() > 1e-10 {
@@ -415,13 +537,13 @@ fn through_interface(
             if wi == Vec3::ZERO || (e - p).length_squared() < near * near {
                 continue;
             }
-            let f = sp.bsdf.f(sp.wo, wi, TransportMode::Radiance)[k] * wi.dot(sp.hit.ns).abs();
+            let f = rx.scatter(wi)[k];
             if !(f > 0.0) {
                 continue;
             }
             // The leg from p must meet the face's plane at y (not pass beside the face).
             *shadow_rays += 2;
-            let mut to_y = spawn_ray_to(p, sp.hit.ng, y);
+            let mut to_y = spawn_ray_to(p, ng, y);
             to_y.t_max = 1.0 + 1e-3;
             let Some(at) = scene.intersect(&to_y) else {
                 continue;
@@ -438,7 +560,8 @@ fn through_interface(
             if scene.occluded(&leg) {
                 continue;
             }
-            out[k] += f * pt.photons as f32 * count as f32;
+            let tr = legs.through_face(scene, rx, (y, e), &at, (w, k));
+            out[k] += f * tr * pt.photons as f32 * count as f32;
         }
     }
     out
