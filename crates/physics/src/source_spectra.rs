@@ -26,6 +26,78 @@ pub enum BetaShape {
     UniqueFirstForbidden,
 }
 
+/// A beta emitter by name: the endpoint and daughter of its main branch and the branch's shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BetaEmitter {
+    /// The nuclide, as scenes name it (`"Y-90"`).
+    pub name: &'static str,
+    /// Endpoint (Q value of the main branch), MeV.
+    pub endpoint_mev: f64,
+    /// Charge of the daughter nucleus.
+    pub daughter_z: f64,
+    /// The shape of the main branch.
+    pub shape: BetaShape,
+}
+
+/// Beta emitters a scene may name (`"string nuclide"`), main branches only (ENSDF endpoints): the
+/// light nuclides the tests check, the cobalt of activated steel, and the fission products Sr-90, Y-90
+/// and Cs-137 (unique first-forbidden).
+pub const BETA_EMITTERS: &[BetaEmitter] = &[
+    BetaEmitter {
+        name: "H-3",
+        endpoint_mev: 0.018591,
+        daughter_z: 2.0,
+        shape: BetaShape::Allowed,
+    },
+    BetaEmitter {
+        name: "C-14",
+        endpoint_mev: 0.156476,
+        daughter_z: 7.0,
+        shape: BetaShape::Allowed,
+    },
+    BetaEmitter {
+        name: "P-32",
+        endpoint_mev: 1.71066,
+        daughter_z: 16.0,
+        shape: BetaShape::Allowed,
+    },
+    BetaEmitter {
+        name: "Co-60",
+        endpoint_mev: 0.3179,
+        daughter_z: 28.0,
+        shape: BetaShape::Allowed,
+    },
+    BetaEmitter {
+        name: "Sr-90",
+        endpoint_mev: 0.5459,
+        daughter_z: 39.0,
+        shape: BetaShape::UniqueFirstForbidden,
+    },
+    BetaEmitter {
+        name: "Y-90",
+        endpoint_mev: 2.2788,
+        daughter_z: 40.0,
+        shape: BetaShape::UniqueFirstForbidden,
+    },
+    BetaEmitter {
+        name: "Cs-137",
+        endpoint_mev: 0.514,
+        daughter_z: 56.0,
+        shape: BetaShape::UniqueFirstForbidden,
+    },
+];
+
+/// The names of [`BETA_EMITTERS`], in their order.
+pub const BETA_EMITTER_NAMES: &[&str] =
+    &["H-3", "C-14", "P-32", "Co-60", "Sr-90", "Y-90", "Cs-137"];
+
+/// The beta emitter called `name` (case-insensitive), if [`BETA_EMITTERS`] has it.
+pub fn beta_emitter(name: &str) -> Option<&'static BetaEmitter> {
+    BETA_EMITTERS
+        .iter()
+        .find(|e| e.name.eq_ignore_ascii_case(name))
+}
+
 /// A tabulated kinetic-energy spectrum on [0, T_max] with its cumulative distribution, for sampling.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnergySpectrum {
@@ -108,6 +180,11 @@ impl EnergySpectrum {
         EnergySpectrum::tabulate(compton_edge_mev(k_mev), |t| {
             klein_nishina_dsigma_dt(k_mev, t)
         })
+    }
+
+    /// The probability of a kinetic energy in [`lo_mev`, `hi_mev`] (from the tabulated distribution).
+    pub fn probability_between(&self, lo_mev: f64, hi_mev: f64) -> f64 {
+        (self.cdf_at(hi_mev) - self.cdf_at(lo_mev)).max(0.0)
     }
 
     /// Mean kinetic energy in MeV.
@@ -276,6 +353,27 @@ mod tests {
             "{frac} vs {}",
             s.fraction_above(0.5)
         );
+    }
+
+    #[test]
+    fn named_emitters_have_their_names_and_spectra() {
+        assert_eq!(BETA_EMITTERS.len(), BETA_EMITTER_NAMES.len());
+        for (e, name) in BETA_EMITTERS.iter().zip(BETA_EMITTER_NAMES) {
+            assert_eq!(e.name, *name);
+            assert_eq!(beta_emitter(&name.to_lowercase()), Some(e));
+            let s = EnergySpectrum::beta(e.endpoint_mev, e.daughter_z, e.shape).unwrap();
+            assert!(s.mean_mev() > 0.2 * e.endpoint_mev && s.mean_mev() < 0.5 * e.endpoint_mev);
+            assert!((s.probability_between(0.0, e.endpoint_mev) - 1.0).abs() < 1e-12);
+        }
+        // Sr-90's evaluated mean energy is 195.8 keV (unique first-forbidden, Z = 39).
+        let sr = beta_emitter("Sr-90").unwrap();
+        let s = EnergySpectrum::beta(sr.endpoint_mev, sr.daughter_z, sr.shape).unwrap();
+        assert!(
+            (s.mean_mev() / 0.1958 - 1.0).abs() < 0.05,
+            "{}",
+            s.mean_mev()
+        );
+        assert!(beta_emitter("U-235").is_none());
     }
 
     #[test]

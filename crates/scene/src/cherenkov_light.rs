@@ -14,6 +14,7 @@
 use crate::description::{Loc, ParamValue, Warning};
 use crate::error::SceneError;
 use crate::params::Params;
+use cherenkov_physics::source_spectra::{beta_emitter, BetaShape, BETA_EMITTER_NAMES};
 use cherenkov_physics::{Particle, PARTICLE_NAMES};
 use std::path::{Path, PathBuf};
 
@@ -51,6 +52,30 @@ pub enum SurfaceDirection {
     Cosine,
     /// Uniform over the outward hemisphere.
     Uniform,
+    /// Uniform over the whole sphere: a source on the surface that sends particles both ways (half of
+    /// them into the shape, where an opaque shape absorbs them).
+    Isotropic,
+}
+
+/// The kinetic energies of a light's particles: one, or a spectrum sampled per track.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EnergySpectrumDesc {
+    /// Every particle has the light's `kinetic_energy_mev`.
+    Mono,
+    /// A beta spectrum (electrons, or positrons for beta+ decay).
+    Beta {
+        /// Endpoint, MeV.
+        endpoint_mev: f64,
+        /// Charge of the daughter nucleus (positive; the sign follows the particle).
+        daughter_z: f64,
+        /// Allowed or unique first-forbidden.
+        shape: BetaShape,
+    },
+    /// Compton electrons knocked out by gammas of one energy (Klein-Nishina).
+    Compton {
+        /// The gammas' energy, MeV.
+        gamma_mev: f64,
+    },
 }
 
 /// A Cherenkov light as the scene describes it, every parameter read and checked (lengths in scene
@@ -60,8 +85,10 @@ pub enum SurfaceDirection {
 pub struct CherenkovLightDesc {
     /// The particle species (mass and charge).
     pub particle: Particle,
-    /// Kinetic energy, MeV.
+    /// Kinetic energy, MeV (every particle's with a `Mono` spectrum).
     pub kinetic_energy_mev: f64,
+    /// The particles' energies: one, or a spectrum drawn from per track.
+    pub spectrum: EnergySpectrumDesc,
     /// Beam origin (light space).
     pub from: [f64; 3],
     /// The point the beam heads for (light space).
@@ -224,6 +251,54 @@ const BETA: ParamSpec = ParamSpec {
     with_tracks: false,
     doc: "speed in units of c, instead of `energy`",
 };
+const SPECTRUM: ParamSpec = ParamSpec {
+    name: "spectrum",
+    ty: "string",
+    default: DefaultValue::Word("mono"),
+    accepts: OneOf(&["mono", "beta", "compton"]),
+    emitters: Both,
+    with_tracks: false,
+    doc: "kinetic energies: all `energy`, a beta spectrum (`nuclide`, or `endpoint` and `daughterz`), or the Compton electrons of gammas of `gammaenergy`; drawn per track",
+};
+const NUCLIDE: ParamSpec = ParamSpec {
+    name: "nuclide",
+    ty: "string",
+    default: DefaultValue::Absent,
+    accepts: OneOf(BETA_EMITTER_NAMES),
+    emitters: Both,
+    with_tracks: false,
+    doc: "the beta emitter of a `beta` spectrum (main branch: its endpoint, daughter and shape)",
+};
+const ENDPOINT: ParamSpec = ParamSpec {
+    name: "endpoint",
+    ty: "float",
+    default: DefaultValue::Absent,
+    accepts: Positive,
+    emitters: Both,
+    with_tracks: false,
+    doc: "endpoint of a `beta` spectrum of allowed shape, MeV (instead of `nuclide`)",
+};
+const DAUGHTERZ: ParamSpec = ParamSpec {
+    name: "daughterz",
+    ty: "integer",
+    default: DefaultValue::Int {
+        beam: 0,
+        surface: 0,
+    },
+    accepts: Within(0.0, 118.0),
+    emitters: Both,
+    with_tracks: false,
+    doc: "charge of the daughter nucleus with `endpoint`, for the Fermi function (0: none)",
+};
+const GAMMAENERGY: ParamSpec = ParamSpec {
+    name: "gammaenergy",
+    ty: "float",
+    default: DefaultValue::Absent,
+    accepts: Positive,
+    emitters: Both,
+    with_tracks: false,
+    doc: "energy of the gammas of a `compton` spectrum, MeV",
+};
 const FROM: ParamSpec = ParamSpec {
     name: "from",
     ty: "point3",
@@ -340,7 +415,7 @@ const SEED: ParamSpec = ParamSpec {
     with_tracks: false,
     doc: "seed of the track sampling (the CLI's `--seed` does not change the tracks)",
 };
-const DIRECTION: ParamSpec = ParamSpec { name: "direction", ty: "string", default: DefaultValue::Word("cosine"), accepts: OneOf(&["cosine", "uniform"]), emitters: Surface, with_tracks: true, doc: "directions of particles leaving the surface: cosine-weighted or uniform over the outward hemisphere" };
+const DIRECTION: ParamSpec = ParamSpec { name: "direction", ty: "string", default: DefaultValue::Word("cosine"), accepts: OneOf(&["cosine", "uniform", "isotropic"]), emitters: Surface, with_tracks: true, doc: "directions of particles leaving the surface: cosine-weighted or uniform over the outward hemisphere, or uniform over the sphere (half into the shape)" };
 
 /// Every parameter of the Cherenkov light, in the order docs/cherenkov-light.md lists them.
 pub const PARAMETERS: &[ParamSpec] = &[
@@ -349,6 +424,11 @@ pub const PARAMETERS: &[ParamSpec] = &[
     CHARGE,
     ENERGY,
     BETA,
+    SPECTRUM,
+    NUCLIDE,
+    ENDPOINT,
+    DAUGHTERZ,
+    GAMMAENERGY,
     FROM,
     TO,
     SPREAD,
@@ -559,6 +639,7 @@ pub(crate) fn read(
     let mut r = Reader { p, w, surface };
     let particle = particle(&mut r)?;
     let kinetic_energy_mev = kinetic_energy(&mut r, &particle)?;
+    let spectrum = energy_spectrum(&mut r, &particle)?;
     let (from, to, spread_deg) = if surface {
         ([0.0; 3], [0.0, 0.0, 1.0], 0.0)
     } else {
@@ -571,7 +652,11 @@ pub(crate) fn read(
     let direction = if surface {
         r.choice(
             &DIRECTION,
-            &[SurfaceDirection::Cosine, SurfaceDirection::Uniform],
+            &[
+                SurfaceDirection::Cosine,
+                SurfaceDirection::Uniform,
+                SurfaceDirection::Isotropic,
+            ],
         )?
     } else {
         SurfaceDirection::Cosine
@@ -579,6 +664,7 @@ pub(crate) fn read(
     let mut desc = CherenkovLightDesc {
         particle,
         kinetic_energy_mev,
+        spectrum,
         from,
         to,
         spread_deg,
@@ -663,6 +749,99 @@ fn kinetic_energy(r: &mut Reader, particle: &Particle) -> Result<f64, SceneError
         .map_err(|(s, e)| r.error(s, e.to_string()))
 }
 
+/// The energy spectrum: `mono` (the default), `beta` from a nuclide or an endpoint, or `compton` from
+/// a gamma energy. Parameters of another spectrum than the one chosen are warnings; a spectrum of
+/// electrons for another particle is an error.
+fn energy_spectrum(r: &mut Reader, particle: &Particle) -> Result<EnergySpectrumDesc, SceneError> {
+    let kind = r.choice(&SPECTRUM, &[0u8, 1, 2])?;
+    let nuclide = r.p.string(NUCLIDE.name, r.w);
+    let endpoint = r.float_given(&ENDPOINT)?;
+    let daughter_z = r.int(&DAUGHTERZ)? as f64;
+    let gamma = r.float_given(&GAMMAENERGY)?;
+    let unused = |r: &mut Reader, s: &ParamSpec, why: &str| {
+        if let Some(loc) = r.p.loc(s.name) {
+            r.warn(
+                loc,
+                format!("cherenkov light: \"{}\" is not used {why}", s.name),
+            );
+        }
+    };
+    let electron = particle.mass_mev == Particle::ELECTRON.mass_mev;
+    let spectrum = match kind {
+        0 => {
+            for s in [&NUCLIDE, &ENDPOINT, &DAUGHTERZ, &GAMMAENERGY] {
+                unused(r, s, "without \"string spectrum\"");
+            }
+            return Ok(EnergySpectrumDesc::Mono);
+        }
+        1 => {
+            if !(electron && particle.charge_e.abs() == 1.0) {
+                return Err(r.error(
+                    &SPECTRUM,
+                    "a beta spectrum is of electrons or positrons".to_string(),
+                ));
+            }
+            unused(r, &GAMMAENERGY, "with a beta spectrum");
+            match (nuclide, endpoint) {
+                (Some(_), Some(_)) => {
+                    return Err(r.error(
+                        &ENDPOINT,
+                        "give \"nuclide\" or \"endpoint\", not both".to_string(),
+                    ))
+                }
+                (Some(name), None) => {
+                    let Some(e) = beta_emitter(&name) else {
+                        return Err(r.error(
+                            &NUCLIDE,
+                            format!(
+                                "unknown nuclide '{name}' (expected one of {})",
+                                BETA_EMITTER_NAMES.join(", ")
+                            ),
+                        ));
+                    };
+                    unused(r, &DAUGHTERZ, "with a nuclide");
+                    EnergySpectrumDesc::Beta {
+                        endpoint_mev: e.endpoint_mev,
+                        daughter_z: e.daughter_z,
+                        shape: e.shape,
+                    }
+                }
+                (None, Some(endpoint_mev)) => EnergySpectrumDesc::Beta {
+                    endpoint_mev,
+                    daughter_z,
+                    shape: BetaShape::Allowed,
+                },
+                (None, None) => {
+                    return Err(r.error(
+                        &SPECTRUM,
+                        "a beta spectrum needs \"string nuclide\" or \"float endpoint\""
+                            .to_string(),
+                    ))
+                }
+            }
+        }
+        _ => {
+            if !(electron && particle.charge_e == -1.0) {
+                return Err(r.error(&SPECTRUM, "a Compton spectrum is of electrons".to_string()));
+            }
+            for s in [&NUCLIDE, &ENDPOINT, &DAUGHTERZ] {
+                unused(r, s, "with a Compton spectrum");
+            }
+            let Some(gamma_mev) = gamma else {
+                return Err(r.error(
+                    &SPECTRUM,
+                    "a Compton spectrum needs \"float gammaenergy\"".to_string(),
+                ));
+            };
+            EnergySpectrumDesc::Compton { gamma_mev }
+        }
+    };
+    for s in [&ENERGY, &BETA] {
+        unused(r, s, "with an energy spectrum");
+    }
+    Ok(spectrum)
+}
+
 /// The track file of a beam, resolved against the directory of the scene file that names it; on a
 /// surface light, an error.
 fn track_file(r: &mut Reader) -> Result<Option<PathBuf>, SceneError> {
@@ -706,9 +885,13 @@ fn emission(r: &mut Reader) -> Result<(Sampling, Subluminal), SceneError> {
     Ok((sampling, subluminal))
 }
 
-/// Slowing tracks (a random walk, a track file) use yield sampling and emit nothing below threshold.
+/// Slowing tracks (a random walk, a track file) and tracks of many energies (a spectrum: each straight
+/// track keeps its own beta) use yield sampling and emit nothing below threshold.
 fn slowing_tracks(r: &mut Reader, desc: &mut CherenkovLightDesc) {
-    if desc.transport != Transport::RandomWalk && desc.tracks.is_none() {
+    if desc.transport != Transport::RandomWalk
+        && desc.tracks.is_none()
+        && desc.spectrum == EnergySpectrumDesc::Mono
+    {
         return;
     }
     if desc.sampling == Sampling::Paper {
@@ -807,6 +990,65 @@ mod tests {
             // The location of the parameter (after the directive's and the seed's 40 columns), once.
             assert_eq!((e.loc.line, e.loc.col), (2, 42), "{bad}: {e}");
             assert!(!e.message.contains("c.pbrt"), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn energy_spectra() {
+        let (e, w) = beam("\"string spectrum\" \"beta\" \"string nuclide\" \"Y-90\"");
+        assert!(w.is_empty(), "{w:?}");
+        assert_eq!(
+            e.spectrum,
+            EnergySpectrumDesc::Beta {
+                endpoint_mev: 2.2788,
+                daughter_z: 40.0,
+                shape: BetaShape::UniqueFirstForbidden
+            }
+        );
+        let (e, w) =
+            beam("\"string spectrum\" \"beta\" \"float endpoint\" 1.5 \"integer daughterz\" 20");
+        assert!(w.is_empty(), "{w:?}");
+        assert_eq!(
+            e.spectrum,
+            EnergySpectrumDesc::Beta {
+                endpoint_mev: 1.5,
+                daughter_z: 20.0,
+                shape: BetaShape::Allowed
+            }
+        );
+        let (e, w) =
+            beam("\"string spectrum\" \"compton\" \"float gammaenergy\" 1.333 \"float energy\" 3");
+        assert_eq!(e.spectrum, EnergySpectrumDesc::Compton { gamma_mev: 1.333 });
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].message.contains("\"energy\" is not used"), "{w:?}");
+        // Straight tracks of many energies emit as slowing tracks do: nothing below threshold.
+        let (e, w) = beam("\"string spectrum\" \"compton\" \"float gammaenergy\" 1 \"string subluminal\" \"isotropic\"");
+        assert_eq!(e.subluminal, Subluminal::None);
+        assert_eq!(w.len(), 1, "{w:?}");
+        let (e, w) = beam("\"float gammaenergy\" 1");
+        assert_eq!(e.spectrum, EnergySpectrumDesc::Mono);
+        assert!(w[0].message.contains("without"), "{w:?}");
+        let s = scene("AreaLightSource \"cherenkov\" \"string direction\" \"isotropic\" \"string spectrum\" \"beta\" \"string nuclide\" \"sr-90\"\nShape \"sphere\"").unwrap();
+        let Some(AreaLightDesc::Cherenkov(e)) = &s.shapes[0].area_light else {
+            panic!("a cherenkov area light")
+        };
+        assert_eq!(e.direction, SurfaceDirection::Isotropic);
+        assert!(matches!(e.spectrum, EnergySpectrumDesc::Beta { .. }));
+        for (bad, col) in [
+            ("\"string spectrum\" \"beta\"", 42),
+            ("\"string spectrum\" \"compton\"", 42),
+            ("\"string spectrum\" \"beta\" \"string nuclide\" \"U-235\"", 67),
+            ("\"string spectrum\" \"beta\" \"string nuclide\" \"Y-90\" \"float endpoint\" 2", 91),
+            ("\"string spectrum\" \"beta\" \"float endpoint\" -2", 67),
+            ("\"string spectrum\" \"compton\" \"float gammaenergy\" 0", 70),
+            ("\"string spectrum\" \"gamma\"", 42),
+            ("\"string spectrum\" \"compton\" \"float gammaenergy\" 1 \"string particle\" \"muon\"", 42),
+        ] {
+            let e = scene(&format!(
+                "LightSource \"cherenkov\" \"integer seed\" 1 {bad}"
+            ))
+            .unwrap_err();
+            assert_eq!((e.loc.line, e.loc.col), (2, col), "{bad}: {e}");
         }
     }
 

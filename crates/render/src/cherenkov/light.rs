@@ -78,6 +78,10 @@ struct Inner {
     file: Option<TrackFileContents>,
     /// The smallest and largest index over 360-830 nm per scene medium (slowing tracks' reports).
     n_range: Vec<(f64, f64)>,
+    /// The energy spectrum's name and mean, MeV (reports).
+    spectrum: Option<(String, f64)>,
+    /// Random-walk transport.
+    walked: bool,
 }
 
 /// A light made of particle tracks; cheap to clone (the tracks are shared).
@@ -129,6 +133,10 @@ pub struct SlowingReport {
     pub energy_range_mev: Option<(f64, f64)>,
     /// Photons over 360-830 nm per event (before `scale`).
     pub photons_per_event: f64,
+    /// For a light with an energy spectrum: its name and mean kinetic energy, MeV.
+    pub spectrum: Option<(String, f64)>,
+    /// Whether the particles were walked (else straight tracks, each at its own energy).
+    pub walked: bool,
 }
 
 impl CherenkovLight {
@@ -216,6 +224,19 @@ impl CherenkovLight {
             slowing,
             file,
             n_range,
+            spectrum: super::tracks::energy_spectrum(params).map(|t| {
+                let name = match params.spectrum {
+                    super::EnergySpectrumDesc::Beta { endpoint_mev, .. } => {
+                        format!("beta spectrum (endpoint {endpoint_mev} MeV)")
+                    }
+                    super::EnergySpectrumDesc::Compton { gamma_mev } => {
+                        format!("Compton electrons of {gamma_mev} MeV gammas")
+                    }
+                    super::EnergySpectrumDesc::Mono => String::new(),
+                };
+                (name, t.mean_mev())
+            }),
+            walked: params.transport == super::Transport::RandomWalk,
         };
         let mean = grid
             .midpoints()
@@ -278,6 +299,8 @@ impl CherenkovLight {
                 events,
                 energy_range_mev,
                 photons_per_event: photons / events.max(1) as f64,
+                spectrum: s.spectrum.clone(),
+                walked: s.walked,
             }
         });
         // Straight tracks keep the light's beta.

@@ -25,7 +25,7 @@ pub mod track_file;
 pub mod tracks;
 
 pub use cherenkov_scene::cherenkov_light::{
-    CherenkovLightDesc, Sampling, Subluminal, SurfaceDirection, Transport,
+    CherenkovLightDesc, EnergySpectrumDesc, Sampling, Subluminal, SurfaceDirection, Transport,
 };
 pub use connection::Connector;
 pub use light::{CherenkovLight, TrackReport};

@@ -54,8 +54,14 @@ pub fn track_summary(lights: &[Light], max_lines: usize) -> String {
                     |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
                 let events = if w.from_file {
                     format!("track file: {}, ", plural(w.events, "event"))
-                } else {
+                } else if w.walked {
                     "random walk (an event per particle): ".to_string()
+                } else {
+                    "straight tracks, each at its own energy: ".to_string()
+                };
+                let events = match &w.spectrum {
+                    Some((name, mean)) => format!("{name}, mean {mean:.4} MeV; {events}"),
+                    None => events,
                 };
                 format!(
                     "{events}{} ({}), {energies}, {:.4e} photons per event",

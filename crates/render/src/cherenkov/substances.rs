@@ -47,6 +47,8 @@ pub struct SceneSubstances {
     pub names: Vec<String>,
     roles: Vec<Role>,
     prim_shape: Vec<u32>,
+    /// The material of every scene shape.
+    shape_material: Vec<u32>,
     lo: Vec3,
     hi: Vec3,
     /// Distance beyond a boundary at which the next medium is looked up, scene units.
@@ -141,6 +143,7 @@ impl SceneSubstances {
             names,
             roles,
             prim_shape,
+            shape_material: scene.shapes.iter().map(|s| s.material).collect(),
             lo,
             hi,
             nudge: (extent * 2e-5).max(1e-6),
@@ -153,6 +156,17 @@ impl SceneSubstances {
         self.materials
             .get(medium)
             .unwrap_or(&self.materials[AMBIENT])
+    }
+
+    /// Whether world primitive `prim` absorbs particles (its material is neither a dielectric nor a
+    /// surface particles pass).
+    pub fn absorbs_at(&self, prim: u32) -> bool {
+        let material = self
+            .shape_material
+            .get(self.shape_of(prim) as usize)
+            .copied()
+            .unwrap_or(NONE);
+        self.role(material) == Role::Opaque
     }
 
     fn role(&self, material: u32) -> Role {

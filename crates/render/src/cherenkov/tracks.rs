@@ -1,20 +1,26 @@
 //! Particle tracks, made once at scene build: M particles per emitter, seeded and deterministic, traced by
 //! the physics crate's transport through the scene's media ([`super::media`]), stored compactly.
 //!
+//! A light with an energy spectrum (`"string spectrum"`, docs/cherenkov-light.md) draws each particle's
+//! kinetic energy from it, from a stream of its own keyed by (seed, emitter, particle), so the energies
+//! do not depend on the thread count and the directions are those of a light of one energy; a
+//! particle below threshold is traced (or walked) like any other, emits nothing and counts in the rate.
+//!
 //! A track is cut into segments, one per medium crossed (straight transport keeps beta constant). The
 //! segments of one light are grouped by medium and carry a cumulative length table, so that an emitted
 //! photon picks its segment by one binary search, with no allocation.
 
 use super::slowing::{walk_settings, SlowingTracks};
 use super::substances::{SceneSubstances, Tracker};
-use super::{CherenkovLightDesc, SurfaceDirection, Transport};
+use super::{CherenkovLightDesc, EnergySpectrumDesc, SurfaceDirection, Transport};
 use cherenkov_core::math::{Frame, Vec2, Vec3};
 use cherenkov_core::ray::offset_origin;
 use cherenkov_core::rng::Pcg32;
 use cherenkov_core::sampling::{
-    sample_cosine_hemisphere, sample_uniform_cone, sample_uniform_hemisphere,
+    sample_cosine_hemisphere, sample_uniform_cone, sample_uniform_hemisphere, sample_uniform_sphere,
 };
 use cherenkov_geometry::Geometry;
+use cherenkov_physics::source_spectra::EnergySpectrum;
 use cherenkov_physics::{transport, TrackSegment, TransportSettings};
 use std::ops::Range;
 
@@ -112,12 +118,48 @@ impl TrackSet {
     }
 }
 
+/// The tabulated spectrum a light draws its particles' energies from; `None` for one energy (and for
+/// a spectrum the physics crate cannot tabulate, which the scene crate's checks rule out).
+pub fn energy_spectrum(params: &CherenkovLightDesc) -> Option<EnergySpectrum> {
+    match params.spectrum {
+        EnergySpectrumDesc::Mono => None,
+        EnergySpectrumDesc::Beta {
+            endpoint_mev,
+            daughter_z,
+            shape,
+        } => {
+            // Beta+ decay: the daughter repels the positron.
+            let z = daughter_z * -params.particle.charge_e.signum();
+            EnergySpectrum::beta(endpoint_mev, z, shape)
+        }
+        EnergySpectrumDesc::Compton { gamma_mev } => EnergySpectrum::compton(gamma_mev),
+    }
+}
+
+/// The kinetic energy of particle `k` of an emitter keyed by `key`: drawn from `spectrum` by a stream
+/// of its own, else the light's one energy.
+pub fn particle_energy(
+    params: &CherenkovLightDesc,
+    spectrum: Option<&EnergySpectrum>,
+    key: u64,
+    k: u32,
+) -> f64 {
+    match spectrum {
+        Some(spectrum) => {
+            let mut rng = Pcg32::from_key(&[params.seed, key, k as u64, 0x454e_5247]);
+            spectrum.sample(&mut || rng.next_f64())
+        }
+        None => params.kinetic_energy_mev,
+    }
+}
+
 fn uniform2(rng: &mut Pcg32) -> Vec2 {
     Vec2::new(rng.next_f32(), rng.next_f32())
 }
 
 /// Traces the particles of one emitter; `key` distinguishes emitters in the random streams. Random-walk
-/// transport also gives the slowing tracks that emit.
+/// transport, and straight tracks of a spectrum's many energies (each keeps its own beta), also give the
+/// slowing tracks that emit.
 pub fn trace(
     params: &CherenkovLightDesc,
     source: &Source,
@@ -128,9 +170,10 @@ pub fn trace(
     let cm_per_unit = params.meters_per_unit * 100.0;
     let max_length_cm = params.max_length * cm_per_unit;
     let nudge_cm = media.nudge as f64 * cm_per_unit;
-    let mut slowing = (params.transport == Transport::RandomWalk)
+    let spectrum = energy_spectrum(params);
+    let mut slowing = (params.transport == Transport::RandomWalk || spectrum.is_some())
         .then(|| SlowingTracks::new(&media.indices, cm_per_unit));
-    let settings = if slowing.is_some() {
+    let settings = if params.transport == Transport::RandomWalk {
         walk_settings(&params.particle, &media.indices, max_length_cm, nudge_cm)
     } else {
         let mut s = TransportSettings::straight(max_length_cm);
@@ -178,8 +221,14 @@ pub fn trace(
                 let local = match params.direction {
                     SurfaceDirection::Cosine => sample_cosine_hemisphere(u),
                     SurfaceDirection::Uniform => sample_uniform_hemisphere(u),
+                    SurfaceDirection::Isotropic => sample_uniform_sphere(u),
                 };
                 let d = Frame::from_normal(s.n).from_local(local);
+                // Half of the isotropic particles go into the shape: an opaque one absorbs them
+                // where they start (they count in the rate and emit nothing).
+                if d.dot(s.n) < 0.0 && media.absorbs_at(prims.start + j as u32) {
+                    continue;
+                }
                 (offset_origin(s.p, s.n, d), d)
             }
         };
@@ -194,7 +243,7 @@ pub fn trace(
             &params.particle,
             start_cm,
             dir_d,
-            params.kinetic_energy_mev,
+            particle_energy(params, spectrum.as_ref(), key, k),
             &tracker,
             &settings,
             &mut walk_rng,
