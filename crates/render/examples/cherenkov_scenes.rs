@@ -155,16 +155,20 @@ fn rod_positions() -> Vec<(f64, f64)> {
 fn reactor() -> String {
     let depth = 7.62;
     let water_top = 7.2;
+    let rate = 1e19;
     let mut s = format!(
         "# The paper's figure 6, written by crates/render/examples/cherenkov_scenes.rs: a pool-type research\n\
-         # reactor modelled on the Reed TRIGA Mark I (physics/REFERENCE.md): a {depth} m deep tank of water, 2 m\n\
-         # across, and at its bottom a core of 58 fuel elements (3.7 cm rods, 72 cm long) in hexagonal rings at a\n\
-         # 4.05 cm pitch, inside a graphite reflector. Every rod's 38 cm fuel section emits 1.5 MeV electrons\n\
-         # (beta-decay and Compton electrons) into the water. Seen from above the tank through the water surface.\n\
-         # Transport: \"straight\" (the paper's model, constant beta), tracks cut at 5 mm, short of the 0.71 cm\n\
-         # CSDA range of 1.5 MeV electrons in water (so no more light than they can emit, but at the initial\n\
-         # beta throughout); \"string transport\" \"randomwalk\" slows and scatters them instead.\n\
-         Integrator \"sppm\" \"integer maxdepth\" [ 8 ] \"integer iterations\" [ 32 ] \"integer photonsperiteration\" [ 300000 ]\n\
+         # reactor modelled on the Reed TRIGA Mark I (physics/REFERENCE.md): a {depth} m deep tank filled with\n\
+         # water to {water_top} m, 2 m across, and at its bottom a core of 58 fuel elements (3.7 cm rods, 72 cm long)\n\
+         # in hexagonal rings at a 4.05 cm pitch, inside a graphite reflector. The water is a participating\n\
+         # medium (pure water, Pope & Fry absorption and Morel scattering, with a little turbidity): it\n\
+         # absorbs the red over the 6.3 m up to the surface and scatters the light into a glow around the core.\n\
+         # The electrons are Compton electrons of the 2.223 MeV gammas of neutron capture on hydrogen (a\n\
+         # Klein-Nishina spectrum up to 1.99 MeV), drawn per track and emitted isotropically from every rod's\n\
+         # 38 cm fuel section (half of them into the rod, which absorbs them). Seen from above the tank\n\
+         # through the flat water surface, as in the photograph.\n\
+         # Transport: \"randomwalk\": each electron slows and scatters from its own energy to threshold.\n\
+         Integrator \"sppm\" \"integer maxdepth\" [ 8 ] \"integer iterations\" [ 32 ] \"integer photonsperiteration\" [ 300000 ] \"float radius\" [ 0.02 ]\n\
          Sampler \"independent\" \"integer pixelsamples\" [ 1 ]\n\
          PixelFilter \"box\"\n\
          Film \"rgb\" \"integer xresolution\" [ 256 ] \"integer yresolution\" [ 256 ] \"string filename\" [ \"reactor.exr\" ]\n\
@@ -179,9 +183,11 @@ fn reactor() -> String {
          # The tank: wall and floor.\n\
          AttributeBegin\n    NamedMaterial \"wall\"\n    ReverseOrientation\n    Shape \"cylinder\" \"float radius\" [ 1 ] \"float zmin\" [ 0 ] \"float zmax\" [ {depth} ]\n    ReverseOrientation\n    Shape \"disk\" \"float radius\" [ 1 ]\nAttributeEnd\n\
          # The water, a hair inside the tank.\n\
-         AttributeBegin\n    Material \"dielectric\" \"spectrum eta\" \"water\"\n    {}AttributeEnd\n",
+         MakeNamedMedium \"pool\" \"string type\" \"water\" \"float turbidity\" [ {turbidity} ]\n\
+         AttributeBegin\n    Material \"dielectric\" \"string interior\" \"pool\" \"spectrum eta\" \"water\"\n    {}AttributeEnd\n",
         prism(0.0, 0.0, 0.998, 0.001, water_top, 96),
         eye = depth + 1.5,
+        turbidity = 0.1,
     );
     s += "# The reflector around the core and the lower grid plate.\nAttributeBegin\n    NamedMaterial \"graphite\"\n    Shape \"cylinder\" \"float radius\" [ 0.24 ] \"float zmin\" [ 0.12 ] \"float zmax\" [ 0.9 ]\n    Shape \"cylinder\" \"float radius\" [ 0.34 ] \"float zmin\" [ 0.12 ] \"float zmax\" [ 0.9 ]\n    Translate 0 0 0.9\n    Shape \"disk\" \"float radius\" [ 0.34 ] \"float innerradius\" [ 0.24 ]\nAttributeEnd\n";
     s += "AttributeBegin\n    NamedMaterial \"plate\"\n    Translate 0 0 0.12\n    Shape \"disk\" \"float radius\" [ 0.24 ]\nAttributeEnd\n";
@@ -192,10 +198,11 @@ fn reactor() -> String {
              Shape \"cylinder\" \"float radius\" [ 0.0185 ] \"float zmin\" [ 0 ] \"float zmax\" [ 0.17 ]\n    \
              Shape \"cylinder\" \"float radius\" [ 0.0185 ] \"float zmin\" [ 0.55 ] \"float zmax\" [ 0.72 ]\n    \
              Translate 0 0 0.72\n    Shape \"disk\" \"float radius\" [ 0.0185 ]\n    Translate 0 0 -0.72\n    \
-             AreaLightSource \"cherenkov\" \"string particle\" \"electron\" \"float energy\" [ 1.5 ]\n        \
-             \"integer particles\" [ 200 ] \"string direction\" \"uniform\" \"float maxlength\" [ 0.005 ]\n        \
-             \"string transport\" \"straight\"\n        \
-             \"float rate\" [ 2e18 ] \"integer seed\" [ {i} ]\n    \
+             AreaLightSource \"cherenkov\" \"string particle\" \"electron\"\n        \
+             \"string spectrum\" \"compton\" \"float gammaenergy\" [ 2.223 ]\n        \
+             \"integer particles\" [ 200 ] \"string direction\" \"isotropic\"\n        \
+             \"string transport\" \"randomwalk\"\n        \
+             \"float rate\" [ {rate:e} ] \"integer seed\" [ {i} ]\n    \
              Shape \"cylinder\" \"float radius\" [ 0.0185 ] \"float zmin\" [ 0.17 ] \"float zmax\" [ 0.55 ]\n\
              AttributeEnd\n"
         );

@@ -1,5 +1,6 @@
 //! The shipped Cherenkov scenes parse and build, every one of them with Cherenkov lights that emit and a
-//! stated transport (the straight ones warn where their tracks outrun the CSDA range); in
+//! stated transport (the straight ones warn where their tracks outrun the CSDA range; the reactor's
+//! electrons, drawn from a Compton spectrum, are walked and emit from a participating water); in
 //! cornell-cylinders the particles reach all four targets and no photon comes from the air one (1.5 MeV
 //! electrons are far below air's threshold); the built-in example of `cherenkov render` is
 //! scenes/cornell-beam.pbrt.
@@ -26,9 +27,21 @@ fn shipped_scenes_build_with_emitting_cherenkov_lights() {
     ] {
         let path = root().join(format!("scenes/{name}.pbrt"));
         let text = std::fs::read_to_string(&path).unwrap();
-        // Every shipped scene says which transport it uses.
-        assert!(text.contains("\"string transport\" \"straight\""), "{name}");
-        assert!(text.contains("# Transport: \"straight\""), "{name}");
+        // Every shipped scene says which transport it uses (the reactor's electrons are walked, the
+        // others' tracks are the paper's straight ones).
+        let transport = if name == "reactor" {
+            "randomwalk"
+        } else {
+            "straight"
+        };
+        assert!(
+            text.contains(&format!("\"string transport\" \"{transport}\"")),
+            "{name}"
+        );
+        assert!(
+            text.contains(&format!("# Transport: \"{transport}\"")),
+            "{name}"
+        );
         let desc = cherenkov_scene::parse_file(&path).unwrap();
         let scene = RenderScene::build(&desc).unwrap();
         assert_eq!(scene.warnings.len(), outrun, "{name}: {:?}", scene.warnings);
