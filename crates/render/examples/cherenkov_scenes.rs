@@ -161,8 +161,9 @@ fn reactor() -> String {
          # reactor modelled on the Reed TRIGA Mark I (physics/REFERENCE.md): a {depth} m deep tank filled with\n\
          # water to {water_top} m, 2 m across, and at its bottom a core of 58 fuel elements (3.7 cm rods, 72 cm long)\n\
          # in hexagonal rings at a 4.05 cm pitch, inside a graphite reflector. The water is a participating\n\
-         # medium (pure water, Pope & Fry absorption and Morel scattering, with a little turbidity): it\n\
-         # absorbs the red over the 6.3 m up to the surface and scatters the light into a glow around the core.\n\
+         # medium, pure water (Pope & Fry absorption, Morel scattering; a research pool's water is clean): it\n\
+         # absorbs the red over the 6.3 m up to the surface and scatters a little of the light on its way\n\
+         # (\"float turbidity\" adds suspended particles; even 0.02 per m needs far more photons to converge).\n\
          # The electrons are Compton electrons of the 2.223 MeV gammas of neutron capture on hydrogen (a\n\
          # Klein-Nishina spectrum up to 1.99 MeV), drawn per track and emitted isotropically from every rod's\n\
          # 38 cm fuel section (half of them into the rod, which absorbs them). Seen from above the tank\n\
@@ -187,7 +188,7 @@ fn reactor() -> String {
          AttributeBegin\n    Material \"dielectric\" \"string interior\" \"pool\" \"spectrum eta\" \"water\"\n    {}AttributeEnd\n",
         prism(0.0, 0.0, 0.998, 0.001, water_top, 96),
         eye = depth + 1.5,
-        turbidity = 0.1,
+        turbidity = 0.0,
     );
     s += "# The reflector around the core and the lower grid plate.\nAttributeBegin\n    NamedMaterial \"graphite\"\n    Shape \"cylinder\" \"float radius\" [ 0.24 ] \"float zmin\" [ 0.12 ] \"float zmax\" [ 0.9 ]\n    Shape \"cylinder\" \"float radius\" [ 0.34 ] \"float zmin\" [ 0.12 ] \"float zmax\" [ 0.9 ]\n    Translate 0 0 0.9\n    Shape \"disk\" \"float radius\" [ 0.34 ] \"float innerradius\" [ 0.24 ]\nAttributeEnd\n";
     s += "AttributeBegin\n    NamedMaterial \"plate\"\n    Translate 0 0 0.12\n    Shape \"disk\" \"float radius\" [ 0.24 ]\nAttributeEnd\n";
