@@ -263,4 +263,33 @@ fn beam_in_a_water_tank_reaches_the_screen_attenuated_by_the_water_per_band() {
         // the water) fails by far more than the tolerance.
         assert!(1.0 - want > 0.03, "band {band}: the water barely absorbs");
     }
+    // The colour: the light through the water is bluer (smaller x and y) than the bare Frank-Tamm
+    // light, and its chromaticity is the closed form's.
+    let xy = |v: [f64; 3]| {
+        let s = v[0] + v[1] + v[2];
+        [v[0] / s, v[1] / s]
+    };
+    let band = |spectrum: &[[f64; 3]]| {
+        let mut v = [0.0f64; 3];
+        for f in spectrum {
+            for c in 0..3 {
+                v[c] += f[c] * 0.1;
+            }
+        }
+        v
+    };
+    let (w, b) = (xy(got_w), xy(got_b));
+    let (cw, cb) = (xy(band(&sp.water)), xy(band(&sp.bare)));
+    eprintln!(
+        "chromaticity: through water x {:.4} y {:.4} (closed form {:.4} {:.4}), bare x {:.4} y {:.4} \
+         (closed form {:.4} {:.4})",
+        w[0], w[1], cw[0], cw[1], b[0], b[1], cb[0], cb[1]
+    );
+    assert!(w[0] < b[0] - 0.01 && w[1] < b[1] - 0.01, "{w:?} vs {b:?}");
+    for (got, want) in [(w, cw), (b, cb)] {
+        assert!(
+            (got[0] - want[0]).abs() < 0.003 && (got[1] - want[1]).abs() < 0.003,
+            "{got:?} vs {want:?}"
+        );
+    }
 }
