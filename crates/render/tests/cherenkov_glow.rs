@@ -70,14 +70,20 @@ fn cone() -> (f64, f64) {
 }
 
 fn scene_text() -> String {
+    scene_with(&format!(
+        "\"homogeneous\" \"spectrum sigma_a\" [ 300 0 900 0 ] \"spectrum sigma_s\" [ 300 {SIGMA_S} 900 {SIGMA_S} ]"
+    ))
+}
+
+/// The scene with the medium `medium` (its type and parameters) in the block.
+fn scene_with(medium: &str) -> String {
     let xc = 0.5 * (X0 + X1);
     let hx = 0.5 * (X1 - X0);
     format!(
         "Film \"rgb\" \"integer xresolution\" [ {W} ] \"integer yresolution\" [ {H} ]
          PixelFilter \"box\"
          LookAt {xc} {YC} {Z0}  {xc} 0 {Z0}  0 0 1
-         MakeNamedMedium \"thin\" \"string type\" \"homogeneous\"
-             \"spectrum sigma_a\" [ 300 0 900 0 ] \"spectrum sigma_s\" [ 300 {SIGMA_S} 900 {SIGMA_S} ]
+         MakeNamedMedium \"thin\" \"string type\" {medium}
          MediumInterface \"thin\" \"thin\"
          Camera \"orthographic\" \"float screenwindow\" [ {} {hx} {} {HZ} ]
          WorldBegin
@@ -181,6 +187,120 @@ fn sppm_volume_photons_give_the_single_scattered_glow_of_a_beam() {
         );
         // The deviation is that of independent wavelengths; the iterations' stratified ones do
         // better (measured: both bands within 0.1 %).
+        assert!(sd < 0.02, "band {band}: the test cannot resolve 3 %");
+        assert!(err.abs() < 0.03, "band {band}: {} vs {want}", got[c]);
+    }
+}
+
+/// Turbidity (per m at 550 nm) and scale of the water of the second test.
+const TURBIDITY: f64 = 0.3;
+const WATER_SCALE: f64 = 1.0;
+
+/// The water medium of the physics crate: Pope & Fry's absorption a, Morel's molecular scattering
+/// b_m with its phase function, and particles of `TURBIDITY` with an isotropic phase (g = 0):
+/// L(x, z, lambda) = int dy [b_m p_m(cos) + b_p / (4 pi)] E exp(-(a + b_m + b_p) (rho / sin theta + YC - y)),
+/// cos the scattering angle between the photon's flight and the direction to the camera (+y), all
+/// coefficients times `WATER_SCALE`. The test integrates it at 10 nm steps (linear in between) over the
+/// view rays of 2 x 2 points per pixel.
+#[test]
+fn sppm_volume_photons_give_the_single_scattered_glow_in_turbid_water() {
+    use cherenkov_physics::water_optics::{
+        absorption_per_m, molecular_phase, molecular_scattering_per_m, particle_scattering_per_m,
+    };
+    let desc = scene_from_str(
+        &scene_with(&format!(
+            "\"water\" \"float turbidity\" [ {TURBIDITY} ] \"float g\" [ 0 ] \"float scale\" [ {WATER_SCALE} ]"
+        )),
+        Path::new("."),
+    );
+    assert!(desc.warnings.is_empty(), "{:?}", desc.warnings);
+    let scene = build(&desc);
+    let img = sppm(&scene, &sppm_settings(ITERATIONS, PHOTONS, 0.005, 1, 7));
+    let (cos_t, sin_t) = cone();
+    let cot = cos_t / sin_t;
+    let k = RATE * 2.0 * PI * ALPHA * sin_t * sin_t * 1e-9 * HC / (2.0 * PI * sin_t);
+    // L lambda^3 on a 10 nm grid over 360-830 nm, averaged over the window.
+    let grid: Vec<f64> = (0..=47).map(|i| 360.0 + 10.0 * i as f64).collect();
+    let coef: Vec<(f64, f64, f64)> = grid
+        .iter()
+        .map(|&l| {
+            let (a, bm, bp) = (
+                absorption_per_m(l),
+                molecular_scattering_per_m(l),
+                particle_scattering_per_m(l, TURBIDITY),
+            );
+            (
+                WATER_SCALE * bm,
+                WATER_SCALE * bp,
+                WATER_SCALE * (a + bm + bp),
+            )
+        })
+        .collect();
+    let mut l3 = vec![0.0f64; grid.len()];
+    let (nx, nz, steps) = (W * 2, H * 2, 4000);
+    let h = (YC + HALF) / steps as f64;
+    for j in 0..nz {
+        for i in 0..nx {
+            let x = X0 + (X1 - X0) * (i as f64 + 0.5) / nx as f64;
+            let z = Z0 - HZ + 2.0 * HZ * (j as f64 + 0.5) / nz as f64;
+            for s in 0..steps {
+                let y = -HALF + (s as f64 + 0.5) * h;
+                let rho = (x * x + y * y).sqrt();
+                if !(A..=B).contains(&(z - rho * cot)) {
+                    continue;
+                }
+                let cos = y * sin_t / rho;
+                let pm = molecular_phase(cos);
+                let d = rho / sin_t + YC - y;
+                for (g, &(bm, bp, c)) in coef.iter().enumerate() {
+                    l3[g] += (bm * pm + bp / (4.0 * PI)) * k / rho * (-c * d).exp() * h;
+                }
+            }
+        }
+    }
+    for v in &mut l3 {
+        *v /= (nx * nz) as f64;
+    }
+    let at = |lambda: f64| {
+        let t = ((lambda - 360.0) / 10.0).clamp(0.0, 46.999);
+        let g = t as usize;
+        l3[g] + (t - g as f64) * (l3[g + 1] - l3[g])
+    };
+    let steps_l = 4700;
+    let y_integral: f64 = (0..steps_l)
+        .map(|i| cie_xyz(360.0 + (i as f32 + 0.5) * 0.1)[1] as f64 * 0.1)
+        .sum();
+    let mut got = [0.0f64; 3];
+    for p in &img.pixels {
+        let xyz = linear_srgb_to_xyz(*p);
+        for c in 0..3 {
+            got[c] += xyz[c] as f64 / img.pixels.len() as f64;
+        }
+    }
+    for (c, band) in [(1, "Y"), (2, "Z")] {
+        let f = |i: usize| {
+            let lambda = 360.0 + (i as f64 + 0.5) * 0.1;
+            let l = lambda * 1e-9;
+            (
+                lambda,
+                cie_xyz(lambda as f32)[c] as f64 * at(lambda) / (l * l * l) / y_integral,
+            )
+        };
+        let want: f64 = (0..steps_l).map(|i| f(i).1 * 0.1).sum();
+        let var: f64 = (0..steps_l)
+            .map(|i| {
+                let (lambda, v) = f(i);
+                (v / want).powi(2) / wavelength_pdf(lambda) * 0.1
+            })
+            .sum();
+        let sd = ((var - 1.0).max(0.0) / (4 * ITERATIONS) as f64).sqrt();
+        let err = got[c] / want - 1.0;
+        eprintln!(
+            "turbid water glow {band}: SPPM {:.5e}, single scattering {want:.5e}: {:+.2} % (wavelength sd {:.2} %)",
+            got[c],
+            100.0 * err,
+            100.0 * sd
+        );
         assert!(sd < 0.02, "band {band}: the test cannot resolve 3 %");
         assert!(err.abs() < 0.03, "band {band}: {} vs {want}", got[c]);
     }
