@@ -898,7 +898,7 @@ fn slowing_tracks(r: &mut Reader, desc: &mut CherenkovLightDesc) {
         let loc = r.loc(&SAMPLING);
         r.warn(
             loc,
-            "paper sampling assumes straight tracks; slowing tracks use yield sampling".to_string(),
+            "paper sampling assumes straight tracks of one energy; slowing tracks and energy spectra use yield sampling".to_string(),
         );
         desc.sampling = Sampling::Yield;
     }
@@ -908,7 +908,7 @@ fn slowing_tracks(r: &mut Reader, desc: &mut CherenkovLightDesc) {
             let loc = r.loc(&SUBLUMINAL);
             r.warn(
                 loc,
-                "slowing tracks emit nothing below threshold".to_string(),
+                "slowing tracks and energy spectra emit nothing below threshold".to_string(),
             );
         }
         desc.subluminal = Subluminal::None;
