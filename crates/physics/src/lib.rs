@@ -13,12 +13,13 @@
 //! ```
 //!
 //! Modules, one concept each: [`constants`], [`particle`], [`refractive_index`], [`material`],
-//! [`density_effect`], [`substance`], [`band`], [`frank_tamm`], [`wavelength_sampler`], [`cone`],
+//! [`density_effect`], [`substance`], [`band`], [`frank_tamm`], [`wavelength_sampler`], [`cone`], [`cone_spread`],
 //! [`stopping_power`], [`delta_ray`], [`source_spectra`], [`estar`], [`csda`], [`scattering`], [`mod@transport`], [`rng`],
 //! [`vector`], [`quadrature`], [`yield_table`], [`water_optics`].
 
 pub mod band;
 pub mod cone;
+pub mod cone_spread;
 pub mod constants;
 pub mod csda;
 pub mod delta_ray;
