@@ -60,6 +60,10 @@ pub struct Args {
     /// rest). Default: the scene's "string cherenkovestimator", else photons.
     #[arg(long, value_parser = CherenkovEstimator::parse)]
     pub cherenkov: Option<CherenkovEstimator>,
+    /// Whether the camera sees Cherenkov tracks directly (light traced from the cones to a pinhole
+    /// camera, both integrators): on or off. Default: the scene's "string cherenkovdirect", else on.
+    #[arg(long, value_parser = cherenkov_render::settings::parse_on_off)]
+    pub cherenkov_direct: Option<bool>,
     /// Seed of all random numbers.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -263,6 +267,7 @@ fn render(args: &Args) -> Result<(), String> {
         time_limit: args.time_limit.map(Duration::from_secs_f64),
         threads: args.threads,
         cherenkov: args.cherenkov,
+        cherenkov_direct: args.cherenkov_direct,
     };
     let settings = RenderSettings::from_scene(&scene, &overrides)?;
     warnings.extend(settings.warnings.iter().cloned());

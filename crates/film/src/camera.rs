@@ -163,6 +163,33 @@ impl Camera {
         inside.then_some(raster)
     }
 
+    /// True for a perspective camera without a lens (a pinhole: [`Camera::pinhole_view`] applies).
+    pub fn is_pinhole(&self) -> bool {
+        self.projection == Projection::Perspective && self.lens_radius == 0.0
+    }
+
+    /// For a pinhole perspective camera (lens radius 0), the raster position a world point is seen at
+    /// and the raster area per steradian of arriving directions there, dA_raster / d(omega): a delta
+    /// light of irradiance E (normal to the ray) arriving at the pinhole from that point is a pixel
+    /// value E * dA_raster / d(omega) for a box pixel of unit raster area (pbrt-v4's pinhole We, with
+    /// its cos^4 and the receiver's cos folded into this Jacobian: it is 1 / (A cos^3) for a camera
+    /// without scale, A the pixel's area on the plane z = 1). `None` for orthographic and thin-lens
+    /// cameras, behind the camera and outside the image.
+    pub fn pinhole_view(&self, p_world: Vec3) -> Option<(Vec2, f32)> {
+        if self.projection != Projection::Perspective || self.lens_radius > 0.0 {
+            return None;
+        }
+        let raster = self.project(p_world)?;
+        let p = self.to_camera * (p_world - self.origin);
+        // The camera-space point on z = 1 and its world direction, unnormalised.
+        let c = Vec3::new(p.x / p.z, p.y / p.z, 1.0);
+        let m = (self.to_world * c).length() as f64;
+        let det = self.to_world.determinant().abs() as f64;
+        let pixel = (self.raster_step.x as f64 * self.raster_step.y as f64).abs();
+        let per_sr = m * m * m / (det * pixel);
+        (per_sr.is_finite() && per_sr > 0.0).then_some((raster, per_sr as f32))
+    }
+
     /// World direction of the optical axis (camera +z), unit length.
     pub fn forward(&self) -> Vec3 {
         (self.to_world * Vec3::Z).normalize()
@@ -182,6 +209,39 @@ fn default_screen_window(xres: u32, yres: u32) -> [f64; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pinhole_view_is_the_raster_area_per_solid_angle() {
+        let film = film(64, 48);
+        let mut desc = camera(CameraKind::Perspective { fov: 40.0 });
+        // A rotated and scaled camera: the Jacobian must not assume a pure rotation.
+        let (c, s) = (0.8f64, 0.6f64);
+        desc.transform.m = [
+            [2.0 * c, 0.0, 2.0 * s, 0.3],
+            [0.0, 2.0, 0.0, -0.2],
+            [-2.0 * s, 0.0, 2.0 * c, 1.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ];
+        let cam = Camera::from_scene(&desc, &film).unwrap();
+        for r in [Vec2::new(32.0, 24.0), Vec2::new(3.5, 40.25), Vec2::new(60.0, 2.0)] {
+            let ray = cam.generate_ray(r, Vec2::splat(0.5));
+            let (at, per_sr) = cam.pinhole_view(ray.o + ray.d * 3.0).unwrap();
+            assert!((at - r).length() < 1e-3, "{at:?} {r:?}");
+            // Finite differences of the unit ray directions over a small raster square.
+            let h = 1e-2;
+            let dir = |q: Vec2| cam.generate_ray(q, Vec2::splat(0.5)).d.as_dvec3();
+            let dx = (dir(r + Vec2::new(h, 0.0)) - dir(r - Vec2::new(h, 0.0))) / (2.0 * h as f64);
+            let dy = (dir(r + Vec2::new(0.0, h)) - dir(r - Vec2::new(0.0, h))) / (2.0 * h as f64);
+            let sr_per_raster = dx.cross(dy).length();
+            let rel = per_sr as f64 * sr_per_raster - 1.0;
+            assert!(rel.abs() < 2e-3, "{r:?}: {rel}");
+        }
+        let mut lens = desc.clone();
+        lens.lens_radius = 0.1;
+        lens.focal_distance = 2.0;
+        let thin = Camera::from_scene(&lens, &film).unwrap();
+        assert!(thin.pinhole_view(Vec3::new(0.3, -0.2, 5.0)).is_none());
+    }
     use cherenkov_scene::description::{Loc, Transform};
 
     /// The inverse of the Cornell box header's `Transform`: camera at (0, 1, 6.8) looking down -z.

@@ -67,6 +67,7 @@ fn main() {
         radius_update: RadiusUpdate::Global,
         time_limit: None,
         cherenkov: Default::default(),
+        cherenkov_direct: true,
     };
     let mut film = cherenkov_film::Film::new(&desc.film);
     let t = Instant::now();

@@ -51,6 +51,7 @@ fn main() {
                 max_depth: desc.integrator.max_depth,
                 seed: 0,
                 time_limit: None,
+                cherenkov_direct: true,
             };
             let out = render_path(&scene, &s, &|_| {});
             let secs = out.elapsed.as_secs_f64();
@@ -76,6 +77,7 @@ fn main() {
                 radius_update: RadiusUpdate::Global,
                 time_limit: None,
                 cherenkov: Default::default(),
+                cherenkov_direct: true,
             };
             let t = Instant::now();
             let mut film = cherenkov_film::Film::new(&desc.film);

@@ -64,6 +64,7 @@ fn settings(iterations: u32, photons: u64, seed: u64) -> SppmSettings {
         radius_update: RadiusUpdate::Global,
         time_limit: None,
         cherenkov: Default::default(),
+        cherenkov_direct: true,
     }
 }
 

@@ -82,6 +82,7 @@ fn main() {
         radius_update: RadiusUpdate::Global,
         time_limit: None,
         cherenkov: Default::default(),
+        cherenkov_direct: true,
     };
     let t = Instant::now();
     let mut film = cherenkov_film::Film::new(&desc.film);

@@ -26,6 +26,8 @@ pub struct PathSettings {
     pub seed: u64,
     /// Stop after the last whole pass that ends within this time.
     pub time_limit: Option<Duration>,
+    /// Whether the camera sees Cherenkov tracks directly (`crate::cherenkov::direct_view`).
+    pub cherenkov_direct: bool,
 }
 
 /// What the caller hears while a render runs.
@@ -85,6 +87,9 @@ pub fn render_path_until(
     let per_pass = pass_size(settings.spp);
     let mut done = 0u32;
     let mut last_pass = Duration::ZERO;
+    let direct = settings.cherenkov_direct && crate::cherenkov::direct_view::available(scene);
+    let mut views = vec![vec![[0.0f32; 3]; if direct { film.bounds().area() } else { 0 }]; per_pass as usize];
+    let bounds = film.bounds();
     while done < settings.spp {
         let pass_start = Instant::now();
         if done > 0 && should_stop() {
@@ -98,6 +103,21 @@ pub fn render_path_until(
         }
         let n = per_pass.min(settings.spp - done);
         let first = done;
+        // The tracks seen directly, one view pass per sample index, added to that sample of
+        // every pixel.
+        for (k, v) in views.iter_mut().enumerate().take(n as usize).filter(|_| direct) {
+            v.fill([0.0; 3]);
+            let (w, h) = film.full_resolution();
+            crate::cherenkov::direct_view::add_view(
+                scene,
+                settings.seed,
+                (first + k as u32) as u64,
+                w as u64 * h as u64,
+                film.bounds(),
+                v,
+            );
+        }
+        let views = &views;
         film.rows_mut(4).into_par_iter().for_each(|mut band| {
             let b = band.bounds();
             let mut stats = PathStats::default();
@@ -117,7 +137,13 @@ pub fn render_path_until(
                             settings.max_depth,
                             &mut stats,
                         );
-                        let rgb = crate::color::to_linear_srgb(l, &w);
+                        let mut rgb = crate::color::to_linear_srgb(l, &w);
+                        if direct {
+                            if let Some(i) = bounds.index_of(x, y) {
+                                let v = views[(s - first) as usize][i];
+                                rgb = std::array::from_fn(|c| rgb[c] + v[c]);
+                            }
+                        }
                         band.add_sample(x, y, rgb, fs.weight);
                     }
                 }

@@ -46,6 +46,9 @@ pub struct Overrides {
     pub threads: Option<usize>,
     /// SPPM: how Cherenkov lights are rendered (`--cherenkov photons|connection|both`).
     pub cherenkov: Option<CherenkovEstimator>,
+    /// Whether the camera sees Cherenkov tracks directly (`--cherenkov-direct on|off`; both
+    /// integrators).
+    pub cherenkov_direct: Option<bool>,
 }
 
 /// An integrator with its parameters.
@@ -133,6 +136,10 @@ impl RenderSettings {
             .unwrap_or_else(|| scene.integrator.name.clone());
         let seed = o.seed.unwrap_or(0);
         let max_depth = o.max_depth.unwrap_or(scene.integrator.max_depth);
+        let cherenkov_direct = match o.cherenkov_direct {
+            Some(on) => on,
+            None => cherenkov_direct_of(scene)?,
+        };
         let (integrator, image_write_every) = match name.as_str() {
             "path" | "volpath" | "bdpt" | "mlt" | "ambientocclusion" | "directlighting"
             | "whitted" => {
@@ -147,11 +154,13 @@ impl RenderSettings {
                     max_depth,
                     seed,
                     time_limit: o.time_limit,
+                    cherenkov_direct,
                 };
                 (IntegratorSettings::Path(s), None)
             }
             "sppm" => {
                 let (mut s, every) = sppm_from_scene(scene, o, seed, max_depth)?;
+                s.cherenkov_direct = cherenkov_direct;
                 if !scene.media.is_empty() && s.cherenkov != CherenkovEstimator::Photons {
                     warnings.push(format!(
                         "{}: cherenkov estimator \"{}\" is not available in scenes with participating \
@@ -175,6 +184,25 @@ impl RenderSettings {
             image_write_every,
             warnings,
         })
+    }
+}
+
+/// The integrator's `"string cherenkovdirect"`: `on` (the default) or `off`.
+fn cherenkov_direct_of(scene: &Scene) -> Result<bool, String> {
+    let p = &scene.integrator.params;
+    let Some(q) = p.get("cherenkovdirect") else {
+        return Ok(true);
+    };
+    parse_on_off(p.string("cherenkovdirect").unwrap_or(""))
+        .map_err(|e| format!("{}: cherenkovdirect: {e}", q.loc))
+}
+
+/// `on` or `off` (the values of `"string cherenkovdirect"` and `--cherenkov-direct`).
+pub fn parse_on_off(word: &str) -> Result<bool, String> {
+    match word {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        other => Err(format!("expected on or off, found '{other}'")),
     }
 }
 
@@ -241,6 +269,7 @@ fn sppm_from_scene(
         radius_update,
         time_limit: o.time_limit,
         cherenkov,
+        cherenkov_direct: true,
     };
     let write_every = p
         .int("imagewritefrequency")

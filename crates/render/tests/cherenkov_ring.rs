@@ -106,6 +106,7 @@ fn render(
         radius_update: RadiusUpdate::Global,
         time_limit: None,
         cherenkov: Default::default(),
+        cherenkov_direct: true,
     };
     let mut film = Film::new(&desc.film);
     render_sppm(scene, &settings, 0..iterations, &mut film, &|_| {}, &|| {

@@ -55,6 +55,9 @@ pub struct EmittingSegment {
     pub beta_start: f64,
     /// beta at the end.
     pub beta_end: f64,
+    /// Projected width of the particle's direction change over the segment, radians: the direct view
+    /// deflects the cone's axis by the physics crate's `cone_spread` with it (zero: a sharp cone).
+    pub spread: f32,
 }
 
 /// The point of a segment that emits toward a receiver at one wavelength.
@@ -284,6 +287,38 @@ impl Connector {
         r
     }
 
+    /// Chooses a segment for the receiver `p` with `u` as [`Connector::sample`] does (the tree's
+    /// importance bound down to a leaf), but among the leaf's segments in proportion to `weight(i)`
+    /// (>= 0): (segment, probability). The direct view weighs by the irradiance of spread cones.
+    #[inline]
+    pub fn choose(&self, p: Vec3, u: Vec2, weight: impl Fn(usize) -> f64) -> Option<(usize, f32)> {
+        self.tree
+            .sample(p, u, |i| {
+                let mut e = SampledSpectrum::zero();
+                e[0] = weight(i) as f32;
+                ([Vec3::ZERO; N_WAVELENGTHS], e)
+            })
+            .map(|s| (s.segment as usize, s.pmf))
+    }
+
+    /// The refractive index around segment `i` at `lambda`.
+    #[inline]
+    pub fn index_n(&self, i: usize, lambda: f64) -> Option<f64> {
+        let seg = self.tree.segments().get(i)?;
+        Some(self.indices.get(seg.medium as usize)?.n(lambda))
+    }
+
+    /// cm per scene unit.
+    pub fn cm_per_unit(&self) -> f64 {
+        self.cm_per_unit
+    }
+
+    /// The power factor: a photon rate r per track at `lambda` is the power r * `watts_nm` / lambda
+    /// ([`ConnectionInput::watts_nm`]).
+    pub fn watts_nm(&self) -> f64 {
+        self.watts_nm
+    }
+
     /// The total irradiance at `p` normal to the rays, summed over all segments (no visibility): the
     /// exact value that [`Connector::sample`] estimates, for tests. Spectral power per scene unit^2.
     pub fn irradiance(&self, p: Vec3, lambda: f64) -> f64 {
@@ -395,6 +430,7 @@ mod tests {
             charge_e: -1.0,
             beta_start,
             beta_end,
+            spread: 0.0,
         }
     }
 

@@ -12,9 +12,11 @@
 //! the tracks then emit photons for SPPM ([`light`]). The scene crate reads and checks the parameters
 //! ([`CherenkovLightDesc`], `crates/scene/src/cherenkov_light.rs`); `cherenkov info`: [`report`].
 //! Particles that slow down (`"string transport" "randomwalk"`) and tracks read from a file
-//! (`"string tracks"`, [`track_file`]) emit along steps whose beta falls ([`slowing`]).
+//! (`"string tracks"`, [`track_file`]) emit along steps whose beta falls ([`slowing`]). Surfaces connect
+//! to the cones ([`connection`], [`refracted`]); the camera sees the tracks directly ([`direct_view`]).
 
 pub mod connection;
+pub mod direct_view;
 pub mod light;
 pub mod refracted;
 pub mod report;

@@ -14,10 +14,14 @@
 //! positive for every segment that emits toward p, so the estimate is unbiased with no MIS (the light
 //! is a delta light).
 //!
+//! A segment whose cone is spread (`EmittingSegment::spread`, the physics crate's `cone_spread`) has
+//! its angle range widened by its largest deflection, so the bound holds for the spread emission too.
+//!
 //! Nodes are built by median splits along the longest axis of the centroids (deterministic).
 
 use super::connection::{ConnectionSample, EmittingSegment};
 use cherenkov_core::math::{Vec2, Vec3};
+use cherenkov_physics::cone_spread::max_deflection_rad;
 use cherenkov_core::spectrum::{SampledSpectrum, N_WAVELENGTHS};
 
 /// Segments per leaf at most.
@@ -74,9 +78,11 @@ impl SegmentTree {
                 if !(b_max * n_max > 1.0) || !(s.length > 0.0) || !s.length.is_finite() {
                     return None;
                 }
-                let theta_hi = (1.0 / (b_max * n_max)).acos() as f32;
+                // A spread cone (cone_spread) reaches up to its largest deflection beyond the range.
+                let margin = max_deflection_rad(s.spread as f64) as f32;
+                let theta_hi = (1.0 / (b_max * n_max)).acos() as f32 + margin;
                 let theta_lo = if b_min * n_min > 1.0 {
-                    (1.0 / (b_min * n_min)).acos() as f32
+                    ((1.0 / (b_min * n_min)).acos() as f32 - margin).max(0.0)
                 } else {
                     0.0
                 };

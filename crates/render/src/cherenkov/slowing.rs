@@ -40,6 +40,10 @@ pub struct SlowSegment {
     pub beta_start: f64,
     /// beta at the end.
     pub beta_end: f64,
+    /// Projected width of the particle's direction change over the segment, radians (the physics
+    /// crate's `cone_spread`: the emission's cone axis wanders about the segment by it); zero where
+    /// the medium's radiation length is not known.
+    pub spread: f32,
 }
 
 /// Where along a segment light of one wavelength leaves and how much: the density runs linearly from
@@ -173,6 +177,10 @@ pub struct SlowingTracks {
     pub tracks: u32,
     /// Total length, scene units.
     pub total_length: f64,
+    /// Radiation length per medium, cm (empty: no spread; [`SlowingTracks::for_substances`]).
+    radiation_lengths_cm: Vec<f64>,
+    /// Scratch for the widths of one track's steps.
+    widths: Vec<f64>,
 }
 
 impl SlowingTracks {
@@ -185,6 +193,15 @@ impl SlowingTracks {
         }
     }
 
+    /// No tracks yet, in the media of `media` (their indices, and their radiation lengths for the
+    /// spread of each step's cone), scene units of `cm_per_unit` cm.
+    pub fn for_substances(media: &super::substances::SceneSubstances, cm_per_unit: f64) -> Self {
+        SlowingTracks {
+            radiation_lengths_cm: media.radiation_lengths_cm(),
+            ..SlowingTracks::new(&media.indices, cm_per_unit)
+        }
+    }
+
     /// Adds the track of a particle of charge `charge_e` made of `segments` (lengths in cm, media
     /// indexing the light's indices). Segments in unknown media, of no length or below threshold
     /// throughout the visible band are dropped.
@@ -193,7 +210,14 @@ impl SlowingTracks {
         let inv = 1.0 / self.cm_per_unit;
         self.tracks += 1;
         let mut sum = self.band_photons();
-        for s in segments {
+        let x0 = &self.radiation_lengths_cm;
+        cherenkov_physics::cone_spread::track_widths(
+            segments,
+            charge_e,
+            |m| x0.get(m).copied(),
+            &mut self.widths,
+        );
+        for (k, s) in segments.iter().enumerate() {
             let Some(index) = self.indices.get(s.medium) else {
                 continue;
             };
@@ -221,6 +245,7 @@ impl SlowingTracks {
                 charge_e,
                 beta_start: s.beta_start,
                 beta_end: s.beta_end,
+                spread: self.widths.get(k).copied().unwrap_or(0.0) as f32,
             });
         }
     }

@@ -155,6 +155,13 @@ impl SceneSubstances {
             .unwrap_or(&self.materials[AMBIENT])
     }
 
+    /// The radiation length of every medium, cm (the spread of a step's cone, slowing.rs).
+    pub fn radiation_lengths_cm(&self) -> Vec<f64> {
+        (0..self.indices.len())
+            .map(|m| self.material(m).radiation_length_cm())
+            .collect()
+    }
+
     fn role(&self, material: u32) -> Role {
         if material == NONE {
             return Role::PassThrough;

@@ -270,7 +270,7 @@ pub fn load(
     let nudge_cm = media.nudge as f64 * cm_per_unit;
     let tracks = tracks_from_steps(&steps, &tracker, Tracker::reset, cm_per_unit, nudge_cm)
         .map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut slowing = SlowingTracks::new(&media.indices, cm_per_unit);
+    let mut slowing = SlowingTracks::for_substances(media, cm_per_unit);
     let mut segments = Vec::new();
     for t in &tracks {
         slowing.push_track(&t.segments, t.particle.charge_e);

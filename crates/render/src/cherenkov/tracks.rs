@@ -129,7 +129,7 @@ pub fn trace(
     let max_length_cm = params.max_length * cm_per_unit;
     let nudge_cm = media.nudge as f64 * cm_per_unit;
     let mut slowing = (params.transport == Transport::RandomWalk)
-        .then(|| SlowingTracks::new(&media.indices, cm_per_unit));
+        .then(|| SlowingTracks::for_substances(media, cm_per_unit));
     let settings = if slowing.is_some() {
         walk_settings(&params.particle, &media.indices, max_length_cm, nudge_cm)
     } else {

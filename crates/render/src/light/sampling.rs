@@ -127,6 +127,14 @@ impl NeeLights {
     }
 }
 
+impl NeeLights {
+    /// The choice among the lights with connectors, by power, and their indices into the scene's
+    /// lights (the direct view, `crate::cherenkov::direct_view`).
+    pub fn cherenkov_choice(&self) -> (&Distribution1D, &[usize]) {
+        (&self.cherenkov.0, &self.cherenkov.1)
+    }
+}
+
 /// A scattering point to be lit: the surface hit, the direction towards the viewer (unit) and the BSDF.
 #[derive(Clone, Copy)]
 pub struct ShadingPoint<'a> {

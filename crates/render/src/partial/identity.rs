@@ -112,10 +112,16 @@ pub fn sppm_settings_text(
         CherenkovEstimator::Photons => String::new(),
         e => format!("cherenkovestimator={}\n", e.name()),
     };
+    // The direct view on (the default) adds no line either.
+    let direct = if settings.cherenkov_direct {
+        ""
+    } else {
+        "cherenkovdirect=off\n"
+    };
     format!(
         "renderer=cherenkov-render {}\nintegrator=sppm\niterations={}\nphotons={}\nradius={radius}\n\
          alpha={:?}\nmaxdepth={}\nseed={}\nradiusupdate={update}\nresolution={}x{}\n\
-         pixels={},{}..{},{}\n{cherenkov}",
+         pixels={},{}..{},{}\n{cherenkov}{direct}",
         env!("CARGO_PKG_VERSION"),
         settings.iterations,
         settings.photons_per_iteration.max(1),
@@ -227,6 +233,7 @@ mod tests {
             radius_update: RadiusUpdate::Global,
             time_limit: None,
             cherenkov: Default::default(),
+            cherenkov_direct: true,
         }
     }
 

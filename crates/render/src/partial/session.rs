@@ -230,6 +230,7 @@ mod tests {
             radius_update: RadiusUpdate::Global,
             time_limit: None,
             cherenkov: Default::default(),
+            cherenkov_direct: true,
         }
     }
 

@@ -30,6 +30,7 @@ pub fn path(scene: &RenderScene, spp: u32, max_depth: u32, seed: u64) -> Image {
         max_depth,
         seed,
         time_limit: None,
+        cherenkov_direct: true,
     };
     render_path(scene, &s, &|_| {}).film.image(0.0)
 }
@@ -52,6 +53,7 @@ pub fn sppm_settings(
         radius_update: RadiusUpdate::Global,
         time_limit: None,
         cherenkov: Default::default(),
+        cherenkov_direct: true,
     }
 }
 

@@ -136,6 +136,9 @@ pub struct SppmSettings {
     pub time_limit: Option<Duration>,
     /// How Cherenkov lights are rendered.
     pub cherenkov: CherenkovEstimator,
+    /// Whether the camera sees Cherenkov tracks directly (light traced from the cones to the
+    /// pinhole, `crate::cherenkov::direct_view`; `"string cherenkovdirect"`, `--cherenkov-direct`).
+    pub cherenkov_direct: bool,
 }
 
 /// Progress of an SPPM render.
@@ -309,6 +312,22 @@ pub fn render_sppm(
             volume::camera_pass(&ctx, b, &mut lds, &mut vis.vps, &mut volume);
         } else {
             camera_pass(&ctx, b, &mut lds, &mut direct_rgb, &mut vis.vps);
+        }
+        if settings.cherenkov_direct {
+            // The tracks seen directly: new light, added to the iteration's sample of each pixel
+            // (the camera pass leaves `direct_rgb` zero in media scenes).
+            if media {
+                direct_rgb.fill([0.0; 3]);
+            }
+            let (w, h) = film.full_resolution();
+            crate::cherenkov::direct_view::add_view(
+                scene,
+                settings.seed,
+                it as u64,
+                w as u64 * h as u64,
+                b,
+                &mut direct_rgb,
+            );
         }
         stats.camera_time += t0.elapsed();
 

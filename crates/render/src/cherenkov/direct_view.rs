@@ -1,0 +1,569 @@
+//! The tracks as the camera sees them: light tracing from the Cherenkov cones to the pinhole
+//! (docs/cherenkov-light.md, "The direct view").
+//!
+//! With the receiver at the camera's position c, each segment and wavelength has its emitting point
+//! x(t*) and the irradiance E at c normal to the arriving ray in closed form (connection.rs; through
+//! one flat refracting face, refracted.rs). A pinhole camera records a delta light of irradiance E
+//! arriving from the direction of x in one pixel, with the value
+//!
+//! ```text
+//! I = E dA_raster / d(omega)          (= E / (A cos^3 theta) for a camera without scale)
+//! ```
+//!
+//! for a pixel of unit raster area (a box pixel), A the pixel's area on the image plane z = 1 and
+//! theta the angle to the optical axis ([`cherenkov_film::Camera::pinhole_view`]; pbrt-v4's pinhole
+//! importance We = 1/(A cos^4 theta) times the receiver's cos theta). One view sample chooses a
+//! Cherenkov light by power, four wavelengths of its own, a segment by the segment tree's bound for
+//! c, and connects it; it also chooses a segment uniformly and, if the ray from c toward its
+//! midpoint first meets a flat face of a smooth dielectric, connects through that face's plane (c in
+//! index 1). Both legs are shadow-tested (and attenuated by the media they cross). Every splat is
+//! `I / (pmf_light pmf_segment)`, divided by the number of samples of the pass.
+//!
+//! Spread cones (`EmittingSegment::spread`, the physics crate's `cone_spread`): a particle that
+//! scatters within its step emits around a deflected axis d'. A sample draws one deflection
+//! (wavelength independent, as it is the particle's) and every segment it weighs is connected with
+//! its own width: the emitting points solve angle(d', c - x(t)) = theta(t) on the segment (a scan
+//! over [`SPREAD_SCAN`] sub-intervals refined by the Illinois method; up to two roots), with
+//!
+//! ```text
+//! E = N'(t) / (2 pi r sin(theta) |d . e_theta + r theta'(t)|)
+//! ```
+//!
+//! (r = |c - x|, e_theta = (cos(theta) w - d') / sin(theta) the direction of growing cone angle at
+//! the arriving direction w; d' = d gives E = N'/(2 pi rho sin theta) back). The mean over
+//! deflections is the image of the spread emission: a consistent estimator whose band converges as
+//! the samples grow, and whose spread itself shrinks with the steps.
+//!
+//! Photons never reach a pinhole and camera paths never meet a track, so this light is counted by
+//! nothing else. Determinism: sample j of pass k draws from the stream keyed by (seed, k, j,
+//! [`VIEW_STREAM`]); samples run in chunks of [`VIEW_CHUNK`] in parallel and their splats are added
+//! in chunk order.
+
+use super::connection::{connect_segment, ConePoint, Connector, EmittingSegment};
+use super::refracted::Plane;
+use super::slowing;
+use crate::sampler::Sampler;
+use crate::scene::RenderScene;
+use cherenkov_core::interaction::NONE;
+use cherenkov_core::math::{DVec3, Vec2, Vec3};
+use cherenkov_core::ray::Ray;
+use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
+use cherenkov_film::PixelBounds;
+use cherenkov_physics::cone_spread;
+use rayon::prelude::*;
+
+/// Last word of the random-number key of a view sample: (seed, pass, sample, this). SPPM's camera
+/// and photon streams end in 1 and 2.
+pub const VIEW_STREAM: u64 = 3;
+/// View samples per parallel task.
+pub const VIEW_CHUNK: u64 = 1024;
+/// Sub-intervals of the root scan for spread cones.
+pub const SPREAD_SCAN: usize = 16;
+
+/// One contribution to the image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Splat {
+    /// Raster position (pixel (x, y) covers [x, x + 1) x [y, y + 1)).
+    pub raster: Vec2,
+    /// The wavelength slot it carries.
+    pub slot: usize,
+    /// The pixel value at that wavelength for this one sample: E dA_raster/d(omega) over the
+    /// probabilities of the choices (spectral radiance, as the rest of the image).
+    pub value: f32,
+    /// The emitting point.
+    pub emit: Vec3,
+    /// Through a refracting face.
+    pub refracted: bool,
+}
+
+/// The random numbers of one view sample, drawn in this order.
+#[derive(Clone, Copy, Debug)]
+pub struct ViewNumbers {
+    /// Chooses the light.
+    pub light: f32,
+    /// Places the four wavelengths.
+    pub wavelength: f32,
+    /// Chooses the segment (the tree's descent and its leaf).
+    pub segment: Vec2,
+    /// The deflection of spread cones.
+    pub deflection: [f32; 3],
+    /// Chooses the segment connected through a face.
+    pub refracted: Vec2,
+}
+
+impl ViewNumbers {
+    /// Draws the numbers of one sample from `s`.
+    pub fn draw(s: &mut Sampler) -> ViewNumbers {
+        ViewNumbers {
+            light: s.get_1d(),
+            wavelength: s.get_1d(),
+            segment: s.get_2d(),
+            deflection: [s.get_1d(), s.get_1d(), s.get_1d()],
+            refracted: s.get_2d(),
+        }
+    }
+}
+
+/// Counts of a view pass.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ViewStats {
+    /// Samples taken.
+    pub samples: u64,
+    /// Splats that landed on the film.
+    pub splats: u64,
+    /// Shadow rays traced.
+    pub shadow_rays: u64,
+    /// Refracted connections whose root failed to refine (their light is missing).
+    pub failed: u64,
+}
+
+impl std::ops::AddAssign for ViewStats {
+    fn add_assign(&mut self, o: ViewStats) {
+        self.samples += o.samples;
+        self.splats += o.splats;
+        self.shadow_rays += o.shadow_rays;
+        self.failed += o.failed;
+    }
+}
+
+/// Whether the direct view can be taken: a pinhole perspective camera and a Cherenkov light with a
+/// connector (light on the cone only).
+pub fn available(scene: &RenderScene) -> bool {
+    scene.camera.is_pinhole() && !scene.nee_lights().cherenkov_choice().1.is_empty()
+}
+
+/// The emitting points of `seg` (in index `n` at `lambda`, `cm_per_unit` cm per scene unit) toward
+/// `p` when the cone's axis is `axis` (unit; the segment's direction deflected), with their photons
+/// per nm per scene unit^2 normal to the ray, per track: up to two. `axis` equal to the segment's
+/// direction gives [`connect_segment`]'s one point.
+pub fn connect_axis(
+    seg: &EmittingSegment,
+    axis: DVec3,
+    n: f64,
+    lambda: f64,
+    cm_per_unit: f64,
+    p: Vec3,
+) -> ([ConePoint; 2], usize) {
+    let none = ConePoint {
+        t: 0.0,
+        point: DVec3::ZERO,
+        photons: 0.0,
+    };
+    let mut out = ([none; 2], 0);
+    let d = seg.dir.as_dvec3();
+    if axis == d {
+        if let Some(c) = connect_segment(seg, n, lambda, cm_per_unit, p) {
+            out.0[0] = c;
+            out.1 = 1;
+        }
+        return out;
+    }
+    let len = seg.length as f64;
+    if !(len > 0.0) {
+        return out;
+    }
+    let Some(e) = slowing::emission(seg.charge_e, seg.beta_start, seg.beta_end, n, lambda) else {
+        return out;
+    };
+    let (t0, t1) = (e.from * len, e.to * len);
+    let slope = (seg.beta_end - seg.beta_start) / len;
+    let a = seg.start.as_dvec3();
+    let pd = p.as_dvec3();
+    let cos_at = |t: f64| (1.0 / ((seg.beta_start + slope * t) * n)).min(1.0);
+    let h = |t: f64| {
+        let v = pd - (a + t * d);
+        axis.dot(v) / v.length() - cos_at(t)
+    };
+    let mut prev = (t0, h(t0));
+    for k in 1..=SPREAD_SCAN {
+        let t = t0 + (t1 - t0) * k as f64 / SPREAD_SCAN as f64;
+        let ht = h(t);
+        if (prev.1 <= 0.0) != (ht <= 0.0) && prev.1.is_finite() && ht.is_finite() && out.1 < 2 {
+            let root = illinois(&h, prev, (t, ht), 1e-13 * (1.0 + len));
+            let beta = seg.beta_start + slope * root;
+            let cos = cos_at(root);
+            let sin = (1.0 - cos * cos).max(0.0).sqrt();
+            let x = a + root * d;
+            let v = pd - x;
+            let r = v.length();
+            if sin > 1e-9 && r > 0.0 {
+                let w = v / r;
+                let e_theta = (cos * w - axis) / sin;
+                let dtheta = slope / (beta * beta * n * sin);
+                let den = (d.dot(e_theta) + r * dtheta).abs();
+                let frac = if e.to > e.from {
+                    ((root / len - e.from) / (e.to - e.from)).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let per_unit = (e.yield_from + (e.yield_to - e.yield_from) * frac) * cm_per_unit;
+                let photons = per_unit / (2.0 * std::f64::consts::PI * r * sin * den);
+                if den > 1e-12 && photons.is_finite() && photons > 0.0 {
+                    out.0[out.1] = ConePoint {
+                        t: root,
+                        point: x,
+                        photons,
+                    };
+                    out.1 += 1;
+                }
+            }
+        }
+        prev = (t, ht);
+    }
+    out
+}
+
+/// The root of `f` bracketed by (a, f(a)) and (b, f(b)) by the Illinois method.
+fn illinois(f: &impl Fn(f64) -> f64, a: (f64, f64), b: (f64, f64), tol: f64) -> f64 {
+    let ((mut lo, mut flo), (mut hi, mut fhi)) = (a, b);
+    if flo == 0.0 {
+        return lo;
+    }
+    if fhi == 0.0 {
+        return hi;
+    }
+    let mut side = 0;
+    let mut root = 0.5 * (lo + hi);
+    for _ in 0..100 {
+        root = (lo * fhi - hi * flo) / (fhi - flo);
+        if !(root > lo.min(hi) && root < lo.max(hi)) {
+            root = 0.5 * (lo + hi);
+        }
+        let fr = f(root);
+        if fr == 0.0 || (hi - lo).abs() <= tol {
+            break;
+        }
+        if (fr <= 0.0) == (fhi <= 0.0) {
+            hi = root;
+            fhi = fr;
+            if side == 1 {
+                flo *= 0.5;
+            }
+            side = 1;
+        } else {
+            lo = root;
+            flo = fr;
+            if side == -1 {
+                fhi *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    root
+}
+
+/// The cone axis of segment `seg` for the deflection numbers `u`.
+#[inline]
+fn axis_of(seg: &EmittingSegment, u: [f32; 3]) -> DVec3 {
+    let d = seg.dir.as_dvec3();
+    if !(seg.spread > 0.0) {
+        return d;
+    }
+    let u = [u[0] as f64, u[1] as f64, u[2] as f64];
+    let v = cone_spread::deflect_axis([d.x, d.y, d.z], seg.spread as f64, u);
+    DVec3::new(v[0], v[1], v[2])
+}
+
+/// The connections of segment `i` of `c` to `p` at the carried wavelengths of `w` with the deflection
+/// `u`: per wavelength up to two points with irradiances (spectral power per scene unit^2).
+#[inline]
+fn connect_view(
+    c: &Connector,
+    i: usize,
+    p: Vec3,
+    w: &SampledWavelengths,
+    u: [f32; 3],
+) -> [([ConePoint; 2], usize); N_WAVELENGTHS] {
+    let seg = &c.segments()[i];
+    let axis = axis_of(seg, u);
+    std::array::from_fn(|k| {
+        let none = ([ConePoint {
+            t: 0.0,
+            point: DVec3::ZERO,
+            photons: 0.0,
+        }; 2], 0);
+        if !(w.pdf[k] > 0.0) {
+            return none;
+        }
+        let lambda = w.lambda[k] as f64;
+        let Some(n) = c.index_n(i, lambda) else {
+            return none;
+        };
+        let (mut pts, count) = connect_axis(seg, axis, n, lambda, c.cm_per_unit(), p);
+        for pt in &mut pts[..count] {
+            pt.photons *= c.watts_nm() / lambda;
+        }
+        (pts, count)
+    })
+}
+
+/// Whether the straight leg from the camera at `o` to `x` is open, and its transmittance (media).
+fn leg(
+    scene: &RenderScene,
+    o: Vec3,
+    x: Vec3,
+    w: &SampledWavelengths,
+    sampler: &mut Sampler,
+    stats: &mut ViewStats,
+) -> Option<SampledSpectrum> {
+    stats.shadow_rays += 1;
+    if scene.has_media() {
+        let tr = scene.transmittance_between(o, Vec3::ZERO, scene.camera_medium, x, w, sampler);
+        return (!tr.is_black()).then_some(tr);
+    }
+    let ray = Ray {
+        o,
+        d: x - o,
+        t_max: 1.0 - 1e-4,
+    };
+    (!scene.occluded(&ray)).then_some(SampledSpectrum::one())
+}
+
+/// The splats of one view sample with the numbers `u` at wavelengths `w`, handed to `emit`;
+/// `sampler` serves the transmittance estimates of grid media.
+pub fn sample_splats(
+    scene: &RenderScene,
+    w: &SampledWavelengths,
+    u: &ViewNumbers,
+    sampler: &mut Sampler,
+    stats: &mut ViewStats,
+    emit: &mut impl FnMut(Splat),
+) {
+    stats.samples += 1;
+    let nee = scene.nee_lights();
+    let (choice, lights) = nee.cherenkov_choice();
+    if lights.is_empty() || !scene.camera.is_pinhole() {
+        return;
+    }
+    let (k, pmf_light, _) = choice.sample_discrete(u.light);
+    let Some(c) = nee.connectors[lights[k]].as_ref() else {
+        return;
+    };
+    if !(pmf_light > 0.0) {
+        return;
+    }
+    let cam = scene.camera.position();
+    // Straight legs: a segment by the tree's bound, among a leaf's in proportion to its irradiance
+    // at the camera with this sample's deflection.
+    let weight = |i: usize| -> f64 {
+        connect_view(c, i, cam, w, u.deflection)
+            .iter()
+            .map(|(pts, n)| pts[..*n].iter().map(|q| q.photons).sum::<f64>())
+            .sum()
+    };
+    if let Some((i, pmf)) = c.choose(cam, u.segment, weight) {
+        let found = connect_view(c, i, cam, w, u.deflection);
+        let scale = 1.0 / (pmf_light as f64 * pmf as f64);
+        // One shadow ray per distinct point (wavelengths share it in a medium of constant index).
+        let mut last: Option<(DVec3, Option<SampledSpectrum>)> = None;
+        for (slot, (pts, count)) in found.iter().enumerate() {
+            for pt in &pts[..*count] {
+                let x = pt.point.as_vec3();
+                let Some((raster, per_sr)) = scene.camera.pinhole_view(x) else {
+                    continue;
+                };
+                let tr = match last {
+                    Some((q, tr)) if q == pt.point => tr,
+                    _ => {
+                        let tr = leg(scene, cam, x, w, sampler, stats);
+                        last = Some((pt.point, tr));
+                        tr
+                    }
+                };
+                let Some(tr) = tr else {
+                    continue;
+                };
+                let value = (pt.photons * per_sr as f64 * scale) as f32 * tr[slot];
+                if value > 0.0 && value.is_finite() {
+                    emit(Splat {
+                        raster,
+                        slot,
+                        value,
+                        emit: x,
+                        refracted: false,
+                    });
+                }
+            }
+        }
+    }
+    through_face(scene, c, w, u, pmf_light, sampler, stats, emit);
+}
+
+/// The refracted half of a view sample: a segment chosen uniformly, connected through the flat
+/// dielectric face the ray from the camera toward its midpoint meets first (if it is one).
+#[allow(clippy::too_many_arguments)]
+fn through_face(
+    scene: &RenderScene,
+    c: &Connector,
+    w: &SampledWavelengths,
+    u: &ViewNumbers,
+    pmf_light: f32,
+    sampler: &mut Sampler,
+    stats: &mut ViewStats,
+    emit: &mut impl FnMut(Splat),
+) {
+    use cherenkov_shading::BsdfFlags;
+    let count = c.segments().len();
+    if count == 0 {
+        return;
+    }
+    let j = ((u.refracted.x * count as f32) as usize).min(count - 1);
+    let seg = c.segments()[j];
+    let cam = scene.camera.position();
+    let mid = seg.start + seg.dir * (0.5 * seg.length);
+    stats.shadow_rays += 1;
+    let toward = Ray {
+        o: cam,
+        d: mid - cam,
+        t_max: 1.0 - 1e-4,
+    };
+    let Some(hit) = scene.intersect(&toward) else {
+        return;
+    };
+    if hit.material == NONE || (hit.ns - hit.ng).length_squared() > 1e-10 {
+        return;
+    }
+    let mut wl = *w;
+    let face = scene.materials.bsdf(hit.material, &hit, &mut wl, 0.5);
+    let specular = BsdfFlags(BsdfFlags::SPECULAR.0 | BsdfFlags::TRANSMISSION.0);
+    if !face.flags().contains(specular) || face.flags().contains(BsdfFlags::DIFFUSE) {
+        return;
+    }
+    let plane = Plane {
+        point: hit.p.as_dvec3(),
+        normal: hit.ng.as_dvec3(),
+    };
+    let scale = count as f64 / pmf_light as f64;
+    for slot in 0..N_WAVELENGTHS {
+        if !(w.pdf[slot] > 0.0) {
+            continue;
+        }
+        let r = c.connect_refracted(j, cam, w.lambda[slot] as f64, 1.0, &plane);
+        if r.failed {
+            stats.failed += 1;
+        }
+        for pt in &r.points[..r.count] {
+            let y = pt.on_plane.as_vec3();
+            let e = pt.emit.as_vec3();
+            let Some((raster, per_sr)) = scene.camera.pinhole_view(y) else {
+                continue;
+            };
+            // The leg from the camera must meet the face's plane at y (not pass beside the face).
+            stats.shadow_rays += 2;
+            let to_y = Ray {
+                o: cam,
+                d: y - cam,
+                t_max: 1.0 + 1e-3,
+            };
+            let Some(at) = scene.intersect(&to_y) else {
+                continue;
+            };
+            let tol = 1e-4 * (1.0 + (y - cam).length());
+            if (at.p - y).length() > tol || at.ng.dot(hit.ng).abs() < 1.0 - 1e-5 {
+                continue;
+            }
+            let mut tr = SampledSpectrum::one();
+            if scene.has_media() {
+                let before = y + (cam - y) * 1e-4;
+                tr = scene.transmittance_between(
+                    cam,
+                    Vec3::ZERO,
+                    scene.camera_medium,
+                    before,
+                    w,
+                    sampler,
+                );
+                let inside = scene.medium_at(e);
+                let after = y + (e - y) * 1e-4;
+                tr *= scene.transmittance_between(e, Vec3::ZERO, inside, after, w, sampler);
+            } else {
+                let from_track = Ray {
+                    o: e,
+                    d: y - e,
+                    t_max: 1.0 - 1e-4,
+                };
+                if scene.occluded(&from_track) {
+                    continue;
+                }
+            }
+            let value = (pt.photons * per_sr as f64 * scale) as f32 * tr[slot];
+            if value > 0.0 && value.is_finite() {
+                emit(Splat {
+                    raster,
+                    slot,
+                    value,
+                    emit: e,
+                    refracted: true,
+                });
+            }
+        }
+    }
+}
+
+/// Adds `samples` view samples of pass `pass` (an SPPM iteration, a path-traced sample index)
+/// under `seed` to `out`, the linear sRGB of the pixels of `bounds` in row-major order: each splat
+/// divided by `samples`, converted with its sample's wavelengths. Deterministic for any thread
+/// count.
+pub fn add_view(
+    scene: &RenderScene,
+    seed: u64,
+    pass: u64,
+    samples: u64,
+    bounds: PixelBounds,
+    out: &mut [[f32; 3]],
+) -> ViewStats {
+    let mut stats = ViewStats::default();
+    if samples == 0 || !available(scene) {
+        return stats;
+    }
+    let inv = 1.0 / samples as f64;
+    let chunks = samples.div_ceil(VIEW_CHUNK);
+    let parts: Vec<(Vec<(usize, [f32; 3])>, ViewStats)> = (0..chunks)
+        .into_par_iter()
+        .map(|chunk| {
+            let mut splats = Vec::new();
+            let mut st = ViewStats::default();
+            for j in chunk * VIEW_CHUNK..((chunk + 1) * VIEW_CHUNK).min(samples) {
+                let mut sampler = Sampler::for_key(&[seed, pass, j, VIEW_STREAM]);
+                let u = ViewNumbers::draw(&mut sampler);
+                let w = SampledWavelengths::sample_visible(u.wavelength);
+                sample_splats(scene, &w, &u, &mut sampler, &mut st, &mut |s| {
+                    let (x, y) = (s.raster.x.floor(), s.raster.y.floor());
+                    if !(x >= 0.0 && y >= 0.0) {
+                        return;
+                    }
+                    if let Some(i) = bounds.index_of(x as u32, y as u32) {
+                        let mut l = SampledSpectrum::zero();
+                        l[s.slot] = (s.value as f64 * inv) as f32;
+                        splats.push((i, crate::color::to_linear_srgb(l, &w)));
+                    }
+                });
+            }
+            st.splats = splats.len() as u64;
+            (splats, st)
+        })
+        .collect();
+    for (splats, st) in parts {
+        for (i, rgb) in splats {
+            for (o, v) in out[i].iter_mut().zip(rgb) {
+                *o += v;
+            }
+        }
+        stats += st;
+    }
+    stats
+}
+
+/// The image of `samples` view samples of pass `pass` alone (linear sRGB over `bounds`), for
+/// tests and studies.
+pub fn view_image(
+    scene: &RenderScene,
+    seed: u64,
+    pass: u64,
+    samples: u64,
+    bounds: PixelBounds,
+) -> (Vec<[f32; 3]>, ViewStats) {
+    let mut out = vec![[0.0f32; 3]; bounds.area()];
+    let stats = add_view(scene, seed, pass, samples, bounds, &mut out);
+    (out, stats)
+}
