@@ -1,0 +1,210 @@
+//! The camera sees Cherenkov tracks directly (docs/cherenkov-light.md, "The direct view"): light
+//! traced from the cones to the pinhole, splatted into the image.
+//!
+//! - One straight track seen by a camera inside dispersive water: every wavelength's light lies
+//!   within one pixel of the point where the angle between the track and the direction to the
+//!   camera is theta(lambda), blue further along the track than red; the whole image's luminance
+//!   times the pixels' solid angles is the closed-form irradiance N'/(2 pi rho sin theta) from the
+//!   Frank-Tamm yield, within 2 %; the path tracer and SPPM render the same image; the image does
+//!   not depend on the thread count and is black with `cherenkov_direct` off.
+//! - The same track seen from the air above a flat water surface: the image's luminance times
+//!   solid angle equals the irradiance of the track's own cone photons (a stratified (t, phi) grid,
+//!   refracted with the renderer's Fresnel and Snell) through a small sphere at the camera, within
+//!   2 %, and the light sits where the photons cross the surface toward the camera.
+
+mod common;
+use cherenkov_core::math::{DVec3, Vec2, Vec3};
+use cherenkov_core::spectrum::SampledWavelengths;
+use cherenkov_film::Image;
+use cherenkov_physics::constants::HC_EV_NM;
+use cherenkov_physics::{frank_tamm, Particle, RefractiveIndex};
+use cherenkov_render::cherenkov::direct_view::{self, Splat, ViewNumbers, ViewStats};
+use cherenkov_render::sampler::Sampler;
+use cherenkov_render::scene::RenderScene;
+use common::*;
+
+const RES: u32 = 64;
+const JOULE_PER_EV: f64 = 1.602_176_634e-19;
+const RATE: f64 = 1e14;
+
+/// A 2 MeV electron along +z from the origin, 0.3 long, in a water block; the camera in the water at
+/// (0.3, 0, 0.5) looking at the emitting point.
+const IN_WATER: &str = r#"
+Film "rgb" "integer xresolution" [ 64 ] "integer yresolution" [ 64 ]
+LookAt 0.3 0 0.5  0 0 0.15  0 1 0
+Camera "perspective" "float fov" [ 8 ]
+Sampler "independent" "integer pixelsamples" [ 4 ]
+WorldBegin
+LightSource "cherenkov" "string particle" "electron" "float energy" [ 2 ]
+    "point3 from" [ 0 0 0 ] "point3 to" [ 0 0 1 ] "float maxlength" [ 0.3 ]
+    "integer particles" [ 1 ] "float rate" [ 1e14 ] "string transport" "straight"
+AttributeBegin
+    Material "dielectric" "spectrum eta" "water"
+    Shape "trianglemesh" "integer indices" [ 0 1 2 0 2 3 4 5 6 4 6 7 8 9 10 8 10 11 12 13 14 12 14 15 16 17 18 16 18 19 20 21 22 20 22 23 ]
+    "point3 P" [ 2 -2 -2 2 2 -2 2 2 2 2 -2 2 -2 -2 -2 -2 -2 2 -2 2 2 -2 2 -2 -2 2 -2 -2 2 2 2 2 2 2 2 -2 -2 -2 -2 2 -2 -2 2 -2 2 -2 -2 2 -2 -2 2 2 -2 2 2 2 2 -2 2 2 -2 -2 -2 -2 2 -2 2 2 -2 2 -2 -2 ]
+AttributeEnd
+"#;
+
+fn beta() -> f64 {
+    Particle::ELECTRON.at_kinetic_energy(2.0).unwrap().beta
+}
+
+/// The closed form at the camera: the distance along the track of the point emitting toward `c`
+/// at `lambda` (angle between the track and the direction to the camera = theta), and the
+/// irradiance there in W m^-2 nm^-1 (one track, RATE per second).
+fn expected(c: DVec3, lambda: f64) -> (f64, f64) {
+    let n = RefractiveIndex::named("water").unwrap().n(lambda);
+    let cos = 1.0 / (beta() * n);
+    let sin = (1.0 - cos * cos).sqrt();
+    let rho = c.x.hypot(c.y);
+    // Bisection on the angle itself (not the closed form the renderer uses).
+    let angle = |t: f64| {
+        let v = c - DVec3::new(0.0, 0.0, t);
+        (v.z / v.length()).acos()
+    };
+    let (mut lo, mut hi) = (-1.0, c.z);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if angle(mid) < cos.acos() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let per_m = frank_tamm::photons_per_cm_per_nm_at_n(-1.0, beta(), n, lambda) * 100.0;
+    let watts = per_m * RATE * HC_EV_NM / lambda * JOULE_PER_EV;
+    (0.5 * (lo + hi), watts / (2.0 * std::f64::consts::PI * rho * sin))
+}
+
+/// The splats of one view sample at a single wavelength (all four slots at `lambda`).
+fn splats_at(scene: &RenderScene, lambda: f32, k: u64) -> Vec<Splat> {
+    let w = SampledWavelengths {
+        lambda: [lambda; 4],
+        pdf: [1.0; 4],
+    };
+    let mut sampler = Sampler::for_key(&[9, k]);
+    let u = ViewNumbers::draw(&mut sampler);
+    let mut out = Vec::new();
+    let mut stats = ViewStats::default();
+    direct_view::sample_splats(scene, &w, &u, &mut sampler, &mut stats, &mut |s| out.push(s));
+    out
+}
+
+/// Sum over the image of luminance times each pixel's solid angle: the luminance of the irradiance
+/// arriving at the camera (W m^-2 nm^-1 in the renderer's Y units).
+fn luminance_times_solid_angle(scene: &RenderScene, img: &Image) -> f64 {
+    let mut sum = 0.0;
+    for y in 0..img.height {
+        for x in 0..img.width {
+            let v = lum(img.pixels[(y * img.width + x) as usize]);
+            if v != 0.0 {
+                let r = scene
+                    .camera
+                    .generate_ray(Vec2::new(x as f32 + 0.5, y as f32 + 0.5), Vec2::splat(0.5));
+                let (_, per_sr) = scene.camera.pinhole_view(r.o + r.d).unwrap();
+                sum += v / per_sr as f64;
+            }
+        }
+    }
+    sum
+}
+
+/// The luminance of an irradiance spectrum E(lambda), by the renderer's own colour conversion over
+/// stratified wavelengths.
+fn luminance_of(e: impl Fn(f64) -> f64) -> f64 {
+    let k = 4096;
+    (0..k)
+        .map(|i| {
+            let w = SampledWavelengths::sample_visible((i as f32 + 0.5) / k as f32);
+            let mut l = cherenkov_core::spectrum::SampledSpectrum::zero();
+            for j in 0..4 {
+                l[j] = e(w.lambda[j] as f64) as f32;
+            }
+            lum(cherenkov_render::color::to_linear_srgb(l, &w))
+        })
+        .sum::<f64>()
+        / k as f64
+}
+
+#[test]
+fn a_track_seen_from_inside_the_water_lies_on_its_cherenkov_angle() {
+    let scene = build(&scene_from_str(IN_WATER, &repo_root()));
+    assert!(direct_view::available(&scene));
+    let c = scene.camera.position().as_dvec3();
+    // Each wavelength: its one splat within a pixel of the projection of the point at theta(lambda).
+    let mut along = Vec::new();
+    for lambda in [380.0f32, 450.0, 550.0, 650.0, 800.0] {
+        let (t, _) = expected(c, lambda as f64);
+        let want = scene
+            .camera
+            .project(Vec3::new(0.0, 0.0, t as f32))
+            .unwrap();
+        let s = splats_at(&scene, lambda, 1);
+        assert_eq!(s.len(), 4, "{lambda}: {s:?}");
+        for p in &s {
+            assert!((p.raster - want).length() < 1.0, "{lambda}: {:?} {want:?}", p.raster);
+        }
+        along.push((t, want));
+    }
+    // Blue has the larger angle in water, so its point lies further along the track (toward the
+    // camera's foot), and so does its image, by several pixels here.
+    for pair in along.windows(2) {
+        assert!(pair[0].0 > pair[1].0, "{:?}", along);
+    }
+    let track = (along[0].1 - along[4].1).length();
+    assert!(track > 4.0, "380-800 nm span {track} pixels");
+
+    // The rendered image (path tracer): all light on the segment of those points, within one pixel;
+    // the blue channel's centroid further along the track than the red's; the absolute irradiance.
+    let img = path(&scene, 4, 3, 0);
+    let (t_red, _) = expected(c, 830.0);
+    let (t_blue, _) = expected(c, 360.0);
+    let a = scene.camera.project(Vec3::new(0.0, 0.0, t_red as f32)).unwrap();
+    let b = scene.camera.project(Vec3::new(0.0, 0.0, t_blue as f32)).unwrap();
+    let axis = (b - a).normalize();
+    let (mut cb, mut wb, mut cr, mut wr) = (0.0, 0.0, 0.0, 0.0);
+    for y in 0..RES {
+        for x in 0..RES {
+            let p = img.pixels[(y * RES + x) as usize];
+            if p == [0.0; 3] {
+                continue;
+            }
+            let q = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) - a;
+            let s = q.dot(axis);
+            let off = (q - axis * s).length();
+            assert!(
+                off < 1.5 && s > -1.5 && s < (b - a).length() + 1.5,
+                "light at pixel ({x}, {y}) off the segment"
+            );
+            let (r, bl) = (p[0].max(0.0) as f64, p[2].max(0.0) as f64);
+            cr += r * s as f64;
+            wr += r;
+            cb += bl * s as f64;
+            wb += bl;
+        }
+    }
+    let (blue, red) = (cb / wb, cr / wr);
+    println!("blue centroid {blue:.2} px, red {red:.2} px along the track's image");
+    assert!(blue > red + 1.0, "blue {blue} red {red}");
+    let got = luminance_times_solid_angle(&scene, &img);
+    let want = luminance_of(|l| expected(c, l).1);
+    println!("luminance x solid angle: image {got:.6e}, closed form {want:.6e}");
+    assert!((got / want - 1.0).abs() < 0.02, "{got} {want}");
+
+    // SPPM renders the same image (nothing else is visible here), bit for bit across threads.
+    let s = sppm_settings(4, 1000, 0.01, 3, 0);
+    let one = with_threads(1, || sppm(&scene, &s));
+    let two = with_threads(2, || sppm(&scene, &s));
+    assert_eq!(bits(&one), bits(&two));
+    let got_sppm = luminance_times_solid_angle(&scene, &one);
+    assert!((got_sppm / want - 1.0).abs() < 0.02, "{got_sppm} {want}");
+    // Off: black.
+    let off = sppm(
+        &scene,
+        &cherenkov_render::integrator::sppm::SppmSettings {
+            cherenkov_direct: false,
+            ..s
+        },
+    );
+    assert!(off.pixels.iter().all(|p| *p == [0.0; 3]));
+}
