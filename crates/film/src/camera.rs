@@ -223,7 +223,11 @@ mod tests {
             [0.0, 0.0, 0.0, 1.0],
         ];
         let cam = Camera::from_scene(&desc, &film).unwrap();
-        for r in [Vec2::new(32.0, 24.0), Vec2::new(3.5, 40.25), Vec2::new(60.0, 2.0)] {
+        for r in [
+            Vec2::new(32.0, 24.0),
+            Vec2::new(3.5, 40.25),
+            Vec2::new(60.0, 2.0),
+        ] {
             let ray = cam.generate_ray(r, Vec2::splat(0.5));
             let (at, per_sr) = cam.pinhole_view(ray.o + ray.d * 3.0).unwrap();
             assert!((at - r).length() < 1e-3, "{at:?} {r:?}");

@@ -88,7 +88,8 @@ pub fn render_path_until(
     let mut done = 0u32;
     let mut last_pass = Duration::ZERO;
     let direct = settings.cherenkov_direct && crate::cherenkov::direct_view::available(scene);
-    let mut views = vec![vec![[0.0f32; 3]; if direct { film.bounds().area() } else { 0 }]; per_pass as usize];
+    let mut views =
+        vec![vec![[0.0f32; 3]; if direct { film.bounds().area() } else { 0 }]; per_pass as usize];
     let bounds = film.bounds();
     while done < settings.spp {
         let pass_start = Instant::now();
@@ -105,7 +106,12 @@ pub fn render_path_until(
         let first = done;
         // The tracks seen directly, one view pass per sample index, added to that sample of
         // every pixel.
-        for (k, v) in views.iter_mut().enumerate().take(n as usize).filter(|_| direct) {
+        for (k, v) in views
+            .iter_mut()
+            .enumerate()
+            .take(n as usize)
+            .filter(|_| direct)
+        {
             v.fill([0.0; 3]);
             let (w, h) = film.full_resolution();
             crate::cherenkov::direct_view::add_view(

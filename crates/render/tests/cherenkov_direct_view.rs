@@ -73,7 +73,10 @@ fn expected(c: DVec3, lambda: f64) -> (f64, f64) {
     }
     let per_m = frank_tamm::photons_per_cm_per_nm_at_n(-1.0, beta(), n, lambda) * 100.0;
     let watts = per_m * RATE * HC_EV_NM / lambda * JOULE_PER_EV;
-    (0.5 * (lo + hi), watts / (2.0 * std::f64::consts::PI * rho * sin))
+    (
+        0.5 * (lo + hi),
+        watts / (2.0 * std::f64::consts::PI * rho * sin),
+    )
 }
 
 /// The splats of one view sample at a single wavelength (all four slots at `lambda`).
@@ -86,7 +89,9 @@ fn splats_at(scene: &RenderScene, lambda: f32, k: u64) -> Vec<Splat> {
     let u = ViewNumbers::draw(&mut sampler);
     let mut out = Vec::new();
     let mut stats = ViewStats::default();
-    direct_view::sample_splats(scene, &w, &u, &mut sampler, &mut stats, &mut |s| out.push(s));
+    direct_view::sample_splats(scene, &w, &u, &mut sampler, &mut stats, &mut |s| {
+        out.push(s)
+    });
     out
 }
 
@@ -135,14 +140,15 @@ fn a_track_seen_from_inside_the_water_lies_on_its_cherenkov_angle() {
     let mut along = Vec::new();
     for lambda in [380.0f32, 450.0, 550.0, 650.0, 800.0] {
         let (t, _) = expected(c, lambda as f64);
-        let want = scene
-            .camera
-            .project(Vec3::new(0.0, 0.0, t as f32))
-            .unwrap();
+        let want = scene.camera.project(Vec3::new(0.0, 0.0, t as f32)).unwrap();
         let s = splats_at(&scene, lambda, 1);
         assert_eq!(s.len(), 4, "{lambda}: {s:?}");
         for p in &s {
-            assert!((p.raster - want).length() < 1.0, "{lambda}: {:?} {want:?}", p.raster);
+            assert!(
+                (p.raster - want).length() < 1.0,
+                "{lambda}: {:?} {want:?}",
+                p.raster
+            );
         }
         along.push((t, want));
     }
@@ -159,8 +165,14 @@ fn a_track_seen_from_inside_the_water_lies_on_its_cherenkov_angle() {
     let img = path(&scene, 4, 3, 0);
     let (t_red, _) = expected(c, 830.0);
     let (t_blue, _) = expected(c, 360.0);
-    let a = scene.camera.project(Vec3::new(0.0, 0.0, t_red as f32)).unwrap();
-    let b = scene.camera.project(Vec3::new(0.0, 0.0, t_blue as f32)).unwrap();
+    let a = scene
+        .camera
+        .project(Vec3::new(0.0, 0.0, t_red as f32))
+        .unwrap();
+    let b = scene
+        .camera
+        .project(Vec3::new(0.0, 0.0, t_blue as f32))
+        .unwrap();
     let axis = (b - a).normalize();
     let (mut cb, mut wb, mut cr, mut wr) = (0.0, 0.0, 0.0, 0.0);
     for y in 0..RES {
@@ -207,4 +219,144 @@ fn a_track_seen_from_inside_the_water_lies_on_its_cherenkov_angle() {
         },
     );
     assert!(off.pixels.iter().all(|p| *p == [0.0; 3]));
+}
+
+/// The track of the air test, in water of constant index N_WATER below the surface z = 0.
+const N_WATER: f64 = 1.33;
+const START: [f64; 3] = [-0.3, 0.0, -0.7];
+const LENGTH: f64 = 0.5;
+
+fn track_dir() -> DVec3 {
+    DVec3::new(1.0, 0.15, 0.8).normalize()
+}
+
+/// A scene with that track in a water block whose top face is z = 0, the camera in the air at `c`
+/// looking at `target`.
+fn above_water(c: DVec3, target: DVec3) -> String {
+    let to = DVec3::from(START) + track_dir();
+    format!(
+        r#"
+Film "rgb" "integer xresolution" [ 64 ] "integer yresolution" [ 64 ]
+LookAt {} {} {}  {} {} {}  0 1 0
+Camera "perspective" "float fov" [ 10 ]
+WorldBegin
+LightSource "cherenkov" "string particle" "electron" "float energy" [ 2 ]
+    "point3 from" [ {} {} {} ] "point3 to" [ {} {} {} ] "float maxlength" [ {LENGTH} ]
+    "integer particles" [ 1 ] "float rate" [ 1e14 ] "string transport" "straight"
+AttributeBegin
+    Material "dielectric" "float eta" [ {N_WATER} ]
+    Shape "trianglemesh" "integer indices" [ 0 1 2 0 2 3 4 5 6 4 6 7 8 9 10 8 10 11 12 13 14 12 14 15 16 17 18 16 18 19 20 21 22 20 22 23 ]
+    "point3 P" [ 3 -3 -3 3 3 -3 3 3 0 3 -3 0 -3 -3 -3 -3 -3 0 -3 3 0 -3 3 -3 -3 3 -3 -3 3 0 3 3 0 3 3 -3 -3 -3 -3 3 -3 -3 3 -3 0 -3 -3 0 -3 -3 0 3 -3 0 3 3 0 -3 3 0 -3 -3 -3 -3 3 -3 3 3 -3 3 -3 -3 ]
+AttributeEnd
+"#,
+        c.x, c.y, c.z, target.x, target.y, target.z, START[0], START[1], START[2], to.x, to.y, to.z
+    )
+}
+
+/// Cone photons of the track at `lambda` on a stratified nt x nphi grid of (t, phi), refracted at
+/// z = 0 with the renderer's Snell and Fresnel: (the photons per nm per m^2 through a sphere of
+/// radius `eps` around `c` divided by its cross-section, i.e. the sum over arriving directions of
+/// the irradiance normal to them; the mean point where those photons cross the surface).
+fn photons_at(c: DVec3, lambda: f64, eps: f64, nt: usize, nphi: usize) -> (f64, DVec3) {
+    use cherenkov_shading::bxdf::fresnel::{fr_dielectric, refract};
+    let a = DVec3::from(START);
+    let d = track_dir();
+    let cos = frank_tamm::cos_theta(beta(), N_WATER).unwrap();
+    let sin = (1.0 - cos * cos).sqrt();
+    let b1 = d.cross(DVec3::Y).normalize();
+    let b2 = d.cross(b1);
+    let per_m = frank_tamm::photons_per_cm_per_nm_at_n(-1.0, beta(), N_WATER, lambda) * 100.0;
+    let weight = per_m * LENGTH / (nt * nphi) as f64;
+    let eta = (1.0 / N_WATER) as f32;
+    let mut rng = cherenkov_core::rng::Pcg32::new(5, 1);
+    let (mut sum, mut crossing, mut hits) = (0.0, DVec3::ZERO, 0.0);
+    for i in 0..nt {
+        for j in 0..nphi {
+            let t = (i as f64 + rng.next_f64()) / nt as f64 * LENGTH;
+            let phi = (j as f64 + rng.next_f64()) / nphi as f64 * std::f64::consts::TAU;
+            let x = a + t * d;
+            let w = cos * d + sin * (phi.cos() * b1 + phi.sin() * b2);
+            if !(w.z > 0.0) {
+                continue;
+            }
+            let y = x + (-x.z / w.z) * w;
+            let Some((wt, _)) = refract((-w).as_vec3(), Vec3::new(0.0, 0.0, -1.0), eta) else {
+                continue;
+            };
+            let wt = wt.as_dvec3().normalize();
+            // Closest approach of the refracted ray to c.
+            let s = (c - y).dot(wt);
+            if s > 0.0 && (y + s * wt - c).length() < eps {
+                let tr = 1.0 - fr_dielectric(w.z as f32, eta) as f64;
+                sum += weight * tr;
+                crossing += y * tr;
+                hits += tr;
+            }
+        }
+    }
+    (
+        sum / (std::f64::consts::PI * eps * eps),
+        crossing / hits.max(1e-300),
+    )
+}
+
+#[test]
+fn a_track_seen_through_a_flat_water_surface_matches_its_photons() {
+    // The camera on the refracted ray of the cone photon (t, phi) = (0.25, the first azimuth whose
+    // photon leaves the water well below the critical angle), 0.4 above the surface.
+    let a = DVec3::from(START);
+    let d = track_dir();
+    let cos = frank_tamm::cos_theta(beta(), N_WATER).unwrap();
+    let sin = (1.0 - cos * cos).sqrt();
+    let b1 = d.cross(DVec3::Y).normalize();
+    let b2 = d.cross(b1);
+    let phi = (0..64)
+        .map(|k| k as f64 / 64.0 * std::f64::consts::TAU)
+        .find(|&phi| (cos * d + sin * (phi.cos() * b1 + phi.sin() * b2)).z > 0.85)
+        .expect("an azimuth leaving the water");
+    let x = a + 0.25 * d;
+    let w = cos * d + sin * (phi.cos() * b1 + phi.sin() * b2);
+    let y = x + (-x.z / w.z) * w;
+    let (wt, _) = cherenkov_shading::bxdf::fresnel::refract(
+        (-w).as_vec3(),
+        Vec3::new(0.0, 0.0, -1.0),
+        (1.0 / N_WATER) as f32,
+    )
+    .unwrap();
+    let wt = wt.as_dvec3().normalize();
+    let c = y + (0.4 / wt.z) * wt;
+    let scene = build(&scene_from_str(&above_water(c, y), &repo_root()));
+
+    // Photons through a sphere of radius 0.015 around the camera, at 450 nm; with a constant index
+    // the spectrum is N'(lambda) h c / lambda times the same geometry and Fresnel factor.
+    let (photons_450, crossing) = photons_at(c, 450.0, 0.015, 2000, 2000);
+    let power = |l: f64| {
+        let per = frank_tamm::photons_per_cm_per_nm_at_n(-1.0, beta(), N_WATER, l)
+            / frank_tamm::photons_per_cm_per_nm_at_n(-1.0, beta(), N_WATER, 450.0);
+        photons_450 * per * RATE * HC_EV_NM / l * JOULE_PER_EV
+    };
+    let want = luminance_of(power);
+
+    // The direct view through the surface (the straight legs are blocked by it): the path tracer's
+    // image is that light alone.
+    let img = path(&scene, 16, 3, 0);
+    let got = luminance_times_solid_angle(&scene, &img);
+    println!("through the surface: luminance x solid angle, image {got:.6e}, photons {want:.6e}");
+    assert!(
+        want > 0.0 && (got / want - 1.0).abs() < 0.02,
+        "{got} {want}"
+    );
+    // Where: the image's light sits where the photons cross the surface toward the camera.
+    let (mut m, mut sum) = (Vec2::ZERO, 0.0);
+    for yy in 0..RES {
+        for xx in 0..RES {
+            let v = lum(img.pixels[(yy * RES + xx) as usize]).max(0.0);
+            m += Vec2::new(xx as f32 + 0.5, yy as f32 + 0.5) * v as f32;
+            sum += v;
+        }
+    }
+    let centroid = m / sum as f32;
+    let at = scene.camera.project(crossing.as_vec3()).unwrap();
+    println!("image centroid {centroid:?}, photons' crossing seen at {at:?}");
+    assert!((centroid - at).length() < 1.0, "{centroid:?} {at:?}");
 }

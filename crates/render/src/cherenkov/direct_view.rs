@@ -277,11 +277,14 @@ fn connect_view(
     let seg = &c.segments()[i];
     let axis = axis_of(seg, u);
     std::array::from_fn(|k| {
-        let none = ([ConePoint {
-            t: 0.0,
-            point: DVec3::ZERO,
-            photons: 0.0,
-        }; 2], 0);
+        let none = (
+            [ConePoint {
+                t: 0.0,
+                point: DVec3::ZERO,
+                photons: 0.0,
+            }; 2],
+            0,
+        );
         if !(w.pdf[k] > 0.0) {
             return none;
         }

@@ -21,8 +21,8 @@
 
 use super::connection::{ConnectionSample, EmittingSegment};
 use cherenkov_core::math::{Vec2, Vec3};
-use cherenkov_physics::cone_spread::max_deflection_rad;
 use cherenkov_core::spectrum::{SampledSpectrum, N_WAVELENGTHS};
+use cherenkov_physics::cone_spread::max_deflection_rad;
 
 /// Segments per leaf at most.
 const LEAF_SEGMENTS: usize = 4;
