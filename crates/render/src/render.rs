@@ -88,8 +88,10 @@ pub fn render_path_until(
     let mut done = 0u32;
     let mut last_pass = Duration::ZERO;
     let direct = settings.cherenkov_direct && crate::cherenkov::direct_view::available(scene);
+    let traced = scene.cherenkov_light_traced();
+    let viewed = direct || traced;
     let mut views =
-        vec![vec![[0.0f32; 3]; if direct { film.bounds().area() } else { 0 }]; per_pass as usize];
+        vec![vec![[0.0f32; 3]; if viewed { film.bounds().area() } else { 0 }]; per_pass as usize];
     let bounds = film.bounds();
     while done < settings.spp {
         let pass_start = Instant::now();
@@ -110,18 +112,32 @@ pub fn render_path_until(
             .iter_mut()
             .enumerate()
             .take(n as usize)
-            .filter(|_| direct)
+            .filter(|_| viewed)
         {
             v.fill([0.0; 3]);
             let (w, h) = film.full_resolution();
-            crate::cherenkov::direct_view::add_view(
-                scene,
-                settings.seed,
-                (first + k as u32) as u64,
-                w as u64 * h as u64,
-                film.bounds(),
-                v,
-            );
+            let pass = (first + k as u32) as u64;
+            if direct {
+                crate::cherenkov::direct_view::add_view(
+                    scene,
+                    settings.seed,
+                    pass,
+                    w as u64 * h as u64,
+                    film.bounds(),
+                    v,
+                );
+            }
+            if traced {
+                crate::cherenkov::light_trace::add_traced(
+                    scene,
+                    settings.seed,
+                    pass,
+                    w as u64 * h as u64,
+                    film.bounds(),
+                    settings.max_depth,
+                    v,
+                );
+            }
         }
         let views = &views;
         film.rows_mut(4).into_par_iter().for_each(|mut band| {
@@ -144,7 +160,7 @@ pub fn render_path_until(
                             &mut stats,
                         );
                         let mut rgb = crate::color::to_linear_srgb(l, &w);
-                        if direct {
+                        if viewed {
                             if let Some(i) = bounds.index_of(x, y) {
                                 let v = views[(s - first) as usize][i];
                                 rgb = std::array::from_fn(|c| rgb[c] + v[c]);

@@ -45,6 +45,8 @@ pub struct RenderScene {
     /// The lights next-event estimation reaches when it connects to Cherenkov cones (path tracer,
     /// SPPM with the connection), built on first use.
     nee_lights: std::sync::OnceLock<NeeLights>,
+    /// Whether the path tracer light-traces Cherenkov photons to the camera, found on first use.
+    light_traced: std::sync::OnceLock<bool>,
     /// The camera.
     pub camera: Camera,
     /// The pixel filter.
@@ -167,6 +169,15 @@ impl RenderScene {
             .get_or_init(|| NeeLights::new(&self.lights, &self.geometry))
     }
 
+    /// Whether the path tracer traces Cherenkov photons to the camera for the light its connection
+    /// cannot reach (`crate::cherenkov::light_trace`: a pinhole camera, no media, an emitting
+    /// Cherenkov light), found on the first call.
+    pub fn cherenkov_light_traced(&self) -> bool {
+        *self
+            .light_traced
+            .get_or_init(|| crate::cherenkov::light_trace::available(self))
+    }
+
     /// What an integrator leaves out of this scene, as warnings: the path tracer renders Cherenkov
     /// lights by connecting to their cones, except those that emit off the cone too (straight tracks
     /// with `"string subluminal" "isotropic"` below threshold), which stay black there.
@@ -176,7 +187,26 @@ impl RenderScene {
             .iter()
             .filter(|l| matches!(l, Light::Cherenkov(c) if c.connection_input().is_none()))
             .count();
-        if integrator == "path" && off_cone == 0 && self.cherenkov_inside_dielectrics() > 0 {
+        if integrator == "path" && self.cherenkov_light_traced() {
+            if self.cherenkov_inside_dielectrics() == 0 && off_cone == 0 {
+                return Vec::new();
+            }
+            let what = if off_cone > 0 {
+                format!(
+                    "{off_cone} Cherenkov light(s) emit off the cone (\"string subluminal\" \
+                     \"isotropic\"), which the path tracer reaches only by light tracing: their \
+                     light seen through a specular surface is missing; "
+                )
+            } else {
+                String::new()
+            };
+            vec![format!(
+                "the path tracer traces Cherenkov photons to the camera for the light its connection \
+                 cannot reach; {what}light that needs two or more specular bounces from the track \
+                 and is seen through a specular surface (the floor seen through a water block) is \
+                 missing from this render; render it with --integrator sppm for all of it"
+            )]
+        } else if integrator == "path" && off_cone == 0 && self.cherenkov_inside_dielectrics() > 0 {
             let n = self.cherenkov_inside_dielectrics();
             vec![format!(
                 "the path tracer reaches the light of {n} Cherenkov light(s) inside dielectrics only \
@@ -379,6 +409,7 @@ impl RenderScene {
             infinite_lights,
             light_sampler,
             nee_lights: std::sync::OnceLock::new(),
+            light_traced: std::sync::OnceLock::new(),
             camera,
             filter,
             film: scene.film.clone(),

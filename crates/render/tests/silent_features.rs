@@ -41,10 +41,13 @@ Shape "sphere" "float radius" [ 1 ]
 
 #[test]
 fn the_path_tracer_says_which_cherenkov_lights_it_leaves_black() {
-    // Light on the cone, from a track inside a water sphere: the path tracer connects to it
-    // (docs/cherenkov-light.md, "Connecting to the cone") through at most one flat face, and says
-    // that what needs more specular bounces is missing.
-    let scene = build(&scene_from_str(CHERENKOV_SCENE, Path::new(".")));
+    // Light on the cone, from a track inside a water sphere, seen by an orthographic camera (no
+    // light tracing): the path tracer connects to it (docs/cherenkov-light.md, "Connecting to the
+    // cone") through at most one flat face, and says that what needs more specular bounces is
+    // missing.
+    let ortho = CHERENKOV_SCENE.replace("Camera \"perspective\"", "Camera \"orthographic\"");
+    let scene = build(&scene_from_str(&ortho, Path::new(".")));
+    assert!(!scene.cherenkov_light_traced());
     let w = scene.integrator_warnings("path");
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(
@@ -53,24 +56,42 @@ fn the_path_tracer_says_which_cherenkov_lights_it_leaves_black() {
         w[0]
     );
     assert!(scene.integrator_warnings("sppm").is_empty());
+    // With a pinhole, the light tracer takes what follows specular bounces; what is seen through a
+    // specular surface after two or more is still missing, and said.
+    let scene = build(&scene_from_str(CHERENKOV_SCENE, Path::new(".")));
+    assert!(scene.cherenkov_light_traced());
+    let w = scene.integrator_warnings("path");
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("light tracing") || w[0].contains("traces Cherenkov photons"),
+        "{}",
+        w[0]
+    );
+    assert!(w[0].contains("seen through a specular surface") && w[0].contains("sppm"));
     // The same track in vacuum reaches every surface straight: nothing to say.
     let bare = CHERENKOV_SCENE.replace("Shape \"sphere\" \"float radius\" [ 1 ]", "");
     let scene = build(&scene_from_str(&bare, Path::new(".")));
     assert!(scene.integrator_warnings("path").is_empty());
-    // The paper's isotropic light below threshold is off the cone: the path tracer leaves it black.
-    let paper = CHERENKOV_SCENE.replace(
-        "\"float energy\" [ 2 ]",
-        "\"float energy\" [ 0.2 ] \"string sampling\" \"paper\"",
-    );
-    let scene = build(&scene_from_str(&paper, Path::new(".")));
-    let w = scene.integrator_warnings("path");
-    assert_eq!(w.len(), 1, "{w:?}");
-    assert!(
-        w[0].contains("Cherenkov") && w[0].contains("isotropic") && w[0].contains("sppm"),
-        "{}",
-        w[0]
-    );
-    assert!(scene.integrator_warnings("sppm").is_empty());
+    // The paper's isotropic light below threshold is off the cone: the orthographic path tracer
+    // leaves it black; with a pinhole it is light-traced, except where seen through glass.
+    let paper = |text: &str| {
+        text.replace(
+            "\"float energy\" [ 2 ]",
+            "\"float energy\" [ 0.2 ] \"string sampling\" \"paper\"",
+        )
+    };
+    for (text, traced) in [(ortho.as_str(), false), (CHERENKOV_SCENE, true)] {
+        let scene = build(&scene_from_str(&paper(text), Path::new(".")));
+        let w = scene.integrator_warnings("path");
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].contains("Cherenkov") && w[0].contains("isotropic") && w[0].contains("sppm"),
+            "{}",
+            w[0]
+        );
+        assert_eq!(w[0].contains("stay black"), !traced, "{}", w[0]);
+        assert!(scene.integrator_warnings("sppm").is_empty());
+    }
     // A scene without Cherenkov lights has nothing to say to the path tracer.
     let plain = build(&scene_from_str(MEDIUM_SCENE, Path::new(".")));
     assert!(plain.integrator_warnings("path").is_empty());

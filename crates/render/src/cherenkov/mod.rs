@@ -18,6 +18,7 @@
 pub mod connection;
 pub mod direct_view;
 pub mod light;
+pub mod light_trace;
 pub mod refracted;
 pub mod report;
 pub mod segment_tree;

@@ -5,7 +5,9 @@
 //! Russian roulette starts after the first bounce, as in pbrt-v4. Interfaces (`Material ""`) are passed
 //! through without counting a bounce. Non-finite estimates are discarded, never written.
 
-use crate::light::sampling::{emitted_at_hit, escaped, sample_ld, BsdfRay, ShadingPoint};
+use crate::light::sampling::{
+    emitted_at_hit, escaped, sample_ld_refracting, BsdfRay, ShadingPoint,
+};
 use crate::light::LightContext;
 use crate::sampler::Sampler;
 use crate::scene::RenderScene;
@@ -51,6 +53,10 @@ pub fn li(
     };
     let mut eta_scale = 1.0f32;
     let mut interface_crossings = 0u32;
+    // With Cherenkov light tracing (`crate::cherenkov::light_trace`), the connection through a flat
+    // face is taken only after a specular first bounce: the tracer has the rest of that light.
+    let traced = scene.cherenkov_light_traced();
+    let mut first_specular = false;
 
     loop {
         stats.rays += 1;
@@ -91,14 +97,15 @@ pub fn li(
         // Next-event estimation (always draw the numbers so later dimensions stay aligned).
         let u_light = sampler.get_1d();
         let u_light2 = sampler.get_2d();
-        if let Some(ld) = sample_ld(
+        let refract = !traced || (depth > 1 && first_specular);
+        if let Some(ld) = sample_ld_refracting(
             scene,
             &sp,
             beta,
-            u_light,
-            u_light2,
+            (u_light, u_light2),
             w,
             &mut stats.shadow_rays,
+            refract,
         ) {
             l += ld;
         }
@@ -114,6 +121,9 @@ pub fn li(
         beta *= bs.f * (bs.wi.dot(hit.ns).abs() / bs.pdf);
         if beta.has_non_finite() {
             break;
+        }
+        if depth == 1 {
+            first_specular = bs.flags.is_specular();
         }
         prev = BsdfRay {
             from: sp.light_context(),

@@ -186,14 +186,30 @@ pub fn sample_ld(
     w: &SampledWavelengths,
     shadow_rays: &mut u64,
 ) -> Option<SampledSpectrum> {
+    sample_ld_refracting(scene, sp, beta, (u_light, u_light2), w, shadow_rays, true)
+}
+
+/// [`sample_ld`], connecting to Cherenkov cones through one flat face only if `refract` (the path
+/// tracer leaves that light to its light tracer where the camera sees the point directly:
+/// `crate::cherenkov::light_trace`).
+#[inline]
+pub fn sample_ld_refracting(
+    scene: &RenderScene,
+    sp: &ShadingPoint,
+    beta: SampledSpectrum,
+    u: (f32, Vec2),
+    w: &SampledWavelengths,
+    shadow_rays: &mut u64,
+    refract: bool,
+) -> Option<SampledSpectrum> {
     let nee = scene.nee_lights();
     sample_ld_from(
         scene,
         &nee.sampler,
-        Some(nee),
+        Some((nee, refract)),
         sp,
         beta,
-        (u_light, u_light2),
+        u,
         w,
         shadow_rays,
     )
@@ -205,7 +221,7 @@ pub fn sample_ld(
 fn sample_ld_from(
     scene: &RenderScene,
     sampler: &LightSampler,
-    nee: Option<&NeeLights>,
+    nee: Option<(&NeeLights, bool)>,
     sp: &ShadingPoint,
     beta: SampledSpectrum,
     (u_light, u_light2): (f32, Vec2),
@@ -218,7 +234,8 @@ fn sample_ld_from(
     let (idx, pmf) = sampler.sample(u_light)?;
     let light = &scene.lights[idx];
     if !light.reachable_by_nee() {
-        let connector = nee?.connectors[idx].as_ref()?;
+        let (nee, refract) = nee?;
+        let connector = nee.connectors[idx].as_ref()?;
         return connect(
             scene,
             connector,
@@ -229,7 +246,7 @@ fn sample_ld_from(
             (u_light2, 0.0),
             w,
             shadow_rays,
-            true,
+            refract,
         );
     }
     let ls = light.sample_li(&scene.geometry, &sp.light_context(), u_light2, w)?;
@@ -678,7 +695,7 @@ pub fn estimate_direct(
     if let Some(l) = sample_ld_from(
         scene,
         light_sampler,
-        nee,
+        nee.map(|n| (n, true)),
         sp,
         SampledSpectrum::one(),
         (u_l, u_l2),
