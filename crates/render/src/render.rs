@@ -132,7 +132,7 @@ pub fn render_path_until(
                     scene,
                     settings.seed,
                     pass,
-                    w as u64 * h as u64,
+                    crate::cherenkov::light_trace::PHOTONS_PER_PIXEL * w as u64 * h as u64,
                     film.bounds(),
                     settings.max_depth,
                     v,

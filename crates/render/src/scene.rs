@@ -47,6 +47,8 @@ pub struct RenderScene {
     nee_lights: std::sync::OnceLock<NeeLights>,
     /// Whether the path tracer light-traces Cherenkov photons to the camera, found on first use.
     light_traced: std::sync::OnceLock<bool>,
+    /// Per Cherenkov light, the participating medium of each emitting segment, found on first use.
+    segment_media: std::sync::OnceLock<Vec<Vec<MediumId>>>,
     /// The camera.
     pub camera: Camera,
     /// The pixel filter.
@@ -176,6 +178,13 @@ impl RenderScene {
         *self
             .light_traced
             .get_or_init(|| crate::cherenkov::light_trace::available(self))
+    }
+
+    /// Per Cherenkov light (empty for other lights), the participating medium of each of its
+    /// emitting segments (the vote SPPM's photons start by, docs/media.md), found on the first call.
+    pub fn cherenkov_segment_media(&self) -> &[Vec<MediumId>] {
+        self.segment_media
+            .get_or_init(|| crate::integrator::sppm::volume::cherenkov_start_media(self))
     }
 
     /// What an integrator leaves out of this scene, as warnings: the path tracer renders Cherenkov
@@ -410,6 +419,7 @@ impl RenderScene {
             light_sampler,
             nee_lights: std::sync::OnceLock::new(),
             light_traced: std::sync::OnceLock::new(),
+            segment_media: std::sync::OnceLock::new(),
             camera,
             filter,
             film: scene.film.clone(),

@@ -24,17 +24,18 @@
 //! pixel value beta f(wi, w_c) |cos(w_c, n_s)| / |c - x|^2 * dA_raster / d(omega)
 //! ([`cherenkov_film::Camera::pinhole_view`]): the intensity the vertex sends toward c over the
 //! distance squared is the irradiance at the pinhole, which the camera records as a delta light (the
-//! direct view's rule, `super::direct_view`). Photons per pass are as many as pixels; photon j of
+//! direct view's rule, `super::direct_view`). Photons per pass are [`PHOTONS_PER_PIXEL`] per pixel; photon j of
 //! pass k draws from the stream keyed by (seed, k, j, [`TRACE_STREAM`]), chunks of [`TRACE_CHUNK`]
 //! run in parallel and their splats are added in chunk order, so the image does not depend on the
 //! thread count.
 
 use crate::distribution::Distribution1D;
 use crate::light::Light;
+use crate::medium::{sample_interaction, MediumEvent, PathWeights, VACUUM};
 use crate::sampler::Sampler;
-use crate::scene::RenderScene;
+use crate::scene::{RenderScene, MAX_INTERFACE_CROSSINGS};
 use cherenkov_core::math::Vec3;
-use cherenkov_core::ray::{spawn_ray, spawn_ray_to};
+use cherenkov_core::ray::{spawn_ray, spawn_ray_to, Ray};
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
 use cherenkov_film::PixelBounds;
 use cherenkov_shading::TransportMode;
@@ -45,6 +46,9 @@ use rayon::prelude::*;
 pub const TRACE_STREAM: u64 = 4;
 /// Photons per parallel task.
 pub const TRACE_CHUNK: u64 = 1024;
+/// Photons traced per pass and pixel of the film: where most of a scene's Cherenkov light needs
+/// specular bounces (cornell-beam), this tracer is the path tracer's main estimator of it.
+pub const PHOTONS_PER_PIXEL: u64 = 4;
 
 /// The Cherenkov lights a pass traces photons from, chosen by power, and whether the path tracer
 /// connects to each (then only paths with a specular bounce before the first diffuse vertex are
@@ -76,13 +80,12 @@ fn sources(scene: &RenderScene) -> Option<Sources> {
     })
 }
 
-/// True if light tracing applies: a pinhole camera, no participating media (the tracer follows
-/// photons between surfaces only) and a Cherenkov light that emits.
+/// True if light tracing applies: a pinhole camera and a Cherenkov light that emits.
 pub fn available(scene: &RenderScene) -> bool {
-    scene.camera.is_pinhole() && !scene.has_media() && sources(scene).is_some()
+    scene.camera.is_pinhole() && sources(scene).is_some()
 }
 
-/// Adds pass `pass`'s light-traced image (one photon per pixel of the full film, each pixel's value
+/// Adds pass `pass`'s light-traced image (`photons` photons over the full film, each pixel's value
 /// the mean over the photons, so it adds to one sample of every pixel) to `out`, the pixels of
 /// `bounds` in row order. Paths longer than `max_depth` scattering events are left out, as the path
 /// tracer leaves them.
@@ -131,7 +134,10 @@ pub fn add_traced(
 }
 
 /// Traces photon `j` of a pass of `photons` and pushes its camera connections (pixel index in
-/// `bounds`, linear sRGB).
+/// `bounds`, linear sRGB). In scenes with media the photon starts in its segment's medium, flies
+/// free paths there (`medium::sample_interaction`, as SPPM's photons do) and a scattering point in a
+/// medium is a non-specular vertex like a diffuse surface; connections to the camera carry the
+/// transmittance of the media on the way.
 fn trace(
     scene: &RenderScene,
     src: &Sources,
@@ -146,11 +152,13 @@ fn trace(
     let (k, pmf, _) = src.choice.sample_discrete(sampler.get_1d());
     let (u1, u2) = (sampler.get_2d(), sampler.get_2d());
     let (li, connected) = src.lights[k];
-    let light = &scene.lights[li];
+    let Light::Cherenkov(light) = &scene.lights[li] else {
+        return;
+    };
     if !(pmf > 0.0) {
         return;
     }
-    let Some(le) = light.sample_le(&scene.geometry, u1, u2, &w) else {
+    let Some((le, segment)) = light.sample_le_segment(u1, u2, &w) else {
         return;
     };
     let denom = pmf * le.pdf_pos * le.pdf_dir * photons as f32;
@@ -159,31 +167,107 @@ fn trace(
     }
     // A cone photon carries its first wavelength only (its direction depends on it): the others'
     // share goes to it, as SPPM's photons do.
-    let mut beta = le.l * (1.0 / denom);
-    beta[0] *= N_WAVELENGTHS as f32;
+    let mut pw = PathWeights::new();
+    pw.beta = le.l * (1.0 / denom);
+    pw.beta[0] *= N_WAVELENGTHS as f32;
     for i in 1..N_WAVELENGTHS {
-        beta[i] = 0.0;
+        pw.beta[i] = 0.0;
     }
-    let camera = scene.camera.position();
+    let flux = |pw: &PathWeights| pw.beta / pw.r_u[0];
+    let at = Camera {
+        p: scene.camera.position(),
+        w: &w,
+        bounds,
+    };
+    let mut medium = if scene.has_media() {
+        scene
+            .cherenkov_segment_media()
+            .get(li)
+            .and_then(|m| m.get(segment))
+            .copied()
+            .unwrap_or(scene.camera_medium)
+    } else {
+        VACUUM
+    };
     let mut ray = le.ray;
+    let (mut vertices, mut crossings) = (0u32, 0u32);
     let (mut specular, mut past_diffuse) = (0u32, false);
-    for hits in 1..=max_depth {
-        let Some(hit) = scene.intersect_surface(&ray) else {
+    loop {
+        let hit = scene.intersect(&ray);
+        if let Some(m) = scene.medium(medium) {
+            let len = ray.d.length();
+            let d = ray.d / len;
+            let t_max = hit.as_ref().map_or(f32::INFINITY, |h| h.t * len);
+            let event = sample_interaction(m, ray.o, d, t_max, &w, &mut sampler, &mut pw);
+            if pw.is_dead() {
+                return;
+            }
+            if let MediumEvent::Scattered { p, phase, .. } = event {
+                vertices += 1;
+                if !past_diffuse && specular == 0 && connected {
+                    // No specular bounce before the first non-specular vertex: the path
+                    // tracer's (it connects scattering points in media to the cones).
+                    return;
+                }
+                past_diffuse = true;
+                let wc = (at.p - p).normalize_or_zero();
+                let f = phase.p(-d, wc);
+                at.connect(
+                    scene,
+                    (p, Vec3::ZERO, medium),
+                    f,
+                    flux(&pw),
+                    &mut sampler,
+                    splats,
+                );
+                if vertices >= max_depth {
+                    return;
+                }
+                let ps = phase.sample(-d, sampler.get_2d());
+                if !(ps.pdf > 0.0) {
+                    return;
+                }
+                let before = flux(&pw).max_value();
+                pw.beta *= ps.p / ps.pdf;
+                if !roulette(&mut pw, before, &mut sampler) {
+                    return;
+                }
+                ray = Ray::new(p, ps.wi);
+                continue;
+            }
+        }
+        let Some(hit) = hit else {
             return;
         };
+        if scene.is_boundary(&hit) {
+            crossings += 1;
+            if crossings > MAX_INTERFACE_CROSSINGS {
+                return;
+            }
+            medium = scene.medium_after(&hit, ray.d, medium);
+            ray = spawn_ray(hit.p, hit.ng, ray.d);
+            continue;
+        }
+        vertices += 1;
         let wi = -ray.d.normalize();
         let mut wl = w;
         let bsdf = scene
             .materials
             .bsdf(hit.material, &hit, &mut wl, sampler.get_1d());
         if bsdf.flags().has_non_specular() && (specular > 0 || !connected || past_diffuse) {
-            if let Some(v) = to_camera(scene, &bsdf, &hit, wi, camera, beta, &w) {
-                if let Some(i) = bounds.index_of(v.0 .0, v.0 .1) {
-                    splats.push((i, v.1));
-                }
-            }
+            let wc = (at.p - hit.p).normalize_or_zero();
+            let f = bsdf.f(wi, wc, TransportMode::Importance) * wc.dot(hit.ns).abs();
+            let leaving = scene.medium_after(&hit, wc, medium);
+            at.connect(
+                scene,
+                (hit.p, hit.ng, leaving),
+                f,
+                flux(&pw),
+                &mut sampler,
+                splats,
+            );
         }
-        if hits == max_depth {
+        if vertices >= max_depth {
             return;
         }
         let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
@@ -204,50 +288,76 @@ fn trace(
                 past_diffuse = true;
             }
         }
-        let new_beta = beta * bs.f * (bs.wi.dot(hit.ns).abs() / bs.pdf);
-        // Russian roulette on the change in throughput, as SPPM's photons.
-        let old = beta.max_value();
-        if !(old > 0.0) {
+        let before = flux(&pw).max_value();
+        pw.beta *= bs.f * (bs.wi.dot(hit.ns).abs() / bs.pdf);
+        if !roulette(&mut pw, before, &mut sampler) {
             return;
         }
-        let q = (1.0 - new_beta.max_value() / old).max(0.0);
-        if sampler.get_1d() < q {
-            return;
-        }
-        beta = new_beta / (1.0 - q);
-        if beta.has_non_finite() || beta.is_black() {
-            return;
-        }
+        medium = scene.medium_after(&hit, bs.wi, medium);
         ray = spawn_ray(hit.p, hit.ng, bs.wi);
     }
 }
 
-/// The connection of a non-specular vertex to the pinhole at `camera`: ((pixel x, y), linear sRGB),
-/// or `None` if the camera does not see the vertex.
-fn to_camera(
-    scene: &RenderScene,
-    bsdf: &cherenkov_shading::Bsdf,
-    hit: &cherenkov_core::SurfaceHit,
-    wi: Vec3,
-    camera: Vec3,
-    beta: SampledSpectrum,
-    w: &SampledWavelengths,
-) -> Option<((u32, u32), [f32; 3])> {
-    let (raster, per_sr) = scene.camera.pinhole_view(hit.p)?;
-    let to = camera - hit.p;
-    let d2 = to.length_squared();
-    if !(d2 > 0.0) || raster.x < 0.0 || raster.y < 0.0 {
-        return None;
+/// Russian roulette on the change of the photon's flux estimate at a vertex (pbrt-v3's rule, as
+/// SPPM's photons); false ends the photon.
+#[inline]
+fn roulette(pw: &mut PathWeights, before: f32, sampler: &mut Sampler) -> bool {
+    let now = (pw.beta / pw.r_u[0]).max_value();
+    if !(before > 0.0) || !now.is_finite() {
+        return false;
     }
-    let wc = to / d2.sqrt();
-    let f = bsdf.f(wi, wc, TransportMode::Importance) * wc.dot(hit.ns).abs();
-    let value = beta * f * (per_sr / d2);
-    if value.is_black() || value.has_non_finite() {
-        return None;
+    let q = (1.0 - now / before).max(0.0);
+    if sampler.get_1d() < q {
+        return false;
     }
-    if scene.occluded(&spawn_ray_to(hit.p, hit.ng, camera)) {
-        return None;
+    pw.beta /= 1.0 - q;
+    !(pw.is_dead() || pw.beta.has_non_finite())
+}
+
+/// The pinhole that photons connect to, with the pass's wavelengths and the film's pixels.
+struct Camera<'a> {
+    p: Vec3,
+    w: &'a SampledWavelengths,
+    bounds: PixelBounds,
+}
+
+impl Camera<'_> {
+    /// Connects a non-specular vertex (point, geometric normal (zero in a medium), the medium the
+    /// leg to the camera leaves into) of photon flux `flux`, scattering `f` toward the camera, and
+    /// pushes the pixel value beta f / d^2 T dA_raster/d(omega) if the camera sees the point.
+    fn connect(
+        &self,
+        scene: &RenderScene,
+        (p, ng, medium): (Vec3, Vec3, crate::medium::MediumId),
+        f: SampledSpectrum,
+        flux: SampledSpectrum,
+        sampler: &mut Sampler,
+        splats: &mut Vec<(usize, [f32; 3])>,
+    ) {
+        let Some((raster, per_sr)) = scene.camera.pinhole_view(p) else {
+            return;
+        };
+        let d2 = (self.p - p).length_squared();
+        if !(d2 > 0.0) || raster.x < 0.0 || raster.y < 0.0 {
+            return;
+        }
+        let value = flux * f * (per_sr / d2);
+        if value.is_black() || value.has_non_finite() {
+            return;
+        }
+        let Some(i) = self.bounds.index_of(raster.x as u32, raster.y as u32) else {
+            return;
+        };
+        let tr = if scene.has_media() {
+            scene.transmittance_between(p, ng, medium, self.p, self.w, sampler)
+        } else if scene.occluded(&spawn_ray_to(p, ng, self.p)) {
+            return;
+        } else {
+            SampledSpectrum::one()
+        };
+        if tr.is_black() {
+            return;
+        }
+        splats.push((i, crate::color::to_linear_srgb(value * tr, self.w)));
     }
-    let rgb = crate::color::to_linear_srgb(value, w);
-    Some(((raster.x as u32, raster.y as u32), rgb))
 }

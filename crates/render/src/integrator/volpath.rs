@@ -52,6 +52,10 @@ pub fn li(
         specular: true,
     };
     let (mut depth, mut eta_scale, mut crossings) = (0u32, 1.0f32, 0u32);
+    // With Cherenkov light tracing, the connection through a flat face is taken only after a
+    // specular first bounce (`crate::cherenkov::light_trace` has the rest of that light).
+    let traced = scene.cherenkov_light_traced();
+    let mut first_specular = false;
     loop {
         stats.rays += 1;
         let hit = scene.intersect(&ray);
@@ -69,7 +73,8 @@ pub fn li(
                 }
                 depth += 1;
                 let at = Receiver::Medium { p, wo: -d, phase };
-                l += sample_ld(scene, &at, medium, &pw, w, sampler, stats);
+                let refract = !traced || (depth > 1 && first_specular);
+                l += sample_ld(scene, &at, medium, &pw, (w, refract), sampler, stats);
                 let Some(next) = phase_bounce(p, -d, phase, sampler, &mut pw) else {
                     break;
                 };
@@ -102,11 +107,23 @@ pub fn li(
             break;
         }
         depth += 1;
+        let refract = !traced || (depth > 1 && first_specular);
         let Some((next, bounce)) = surface_bounce(
-            scene, &hit, ray.d, medium, w, sampler, &mut pw, &mut l, stats,
+            scene,
+            &hit,
+            ray.d,
+            medium,
+            (w, refract),
+            sampler,
+            &mut pw,
+            &mut l,
+            stats,
         ) else {
             break;
         };
+        if depth == 1 {
+            first_specular = bounce.specular;
+        }
         if bounce.transmissive {
             eta_scale *= bounce.eta * bounce.eta;
         }
@@ -165,7 +182,7 @@ fn surface_bounce(
     hit: &SurfaceHit,
     d: Vec3,
     medium: MediumId,
-    w: &mut SampledWavelengths,
+    (w, refract): (&mut SampledWavelengths, bool),
     sampler: &mut Sampler,
     pw: &mut PathWeights,
     l: &mut SampledSpectrum,
@@ -184,7 +201,7 @@ fn surface_bounce(
             &Receiver::Surface(&sp),
             medium,
             pw,
-            w,
+            (w, refract),
             sampler,
             stats,
         );
@@ -295,15 +312,15 @@ fn escaped(
 
 /// Next-event estimation at a surface or medium vertex: one light sample, its shadow ray through
 /// media and interfaces, weighted by the balance heuristic against BSDF / phase sampling over the
-/// hero wavelengths (pbrt-v4's `SampleLd` in volpath). `medium` is the medium the path arrived in.
-/// A Cherenkov light is reached by connecting to its cones ([`connect`]), attenuated by the media
+/// hero wavelengths (pbrt-v4's `SampleLd` in volpath). `medium` is the medium the path arrived in;
+/// `refract` allows the connection through one flat face. A Cherenkov light is reached by connecting to its cones ([`connect`]), attenuated by the media
 /// on the way ([`MediaLegs`]); it is a delta light, so its sample has no MIS against scattering.
 fn sample_ld(
     scene: &RenderScene,
     at: &Receiver,
     medium: MediumId,
     pw: &PathWeights,
-    w: &SampledWavelengths,
+    (w, refract): (&SampledWavelengths, bool),
     sampler: &mut Sampler,
     stats: &mut PathStats,
 ) -> SampledSpectrum {
@@ -330,7 +347,7 @@ fn sample_ld(
             (u2, 0.0),
             w,
             &mut shadow_rays,
-            true,
+            refract,
         );
         stats.shadow_rays += shadow_rays;
         return l.map_or(zero, |l| l / mis_mean(pw.r_u, w));

@@ -39,7 +39,7 @@ mod beam_grid;
 mod camera;
 mod estimate;
 mod photons;
-mod volume;
+pub(crate) mod volume;
 mod wavelengths;
 
 pub use camera::SHARP_GLOSSY_ALPHA;

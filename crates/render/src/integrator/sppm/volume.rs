@@ -216,7 +216,7 @@ fn vote_medium(scene: &RenderScene, p: Vec3, dirs: &[Vec3; 14]) -> MediumId {
 /// pbrt's `MediumInterface`) bounds one participating medium the same way. A segment crossing a
 /// transition that is not a dielectric (an `interface` shape) takes its midpoint's medium whole.
 /// The segments are located in parallel (14 rays each; the result does not depend on the threads).
-pub(super) fn cherenkov_start_media(scene: &RenderScene) -> Vec<Vec<MediumId>> {
+pub(crate) fn cherenkov_start_media(scene: &RenderScene) -> Vec<Vec<MediumId>> {
     let dirs = locate_directions();
     scene
         .lights
