@@ -172,7 +172,7 @@ pub fn trace(
     let nudge_cm = media.nudge as f64 * cm_per_unit;
     let spectrum = energy_spectrum(params);
     let mut slowing = (params.transport == Transport::RandomWalk || spectrum.is_some())
-        .then(|| SlowingTracks::new(&media.indices, cm_per_unit));
+        .then(|| SlowingTracks::for_substances(media, cm_per_unit));
     let settings = if params.transport == Transport::RandomWalk {
         walk_settings(&params.particle, &media.indices, max_length_cm, nudge_cm)
     } else {
