@@ -110,12 +110,14 @@ fn cherenkov_light_in_a_scene_with_media_says_what_it_cannot_do_yet() {
     let desc = scene_from_str(&text, Path::new("."));
     let scene = build(&desc);
     assert!(scene.has_media());
-    // The path tracer connects to the cones in media (docs/media.md); what it says is what it says
-    // without the fog: it reaches the light inside the sphere through one flat face at most.
+    // The path tracer connects to the cones in media (docs/media.md) and light-traces the rest:
+    // what it says is what it says without the fog.
     let w = scene.integrator_warnings("path");
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(
-        w[0].contains("dielectrics") && !w[0].contains("media") && w[0].contains("sppm"),
+        w[0].contains("seen through a specular surface")
+            && !w[0].contains("media")
+            && w[0].contains("sppm"),
         "{}",
         w[0]
     );
