@@ -294,6 +294,65 @@ impl RefractiveIndex {
         }
     }
 
+    /// The group index n_g = n - lambda dn/dlambda at the vacuum wavelength `wavelength_nm`: light
+    /// pulses travel at c / n_g (time-resolved rendering, docs/transient.md), while the phase index
+    /// [`n`](Self::n) sets the Cherenkov angle. The derivative is analytic for the Sellmeier and
+    /// Cauchy fits and the table's slope for a table (one-sided at a node); PMMA and air use a central
+    /// difference. Outside the valid range, where `n` is clamped, n_g = n.
+    pub fn group_index(&self, wavelength_nm: f64) -> f64 {
+        let n = self.n(wavelength_nm);
+        let (lo, hi) = self.valid_range_nm();
+        if !(wavelength_nm >= lo && wavelength_nm <= hi) {
+            return n;
+        }
+        let l = wavelength_nm / NM_PER_UM;
+        let l2 = l * l;
+        // lambda dn/dlambda (dimensionless, the same in um and nm).
+        let l_dn = match self {
+            RefractiveIndex::Constant(_) => 0.0,
+            RefractiveIndex::Sellmeier { form, terms, .. } => {
+                // d(n^2)/dl = sum -2 B l C / (l^2 - C)^2, so l dn/dl = l^2 sum(-B C / (l^2 - C)^2) / n.
+                let s: f64 = terms
+                    .iter()
+                    .map(|t| {
+                        let c = match form {
+                            SellmeierForm::A => t.c,
+                            SellmeierForm::B => t.c * t.c,
+                        };
+                        -t.b * c / ((l2 - c) * (l2 - c))
+                    })
+                    .sum();
+                if n > 0.0 {
+                    l2 * s / n
+                } else {
+                    0.0
+                }
+            }
+            RefractiveIndex::Cauchy { coefficients, .. } => coefficients
+                .iter()
+                .enumerate()
+                .map(|(k, a)| -2.0 * k as f64 * a * l2.powi(-(k as i32)))
+                .sum(),
+            RefractiveIndex::Tabulated { wavelengths_nm, n } => {
+                if wavelengths_nm.len() < 2 {
+                    0.0
+                } else {
+                    let i = wavelengths_nm
+                        .partition_point(|&v| v <= wavelength_nm)
+                        .clamp(1, wavelengths_nm.len() - 1);
+                    let slope = (n[i] - n[i - 1]) / (wavelengths_nm[i] - wavelengths_nm[i - 1]);
+                    wavelength_nm * slope
+                }
+            }
+            RefractiveIndex::Pmma | RefractiveIndex::Air => {
+                let h = 1e-3;
+                let (a, b) = ((wavelength_nm - h).max(lo), (wavelength_nm + h).min(hi));
+                wavelength_nm * (self.n(b) - self.n(a)) / (b - a)
+            }
+        };
+        n - l_dn
+    }
+
     /// Whether n depends on wavelength (false for a constant or a single-entry or flat table).
     pub fn is_dispersive(&self) -> bool {
         match self {
@@ -454,5 +513,39 @@ mod tests {
         for w in [250.0, 400.0, 633.0, 1550.0] {
             assert!(close(a.n(w), b.n(w), 1e-12));
         }
+    }
+
+    #[test]
+    fn group_index_matches_a_finite_difference_and_known_values() {
+        let fd = |m: &RefractiveIndex, w: f64| {
+            let h = 0.01;
+            m.n(w) - w * (m.n(w + h) - m.n(w - h)) / (2.0 * h)
+        };
+        for name in NAMED_MEDIA {
+            let m = RefractiveIndex::named(name).unwrap();
+            let (lo, hi) = m.valid_range_nm();
+            for w in [430.0, 510.0, 589.0, 700.0, 800.0] {
+                if w - 0.01 < lo || w + 0.01 > hi {
+                    continue;
+                }
+                let (g, f) = (m.group_index(w), fd(&m, w));
+                assert!(close(g, f, 1e-7), "{name} at {w} nm: {g} vs {f}");
+                assert!(g > m.n(w), "{name}: normal dispersion has n_g > n");
+            }
+        }
+        let cauchy = RefractiveIndex::cauchy(&[1.5, 0.004, 1e-4], (300.0, 900.0)).unwrap();
+        assert!(close(cauchy.group_index(550.0), fd(&cauchy, 550.0), 1e-7));
+        let table = RefractiveIndex::tabulated(&[(400.0, 1.40), (600.0, 1.38)]).unwrap();
+        assert!(close(table.group_index(500.0), 1.39 + 500.0 * 1e-4, 1e-12));
+        assert_eq!(RefractiveIndex::constant(1.5).group_index(500.0), 1.5);
+        // Published group indices (refractiveindex.info, from the same fits): N-BK7 1.5414 at the
+        // d line (587.6 nm); water 1.351 at 589 nm. Cross-check from the catalogue's Abbe number
+        // alone (V_d = 64.17): the F-C secant slope scaled by lambda^-3 to 587.6 nm gives 1.541.
+        let bk7 = RefractiveIndex::named("N-BK7").unwrap();
+        assert!(close(bk7.group_index(587.56), 1.5414, 5e-4), "{}", bk7.group_index(587.56));
+        let water = RefractiveIndex::named("water").unwrap();
+        assert!(close(water.group_index(589.0), 1.351, 1.5e-3), "{}", water.group_index(589.0));
+        // Outside the valid range n is clamped, so n_g = n there.
+        assert_eq!(water.group_index(1500.0), water.n(1500.0));
     }
 }
