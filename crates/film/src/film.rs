@@ -93,7 +93,7 @@ const FIXED_ONE: f64 = (1u128 << FIXED_FRACTION_BITS) as f64;
 /// fraction, both exact in f64 and converted by single machine instructions (a float-to-i128 cast is
 /// a slow library call).
 #[inline]
-fn to_fixed(v: f64) -> Option<i128> {
+pub(crate) fn to_fixed(v: f64) -> Option<i128> {
     let a = v.abs();
     if a.is_nan() || a > MAX_SAMPLE_MAGNITUDE {
         return None;

@@ -440,6 +440,51 @@ impl CherenkovLight {
         Some((le, seg))
     }
 
+    /// The time, ns, at which the particle passes `origin` on emitting segment `segment` (in the order
+    /// of [`emitting_segments`](Self::emitting_segments)): the segment's start time plus the arc length
+    /// over beta c, with 1/beta by the trapezoid rule between the segment's start and the point on a
+    /// slowing segment (as the transport keeps time). 0 for an unknown segment (docs/transient.md).
+    pub fn emission_time_ns(&self, segment: usize, origin: Vec3) -> f64 {
+        use cherenkov_physics::constants::SPEED_OF_LIGHT_CM_PER_NS as C;
+        let s = &self.inner;
+        match &s.slowing {
+            Some(slow) => slow.segments.get(segment).map_or(0.0, |g| {
+                let len = (origin - g.start).length() as f64;
+                let f = if g.length > 0.0 {
+                    (len / g.length as f64).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let beta = g.beta_start + f * (g.beta_end - g.beta_start);
+                let inv_beta = 0.5 * (1.0 / g.beta_start.max(1e-6) + 1.0 / beta.max(1e-6));
+                g.time_ns + len * s.cm_per_unit * inv_beta / C
+            }),
+            None => s.tracks.segments.get(segment).map_or(0.0, |g| {
+                let len = (origin - g.start).length() as f64;
+                g.time_ns as f64 + len * s.cm_per_unit / (s.beta.max(1e-6) * C)
+            }),
+        }
+    }
+
+    /// The span of the particles' times over this light's emitting segments, ns (start of the
+    /// earliest, end of the latest), or `None` without segments.
+    pub fn time_span_ns(&self) -> Option<(f64, f64)> {
+        let segs = self.emitting_segments();
+        let mut span: Option<(f64, f64)> = None;
+        for (k, (a, d, l)) in segs.iter().enumerate() {
+            let t0 = self.emission_time_ns(k, *a);
+            let t1 = self.emission_time_ns(k, *a + *d * *l);
+            let (lo, hi) = span.unwrap_or((t0, t1));
+            span = Some((lo.min(t0).min(t1), hi.max(t0).max(t1)));
+        }
+        span
+    }
+
+    /// Metres per scene unit of this light.
+    pub fn meters_per_unit(&self) -> f64 {
+        self.inner.cm_per_unit / 100.0
+    }
+
     /// The segments photons are emitted from, as (start, unit direction, length) in scene units, in
     /// the order of the indices [`sample_le_segment`](Self::sample_le_segment) returns: the slowing
     /// steps for random walks and track files, the straight tracks' segments otherwise.

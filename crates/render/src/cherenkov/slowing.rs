@@ -40,6 +40,8 @@ pub struct SlowSegment {
     pub beta_start: f64,
     /// beta at the end.
     pub beta_end: f64,
+    /// Time the particle reaches the start, ns (docs/transient.md).
+    pub time_ns: f64,
 }
 
 /// Where along a segment light of one wavelength leaves and how much: the density runs linearly from
@@ -105,6 +107,7 @@ pub fn scene_segment(s: &TrackSegment, cm_per_unit: f64) -> Segment {
         dir: v(s.direction, 1.0),
         length: (s.length_cm * inv) as f32,
         medium: s.medium as u32,
+        time_ns: s.time_start_ns as f32,
     }
 }
 
@@ -221,6 +224,7 @@ impl SlowingTracks {
                 charge_e,
                 beta_start: s.beta_start,
                 beta_end: s.beta_end,
+                time_ns: s.time_start_ns,
             });
         }
     }

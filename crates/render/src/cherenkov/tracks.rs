@@ -29,6 +29,8 @@ pub struct Segment {
     pub length: f32,
     /// Substance index (into [`SceneSubstances::indices`]).
     pub medium: u32,
+    /// Time the particle reaches the start, ns after it left its origin (docs/transient.md).
+    pub time_ns: f32,
 }
 
 /// Where particles start.
@@ -222,6 +224,7 @@ pub fn trace(
                 ),
                 length: (s.length_cm * inv) as f32,
                 medium: s.medium as u32,
+                time_ns: s.time_start_ns as f32,
             });
         }
     }
@@ -238,6 +241,7 @@ mod tests {
             dir: Vec3::X,
             length,
             medium,
+            time_ns: 0.0,
         }
     }
 
