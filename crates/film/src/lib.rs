@@ -23,6 +23,6 @@ pub use output::exr_file::{
     read_exr, read_exr_window, write_exr, write_exr_in, write_exr_window, ExrImage,
 };
 pub use output::gamut::Gamut;
-pub use transient::{TimeBins, TransientFilm};
 pub use output::png_file::write_png;
 pub use output::{write_image, write_image_in, write_image_window};
+pub use transient::{TimeBins, TransientFilm};

@@ -53,7 +53,9 @@ impl TimeBins {
     /// `count` bins covering [t0, t1) ns.
     pub fn over(t0: f64, t1: f64, count: u32) -> Result<TimeBins, String> {
         if !(t1 > t0) {
-            return Err(format!("time range {t0}:{t1}: the end must be after the start"));
+            return Err(format!(
+                "time range {t0}:{t1}: the end must be after the start"
+            ));
         }
         TimeBins::new(t0, (t1 - t0) / count.max(1) as f64, count)
     }
@@ -91,7 +93,10 @@ impl TimeBins {
             }
             return;
         }
-        let (a, b) = ((t - h - self.start_ns) / self.width_ns, (t + h - self.start_ns) / self.width_ns);
+        let (a, b) = (
+            (t - h - self.start_ns) / self.width_ns,
+            (t + h - self.start_ns) / self.width_ns,
+        );
         if !(b > 0.0 && a < self.count as f64) {
             return;
         }
@@ -195,11 +200,42 @@ impl TransientFilm {
             self.rejected += 1;
             return;
         };
-        if let Some(s) = self.sums.get_mut(i * self.bins.count as usize + bin as usize) {
+        if let Some(s) = self
+            .sums
+            .get_mut(i * self.bins.count as usize + bin as usize)
+        {
             s[0] = s[0].wrapping_add(r);
             s[1] = s[1].wrapping_add(g);
             s[2] = s[2].wrapping_add(b);
         }
+    }
+
+    /// The sums to fill in place (pixel by pixel, bins of one pixel contiguous), for parallel
+    /// writers; values go in with [`TransientFilm::add_into`].
+    pub fn sums_mut(&mut self) -> &mut [[i128; 3]] {
+        &mut self.sums
+    }
+
+    /// Adds `rgb` to one pixel-bin sum of [`TransientFilm::sums_mut`]; false (nothing added) if a
+    /// value is non-finite or too large.
+    #[inline]
+    pub fn add_into(sum: &mut [i128; 3], rgb: [f32; 3]) -> bool {
+        let (Some(r), Some(g), Some(b)) = (
+            to_fixed(f64::from(rgb[0])),
+            to_fixed(f64::from(rgb[1])),
+            to_fixed(f64::from(rgb[2])),
+        ) else {
+            return false;
+        };
+        sum[0] = sum[0].wrapping_add(r);
+        sum[1] = sum[1].wrapping_add(g);
+        sum[2] = sum[2].wrapping_add(b);
+        true
+    }
+
+    /// Counts `n` more rejected values.
+    pub fn add_rejected(&mut self, n: u64) {
+        self.rejected += n;
     }
 
     /// Adds another transient film of the same bounds and bins, exactly.
@@ -230,7 +266,11 @@ impl TransientFilm {
                 let wt = weights.get(i).map_or(0.0, |p| p.weight_f64());
                 let s = self.sums[i * nb + k.min(self.bins.count - 1) as usize];
                 std::array::from_fn(|c| {
-                    let v = if wt != 0.0 { fixed_to_f64(s[c]) / wt } else { 0.0 };
+                    let v = if wt != 0.0 {
+                        fixed_to_f64(s[c]) / wt
+                    } else {
+                        0.0
+                    };
                     let v = v as f32;
                     if v.is_finite() {
                         v
@@ -275,7 +315,11 @@ impl TransientFilm {
             for k in 0..nb {
                 let s = self.sums[i * nb + k];
                 out.pixels[k * w as usize + x] = std::array::from_fn(|c| {
-                    let v = if wt != 0.0 { (fixed_to_f64(s[c]) / wt) as f32 } else { 0.0 };
+                    let v = if wt != 0.0 {
+                        (fixed_to_f64(s[c]) / wt) as f32
+                    } else {
+                        0.0
+                    };
                     if v.is_finite() {
                         v
                     } else {

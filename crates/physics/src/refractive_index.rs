@@ -542,9 +542,17 @@ mod tests {
         // d line (587.6 nm); water 1.351 at 589 nm. Cross-check from the catalogue's Abbe number
         // alone (V_d = 64.17): the F-C secant slope scaled by lambda^-3 to 587.6 nm gives 1.541.
         let bk7 = RefractiveIndex::named("N-BK7").unwrap();
-        assert!(close(bk7.group_index(587.56), 1.5414, 5e-4), "{}", bk7.group_index(587.56));
+        assert!(
+            close(bk7.group_index(587.56), 1.5414, 5e-4),
+            "{}",
+            bk7.group_index(587.56)
+        );
         let water = RefractiveIndex::named("water").unwrap();
-        assert!(close(water.group_index(589.0), 1.351, 1.5e-3), "{}", water.group_index(589.0));
+        assert!(
+            close(water.group_index(589.0), 1.351, 1.5e-3),
+            "{}",
+            water.group_index(589.0)
+        );
         // Outside the valid range n is clamped, so n_g = n there.
         assert_eq!(water.group_index(1500.0), water.n(1500.0));
     }

@@ -480,6 +480,23 @@ impl CherenkovLight {
         span
     }
 
+    /// The refractive index of the medium emitting segment `segment` lies in (its light travels at
+    /// the group velocity of this index until it leaves the medium), `None` for an unknown segment.
+    pub fn emission_index(&self, segment: usize) -> Option<&RefractiveIndex> {
+        let s = &self.inner;
+        match &s.slowing {
+            Some(slow) => slow
+                .segments
+                .get(segment)
+                .and_then(|g| slow.indices().get(g.medium as usize)),
+            None => s
+                .media
+                .iter()
+                .find(|m| m.range.contains(&(segment as u32)))
+                .map(|m| &m.index),
+        }
+    }
+
     /// Metres per scene unit of this light.
     pub fn meters_per_unit(&self) -> f64 {
         self.inner.cm_per_unit / 100.0

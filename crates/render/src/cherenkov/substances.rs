@@ -58,7 +58,7 @@ pub struct SceneSubstances {
 }
 
 /// A refractive index from a dielectric's `eta`.
-fn index_of(desc: &SpectrumDesc) -> Result<(RefractiveIndex, String), String> {
+pub(crate) fn index_of(desc: &SpectrumDesc) -> Result<(RefractiveIndex, String), String> {
     match desc {
         SpectrumDesc::Constant(n) => Ok((RefractiveIndex::constant(*n as f64), format!("n = {n}"))),
         SpectrumDesc::Named(name) => match RefractiveIndex::named(name) {

@@ -31,6 +31,9 @@ pub(super) struct VisiblePoint {
     pub(super) beta: SampledSpectrum,
     /// Camera-path vertex index of this point (1 = first hit).
     pub(super) depth: u32,
+    /// Travel time of the camera sub-path from the point to the camera, ns (transient renders;
+    /// 0 otherwise).
+    pub(super) time: f32,
 }
 
 /// What a photon needs to know of a visible point before evaluating its BSDF: compact (64 bytes), so
@@ -238,6 +241,8 @@ fn camera_path(
     let mut single = false;
     let mut depth = 0u32;
     let mut specular = true;
+    // A transient render's camera clock (time.rs), at the camera's wavelength (slot 0).
+    let mut clock = ctx.time.map(|_| super::time::Clock::new(0.0, w.lambda[0]));
     loop {
         let Some(hit) = scene.intersect_surface(&ray) else {
             // After a specular chain the full emission counts; after a sharp glossy bounce its
@@ -250,6 +255,9 @@ fn camera_path(
             break;
         };
         let wo = -ray.d.normalize();
+        if let (Some(c), Some(setup)) = (clock.as_mut(), ctx.time) {
+            c.leg(setup, ray.o, hit.p);
+        }
         if hit.light != NONE && specular {
             if let Light::Area(area) = &scene.lights[hit.light as usize] {
                 ld += beta * area.l(hit.ng, wo, w);
@@ -300,6 +308,7 @@ fn camera_path(
                     bsdf,
                     beta,
                     depth,
+                    time: clock.map_or(0.0, |c| c.t as f32),
                 }),
             );
         }
@@ -315,6 +324,9 @@ fn camera_path(
             break;
         }
         specular = bs.flags.is_specular();
+        if let (Some(c), Some(setup)) = (clock.as_mut(), ctx.time) {
+            c.bounce(setup, &hit, wo, bs.wi);
+        }
         ray = spawn_ray(hit.p, hit.ng, bs.wi);
     }
     (ld, rgb, None)

@@ -39,10 +39,12 @@ mod beam_grid;
 mod camera;
 mod estimate;
 mod photons;
+mod time;
 mod volume;
 mod wavelengths;
 
 pub use camera::SHARP_GLOSSY_ALPHA;
+pub use time::TransientSetup;
 pub use volume::VOLUME_RADIUS_FACTOR;
 pub use wavelengths::{iteration_wavelengths, photon_hero_slot};
 
@@ -51,7 +53,7 @@ use crate::scene::RenderScene;
 use camera::{camera_pass, VisiblePoints};
 use cherenkov_core::math::Vec2;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
-use cherenkov_film::{Film, PixelBounds};
+use cherenkov_film::{Film, PixelBounds, TransientFilm};
 use estimate::{
     add_global_estimate, add_pixel_estimate, density_scale, update_pixel_radii, PixelRadius,
 };
@@ -230,6 +232,10 @@ struct Iteration<'a> {
     /// emitting point get their direct light from photons, the others from the connection (the
     /// render's initial radius; [`CherenkovEstimator::Both`]).
     near: f32,
+    /// A transient render's setup (time.rs), `None` for a steady-state one.
+    time: Option<&'a TransientSetup>,
+    /// A transient render's time-kernel half-width this iteration, ns.
+    time_kernel_ns: f64,
 }
 
 /// The pixel at row-major index `i` of `b`.
@@ -245,6 +251,44 @@ fn pixel_at(b: PixelBounds, i: usize) -> (u32, u32) {
 pub fn render_sppm(
     scene: &RenderScene,
     settings: &SppmSettings,
+    range: Range<u32>,
+    film: &mut Film,
+    progress: &(dyn Fn(SppmProgress) + Sync),
+    should_stop: &(dyn Fn() -> bool + Sync),
+) -> SppmStats {
+    render_iterations(scene, settings, None, range, film, progress, should_stop)
+}
+
+/// [`render_sppm`] that also splits each iteration's estimate over the time bins of `setup` into
+/// `transient` (docs/transient.md): `film` receives exactly what [`render_sppm`] gives it. Refused
+/// for scenes with participating media, pbrt-v3's per-pixel radius and the Cherenkov connection
+/// (whose direct light carries no time yet).
+pub fn render_sppm_transient(
+    scene: &RenderScene,
+    settings: &SppmSettings,
+    setup: &TransientSetup,
+    range: Range<u32>,
+    (film, transient): (&mut Film, &mut TransientFilm),
+    progress: &(dyn Fn(SppmProgress) + Sync),
+    should_stop: &(dyn Fn() -> bool + Sync),
+) -> Result<SppmStats, String> {
+    time::check(scene, settings, setup, film, transient)?;
+    let time = Some((setup, transient));
+    Ok(render_iterations(
+        scene,
+        settings,
+        time,
+        range,
+        film,
+        progress,
+        should_stop,
+    ))
+}
+
+fn render_iterations(
+    scene: &RenderScene,
+    settings: &SppmSettings,
+    mut time: Option<(&TransientSetup, &mut TransientFilm)>,
     range: Range<u32>,
     film: &mut Film,
     progress: &(dyn Fn(SppmProgress) + Sync),
@@ -279,6 +323,9 @@ pub fn render_sppm(
     let mut rgb = vec![[0.0f32; 3]; npix];
     let media = scene.has_media();
     let mut volume = VolumeState::new(scene, if media { npix } else { 0 });
+    let mut time_sums = time
+        .as_ref()
+        .map(|(setup, _)| time::TimeSums::new(npix, &setup.bins));
 
     for it in range.clone() {
         if should_stop() {
@@ -301,8 +348,16 @@ pub fn render_sppm(
             } else {
                 0.0
             },
+            time: time.as_ref().map(|(setup, _)| *setup),
+            time_kernel_ns: 0.0,
         };
         let global_r2 = radius_squared(r0 as f64, settings.alpha, it) as f32;
+        let ctx = Iteration {
+            time_kernel_ns: ctx
+                .time
+                .map_or(0.0, |s| s.kernel_at((global_r2 as f64).sqrt(), r0 as f64)),
+            ..ctx
+        };
 
         let t0 = Instant::now();
         if media {
@@ -334,7 +389,7 @@ pub fn render_sppm(
                 &mut lds,
             );
         } else {
-            photon_pass(&ctx, photons_per, &vis, &mut sums);
+            photon_pass(&ctx, photons_per, &vis, &mut sums, time_sums.as_mut());
         }
         stats.photons += photons_per;
         stats.photon_time += t1.elapsed();
@@ -359,6 +414,10 @@ pub fn render_sppm(
                 scale,
                 &mut rgb,
             );
+            if let (Some((setup, transient)), Some(ts)) = (time.as_mut(), time_sums.as_ref()) {
+                let direct = (&lds[..], &direct_rgb[..]);
+                time::add_transient_estimate(setup, transient, &w, direct, &vis.vps, ts, scale);
+            }
         }
         stats.iterations.end = it + 1;
         last_iteration = it_start.elapsed();

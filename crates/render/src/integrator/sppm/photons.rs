@@ -26,6 +26,7 @@ fn trace_photons(
     light_sampler: &LightSampler,
     connected_lights: &[bool],
     deposits: &mut Vec<(u32, SampledSpectrum)>,
+    times: &mut Vec<f32>,
 ) {
     let Iteration {
         scene,
@@ -54,8 +55,25 @@ fn trace_photons(
         let wr = w.rotated(hero);
         let w = &wr;
         let (u1, u2) = (sampler.get_2d(), sampler.get_2d());
-        let Some(le) = light.sample_le(&scene.geometry, u1, u2, w) else {
-            continue;
+        // A transient render keeps the photon's clock (emission time, medium; time.rs).
+        let (le, mut clock) = match (ctx.time, light) {
+            (Some(_), crate::light::Light::Cherenkov(c)) => {
+                let Some((le, seg)) = c.sample_le_segment(u1, u2, w) else {
+                    continue;
+                };
+                let t = c.emission_time_ns(seg, le.ray.o);
+                let clock = match c.emission_index(seg) {
+                    Some(index) => super::time::Clock::inside(t, w.lambda[0], index),
+                    None => super::time::Clock::new(t, w.lambda[0]),
+                };
+                (le, Some(clock))
+            }
+            (time, _) => {
+                let Some(le) = light.sample_le(&scene.geometry, u1, u2, w) else {
+                    continue;
+                };
+                (le, time.map(|_| super::time::Clock::new(0.0, w.lambda[0])))
+            }
         };
         let denom = pmf * le.pdf_pos * le.pdf_dir;
         if !(denom > 0.0) || le.l.is_black() {
@@ -82,6 +100,9 @@ fn trace_photons(
         while let Some(hit) = scene.intersect_surface(&ray) {
             hits += 1;
             let wi = -ray.d.normalize();
+            if let (Some(c), Some(setup)) = (clock.as_mut(), ctx.time) {
+                c.leg(setup, ray.o, hit.p);
+            }
             // With the connection and photons both, the first hit nearer than `near` to the
             // emitting point is the photons' (the connection skips it).
             let near_first =
@@ -90,6 +111,9 @@ fn trace_photons(
                 // The photon's throughput in the iteration's wavelength order.
                 let flux = beta.unrotated(hero);
                 deposit(settings.max_depth, vis, &hit, wi, hits, flux, deposits);
+                if let Some(c) = &clock {
+                    times.resize(deposits.len(), c.t as f32);
+                }
             }
             if hits >= settings.max_depth {
                 break;
@@ -116,6 +140,9 @@ fn trace_photons(
             beta = new_beta / (1.0 - q);
             if beta.has_non_finite() || beta.is_black() {
                 break;
+            }
+            if let (Some(c), Some(setup)) = (clock.as_mut(), ctx.time) {
+                c.bounce(setup, &hit, wi, bs.wi);
             }
             ray = spawn_ray(hit.p, hit.ng, bs.wi);
         }
@@ -177,6 +204,8 @@ pub(super) struct PhotonSums {
     pub(super) counts: Vec<u32>,
     /// Deposit lists, one per chunk of a wave.
     pub(super) lists: Vec<Vec<(u32, SampledSpectrum)>>,
+    /// A transient render's photon time of each deposit, ns (time.rs); empty otherwise.
+    pub(super) times: Vec<Vec<f32>>,
 }
 
 impl PhotonSums {
@@ -186,6 +215,7 @@ impl PhotonSums {
             phi: vec![[0.0f64; N_WAVELENGTHS]; npix],
             counts: vec![0u32; if count_photons { npix } else { 0 }],
             lists: (0..CHUNKS_PER_WAVE).map(|_| Vec::new()).collect(),
+            times: (0..CHUNKS_PER_WAVE).map(|_| Vec::new()).collect(),
         }
     }
 }
@@ -197,6 +227,7 @@ pub(super) fn photon_pass(
     photons: u64,
     vis: &VisiblePoints,
     sums: &mut PhotonSums,
+    mut time_sums: Option<&mut super::time::TimeSums>,
 ) {
     let light_sampler =
         LightSampler::for_wavelengths(&ctx.scene.lights, &ctx.scene.geometry, ctx.w);
@@ -207,7 +238,15 @@ pub(super) fn photon_pass(
     } else {
         Vec::new()
     };
-    let PhotonSums { phi, counts, lists } = sums;
+    if let Some(t) = time_sums.as_deref_mut() {
+        t.phi.fill([0.0; N_WAVELENGTHS]);
+    }
+    let PhotonSums {
+        phi,
+        counts,
+        lists,
+        times,
+    } = sums;
     phi.fill([0.0; N_WAVELENGTHS]);
     counts.fill(0);
     let chunks = photons.div_ceil(PHOTON_CHUNK);
@@ -215,19 +254,25 @@ pub(super) fn photon_pass(
     while c0 < chunks {
         let c1 = (c0 + CHUNKS_PER_WAVE).min(chunks);
         let wave = &mut lists[..(c1 - c0) as usize];
-        wave.par_iter_mut().enumerate().for_each(|(k, deposits)| {
-            let first = (c0 + k as u64) * PHOTON_CHUNK;
-            let count = PHOTON_CHUNK.min(photons - first);
-            deposits.clear();
-            trace_photons(
-                ctx,
-                first..first + count,
-                vis,
-                &light_sampler,
-                &connected,
-                deposits,
-            );
-        });
+        let wave_times = &mut times[..(c1 - c0) as usize];
+        wave.par_iter_mut()
+            .zip(wave_times.par_iter_mut())
+            .enumerate()
+            .for_each(|(k, (deposits, times))| {
+                let first = (c0 + k as u64) * PHOTON_CHUNK;
+                let count = PHOTON_CHUNK.min(photons - first);
+                deposits.clear();
+                times.clear();
+                trace_photons(
+                    ctx,
+                    first..first + count,
+                    vis,
+                    &light_sampler,
+                    &connected,
+                    deposits,
+                    times,
+                );
+            });
         for list in &lists[..(c1 - c0) as usize] {
             for (v, f) in list {
                 let acc = &mut phi[*v as usize];
@@ -238,6 +283,11 @@ pub(super) fn photon_pass(
                     *c += 1;
                 }
             }
+        }
+        if let (Some(t), Some(setup)) = (time_sums.as_deref_mut(), ctx.time) {
+            let n = (c1 - c0) as usize;
+            let (h, vps) = (ctx.time_kernel_ns, &vis.vps);
+            super::time::reduce_wave(setup, h, vps, (&lists[..n], &times[..n]), t);
         }
         c0 = c1;
     }

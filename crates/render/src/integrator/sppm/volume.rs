@@ -383,6 +383,7 @@ fn camera_path(
                     bsdf,
                     beta,
                     depth,
+                    time: 0.0,
                 }),
             );
         }
@@ -502,7 +503,9 @@ pub(super) fn photon_pass(
 ) {
     let light_sampler =
         LightSampler::for_wavelengths(&ctx.scene.lights, &ctx.scene.geometry, ctx.w);
-    let PhotonSums { phi, counts, lists } = sums;
+    let PhotonSums {
+        phi, counts, lists, ..
+    } = sums;
     phi.fill([0.0; N_WAVELENGTHS]);
     counts.fill(0);
     vol.photons.clear();
