@@ -1,0 +1,208 @@
+//! Time-resolved SPPM (docs/transient.md): the Cherenkov front's arrival at a screen against the
+//! closed form, the sum over time bins against the steady-state render, and exact splits of the
+//! iterations and thread counts.
+
+mod common;
+
+use cherenkov_film::{Film, TimeBins, TransientFilm};
+use cherenkov_physics::constants::SPEED_OF_LIGHT_CM_PER_NS;
+use cherenkov_physics::RefractiveIndex;
+use cherenkov_render::integrator::sppm::{render_sppm, render_sppm_transient, TransientSetup};
+use cherenkov_render::scene::RenderScene;
+use common::{sppm_settings, with_threads};
+use std::path::Path;
+
+/// beta of the test's particle.
+const BETA: f64 = 0.95;
+/// Distance of the screen plane (x = D) from the beam (the z axis), m.
+const D: f64 = 0.3;
+
+/// A pencil beam of beta 0.95 along +z from the origin (1.2 m of straight track) inside a block of
+/// water; a white strip x = D, |y| < 0.1, 0 < z < 1.2 faces it, seen by an orthographic camera in
+/// the water. maxdepth 1: only the light straight from the track.
+fn front_scene(res: (u32, u32)) -> (cherenkov_scene::Scene, RenderScene) {
+    let text = format!(
+        r#"
+Integrator "sppm" "integer maxdepth" [ 1 ]
+Sampler "independent" "integer pixelsamples" [ 1 ]
+PixelFilter "box"
+Film "rgb" "integer xresolution" [ {} ] "integer yresolution" [ {} ]
+LookAt -0.2 0 0.6  1 0 0.6  0 1 0
+Camera "orthographic" "float screenwindow" [ -0.6 0.6 -0.1 0.1 ]
+WorldBegin
+LightSource "cherenkov" "string particle" "electron" "float beta" [ {BETA} ]
+    "point3 from" [ 0 0 0 ] "point3 to" [ 0 0 1 ] "float maxlength" [ 1.2 ]
+    "integer particles" [ 4 ] "float rate" [ 1e15 ] "string transport" "straight"
+AttributeBegin
+    Material "diffuse" "rgb reflectance" [ 0.8 0.8 0.8 ]
+    Shape "trianglemesh" "integer indices" [ 0 1 2 0 2 3 ]
+    "point3 P" [ {D} -0.1 0   {D} 0.1 0   {D} 0.1 1.2   {D} -0.1 1.2 ]
+AttributeEnd
+AttributeBegin
+    Material "dielectric" "spectrum eta" "water"
+    Shape "sphere" "float radius" [ 3 ]
+AttributeEnd
+"#,
+        res.0, res.1
+    );
+    let desc = cherenkov_scene::parse_str(&text, "front.pbrt", Path::new(".")).unwrap();
+    let scene = RenderScene::build(&desc).unwrap();
+    (desc, scene)
+}
+
+/// The first arrival at screen point p (x = D, y, z), ns: min over wavelengths of
+/// t*/(beta c) + r* n_g / c, with t* = s - rho cot(theta) the emitting point on the beam
+/// (connection.rs's closed form) and r* = rho / sin(theta) its distance; `None` where no point of
+/// the 1.2 m track emits toward p.
+fn analytic_first_arrival(y: f64, z: f64) -> Option<f64> {
+    let water = RefractiveIndex::named("water").unwrap();
+    let c = SPEED_OF_LIGHT_CM_PER_NS / 100.0;
+    let rho = D.hypot(y);
+    (0..=470)
+        .filter_map(|i| {
+            let lambda = 360.0 + i as f64;
+            let cos = 1.0 / (BETA * water.n(lambda));
+            let sin = (1.0 - cos * cos).sqrt();
+            let t_star = z - rho * cos / sin;
+            (0.0..=1.2)
+                .contains(&t_star)
+                .then(|| t_star / (BETA * c) + rho / sin * water.group_index(lambda) / c)
+        })
+        .reduce(f64::min)
+}
+
+fn bins() -> TimeBins {
+    TimeBins::new(0.0, 0.2, 40).unwrap()
+}
+
+/// A transient render of iterations `range`, unwarped or not.
+fn render_transient(
+    desc: &cherenkov_scene::Scene,
+    scene: &RenderScene,
+    iterations: u32,
+    range: std::ops::Range<u32>,
+    unwarped: bool,
+) -> (Film, TransientFilm) {
+    let s = sppm_settings(iterations, 100_000, 0.02, 1, 5);
+    let setup = TransientSetup::new(desc, scene, bins(), unwarped);
+    let mut film = Film::new(&scene.film);
+    let mut tf = TransientFilm::new(film.bounds(), setup.bins);
+    render_sppm_transient(
+        scene,
+        &s,
+        &setup,
+        range,
+        (&mut film, &mut tf),
+        &|_| {},
+        &|| false,
+    )
+    .unwrap();
+    (film, tf)
+}
+
+fn lum(p: [f32; 3]) -> f64 {
+    common::lum(p)
+}
+
+#[test]
+fn the_front_reaches_five_screen_points_at_the_analytic_time() {
+    let (desc, scene) = front_scene((48, 8));
+    let (film, tf) = render_transient(&desc, &scene, 4, 0..4, true);
+    let b = bins();
+    let frames: Vec<_> = (0..b.count).map(|k| tf.frame(k, &film)).collect();
+    let y = 4u32;
+    let mut checked = 0;
+    for x in [2u32, 9, 16, 23, 30] {
+        // Where the pixel's centre lands on the screen.
+        let c = cherenkov_core::math::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+        let ray = scene
+            .camera
+            .generate_ray(c, cherenkov_core::math::Vec2::splat(0.5));
+        let hit = scene.intersect(&ray).expect("the screen");
+        let expect = analytic_first_arrival(hit.p.y as f64, hit.p.z as f64)
+            .unwrap_or_else(|| panic!("pixel {x}: {} is not lit", hit.p));
+        let values: Vec<f64> = frames.iter().map(|f| lum(f.get(x, y).unwrap())).collect();
+        let peak = values.iter().cloned().fold(0.0, f64::max);
+        assert!(peak > 0.0, "pixel {x} is dark");
+        let first = values.iter().position(|v| *v > 0.02 * peak).unwrap();
+        let measured = b.bin_start(first as u32);
+        let k_expect = b.bin_of(expect).unwrap() as i64;
+        assert!(
+            (first as i64 - k_expect).abs() <= 1,
+            "pixel {x} (z = {:.3}): first light in bin {first} ({measured:.2} ns), analytic {expect:.3} ns (bin {k_expect})",
+            hit.p.z
+        );
+        // Nothing arrives more than a bin before the front.
+        assert!(values[..(k_expect - 1).max(0) as usize]
+            .iter()
+            .all(|v| *v == 0.0));
+        checked += 1;
+    }
+    assert_eq!(checked, 5);
+    // The front moves: later screen points (larger z) light up later.
+    let first_at = |x: u32| {
+        let v: Vec<f64> = frames.iter().map(|f| lum(f.get(x, y).unwrap())).collect();
+        v.iter().position(|l| *l > 0.0).unwrap()
+    };
+    assert!(first_at(2) > first_at(30) + 5);
+}
+
+#[test]
+fn the_sum_over_bins_is_the_steady_state_render() {
+    let (desc, scene) = front_scene((24, 4));
+    let s = sppm_settings(3, 20_000, 0.03, 1, 5);
+    let mut steady = Film::new(&scene.film);
+    render_sppm(&scene, &s, 0..3, &mut steady, &|_| {}, &|| false);
+    for unwarped in [false, true] {
+        // Bins wide enough to hold every arrival, warped or not.
+        let setup = TransientSetup::new(
+            &desc,
+            &scene,
+            TimeBins::new(-1.0, 0.25, 60).unwrap(),
+            unwarped,
+        );
+        let mut film = Film::new(&scene.film);
+        let mut tf = TransientFilm::new(film.bounds(), setup.bins);
+        render_sppm_transient(
+            &scene,
+            &s,
+            &setup,
+            0..3,
+            (&mut film, &mut tf),
+            &|_| {},
+            &|| false,
+        )
+        .unwrap();
+        // The steady film of a transient render is the steady render, bit for bit.
+        assert_eq!(film.sums(), steady.sums());
+        // The bins add up to it to the rounding of the colour of each bin (f32, then fixed point).
+        let mut lit = 0;
+        for (i, p) in steady.sums().iter().enumerate() {
+            let total = tf.pixel_total(i);
+            for c in 0..3 {
+                let (a, b) = (p.rgb_f64()[c], cherenkov_film::film::fixed_to_f64(total[c]));
+                assert!(
+                    (a - b).abs() <= 1e-5 * a.abs().max(1e-30) + 1e-18,
+                    "pixel {i} channel {c}: {a} vs {b}"
+                );
+            }
+            lit += (p.rgb_f64()[1] != 0.0) as usize;
+        }
+        assert!(lit > 10);
+    }
+}
+
+#[test]
+fn transient_renders_split_and_thread_counts_agree_bit_for_bit() {
+    let (desc, scene) = front_scene((24, 4));
+    let whole = with_threads(1, || render_transient(&desc, &scene, 4, 0..4, false));
+    let many = with_threads(3, || render_transient(&desc, &scene, 4, 0..4, false));
+    assert_eq!(whole.1.sums(), many.1.sums());
+    let (mut film, mut tf) = render_transient(&desc, &scene, 4, 2..4, false);
+    let (f0, t0) = render_transient(&desc, &scene, 4, 0..2, false);
+    film.try_merge(&f0).unwrap();
+    tf.try_merge(&t0).unwrap();
+    assert_eq!(tf.sums(), whole.1.sums());
+    assert_eq!(film.sums(), whole.0.sums());
+    assert!(tf.sums().iter().any(|s| s[1] != 0));
+}
