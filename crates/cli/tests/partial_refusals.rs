@@ -67,9 +67,17 @@ fn merge_refuses_other_scenes_settings_overlaps_versions_and_damage() {
     let good = std::fs::read(dir.join("b.partial")).unwrap();
     // Another format version.
     let mut v = good.clone();
-    v[8..12].copy_from_slice(&2u32.to_le_bytes());
-    std::fs::write(dir.join("v2.partial"), &v).unwrap();
-    refused(&dir, &["a.partial", "v2.partial"], "format version 2");
+    v[8..12].copy_from_slice(&3u32.to_le_bytes());
+    std::fs::write(dir.join("v3.partial"), &v).unwrap();
+    refused(&dir, &["a.partial", "v3.partial"], "format version 3");
+    // The version before the time axis is refused with a reason.
+    v[8..12].copy_from_slice(&1u32.to_le_bytes());
+    std::fs::write(dir.join("v1.partial"), &v).unwrap();
+    refused(
+        &dir,
+        &["a.partial", "v1.partial"],
+        "version 1 (written before time-resolved rendering)",
+    );
     // Truncated at a few places, and one flipped bit in the pixel data.
     for cut in [0, 5, 100, good.len() / 2, good.len() - 1] {
         std::fs::write(dir.join("cut.partial"), &good[..cut]).unwrap();
@@ -204,6 +212,7 @@ fn crafted_huge_partial() -> Vec<u8> {
             y1: side,
         },
         sums: Vec::new(),
+        time: None,
     };
     let mut b = p.encode();
     b.truncate(b.len() - 32);

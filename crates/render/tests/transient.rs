@@ -206,3 +206,64 @@ fn transient_renders_split_and_thread_counts_agree_bit_for_bit() {
     assert_eq!(film.sums(), whole.0.sums());
     assert!(tf.sums().iter().any(|s| s[1] != 0));
 }
+
+#[test]
+fn a_transient_render_resumed_from_its_partial_file_equals_an_uninterrupted_one() {
+    use cherenkov_render::partial::{IterationSet, Partial, RenderIdentity};
+    let (desc, scene) = front_scene((24, 4));
+    let whole = render_transient(&desc, &scene, 4, 0..4, false);
+    // Iterations 0..2 written as a checkpoint, read back, and continued with 2..4.
+    let (film, tf) = render_transient(&desc, &scene, 4, 0..2, false);
+    let checkpoint = Partial {
+        identity: RenderIdentity {
+            scene_hash: [1; 32],
+            settings: "integrator=sppm\n".into(),
+        },
+        seed: 5,
+        total_iterations: 4,
+        photons_per_iteration: 100_000,
+        photons: 200_000,
+        iterations: IterationSet::from_range(0..2),
+        rejected: film.rejected_samples(),
+        render_seconds: 0.0,
+        full: film.full_resolution(),
+        bounds: film.bounds(),
+        sums: film.sums().to_vec(),
+        time: Some(tf),
+    };
+    let back = Partial::decode(&checkpoint.encode()).unwrap();
+    let mut tf = back.time.clone().unwrap();
+    let mut film = back.into_film().unwrap();
+    let s = sppm_settings(4, 100_000, 0.02, 1, 5);
+    let setup = TransientSetup::new(&desc, &scene, bins(), false);
+    render_sppm_transient(
+        &scene,
+        &s,
+        &setup,
+        2..4,
+        (&mut film, &mut tf),
+        &|_| {},
+        &|| false,
+    )
+    .unwrap();
+    assert_eq!(tf.sums(), whole.1.sums());
+    assert_eq!(film.sums(), whole.0.sums());
+    // Two shards of the same render merge exactly, as partial files.
+    let shard = |r: std::ops::Range<u32>| {
+        let (f, t) = render_transient(&desc, &scene, 4, r.clone(), false);
+        Partial {
+            iterations: IterationSet::from_range(r),
+            sums: f.sums().to_vec(),
+            rejected: f.rejected_samples(),
+            time: Some(t),
+            ..checkpoint.clone()
+        }
+    };
+    let parts = [
+        ("b".to_string(), shard(1..4)),
+        ("a".to_string(), shard(0..1)),
+    ];
+    let merged = cherenkov_render::partial::merge_partials(&parts).unwrap();
+    assert_eq!(merged.time.as_ref().unwrap().sums(), whole.1.sums());
+    assert_eq!(merged.sums, whole.0.sums());
+}

@@ -3,13 +3,14 @@
 //! Layout (little-endian; `docs/partial-format.md` has the full table):
 //! magic `\x89CKV\r\n\x1a\n`, format version (u32), scene hash, settings hash, seed, total
 //! iterations, photons per iteration, photons traced, rejected samples, render seconds, resolution,
-//! pixel bounds, fraction bits, settings text, iteration ranges, pixel sums (7 x i128 per pixel), and
-//! last a SHA-256 of everything before it, so a truncated or corrupted file is refused.
+//! pixel bounds, fraction bits, settings text, iteration ranges, pixel sums (7 x i128 per pixel), the
+//! time axis (version 2: bin count, start and width, then 3 x i128 per pixel and bin), and last a
+//! SHA-256 of everything before it, so a truncated or corrupted file is refused.
 
 use super::identity::{hex, sha256, RenderIdentity};
 use super::iterations::IterationSet;
 use cherenkov_film::film::FIXED_FRACTION_BITS;
-use cherenkov_film::{Film, PixelBounds, PixelSum};
+use cherenkov_film::{Film, PixelBounds, PixelSum, TimeBins, TransientFilm};
 use sha2::{Digest, Sha256};
 use std::io::Write;
 use std::path::Path;
@@ -18,7 +19,10 @@ use std::path::Path;
 pub const MAGIC: [u8; 8] = *b"\x89CKV\r\n\x1a\n";
 
 /// The format version this build writes and reads.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
+
+/// Bytes per pixel and time bin: r, g, b as i128.
+const BIN_BYTES: usize = 3 * 16;
 
 /// Bytes per pixel: r, g, b, weight, splat r, g, b as i128.
 const PIXEL_BYTES: usize = 7 * 16;
@@ -48,6 +52,8 @@ pub struct Partial {
     pub bounds: PixelBounds,
     /// Per-pixel sums, row by row over `bounds`.
     pub sums: Vec<PixelSum>,
+    /// A transient render's per pixel and bin sums (docs/transient.md), `None` for a steady one.
+    pub time: Option<TransientFilm>,
 }
 
 /// A partial render to write, borrowing its parts (a film's sums need not be copied to be written).
@@ -75,6 +81,8 @@ pub struct PartialView<'a> {
     pub bounds: PixelBounds,
     /// Per-pixel sums, row by row over `bounds`.
     pub sums: &'a [PixelSum],
+    /// A transient render's per pixel and bin sums, `None` for a steady one.
+    pub time: Option<&'a TransientFilm>,
 }
 
 /// Passes bytes on to a writer and hashes them.
@@ -146,6 +154,23 @@ impl PartialView<'_> {
             }
             h.write_all(&px)?;
         }
+        match self.time {
+            None => h.write_all(&0u32.to_le_bytes())?,
+            Some(t) => {
+                let bins = t.bins();
+                h.write_all(&bins.count.to_le_bytes())?;
+                h.write_all(&bins.start_ns.to_le_bytes())?;
+                h.write_all(&bins.width_ns.to_le_bytes())?;
+                h.write_all(&t.rejected().to_le_bytes())?;
+                let mut b = [0u8; BIN_BYTES];
+                for s in t.sums() {
+                    for (k, v) in s.iter().enumerate() {
+                        b[16 * k..16 * k + 16].copy_from_slice(&v.to_le_bytes());
+                    }
+                    h.write_all(&b)?;
+                }
+            }
+        }
         let digest: [u8; 32] = h.hasher.finalize_reset().into();
         h.inner.write_all(&digest)?;
         h.inner.flush()
@@ -176,6 +201,7 @@ impl Partial {
             identity: self.identity.clone(),
             iterations: self.iterations.clone(),
             sums: Vec::new(),
+            time: None,
             ..*self
         }
     }
@@ -194,6 +220,7 @@ impl Partial {
             full: self.full,
             bounds: self.bounds,
             sums: &self.sums,
+            time: self.time.as_ref(),
         }
     }
 
@@ -212,6 +239,12 @@ impl Partial {
             return Err("not a cherenkov partial render (wrong magic number)".to_string());
         }
         let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
+        if version == 1 {
+            return Err(format!(
+                "partial format version 1 (written before time-resolved rendering), but this cherenkov \
+                 reads version {FORMAT_VERSION} only; re-render it"
+            ));
+        }
         if version != FORMAT_VERSION {
             return Err(format!(
                 "partial format version {version}, but this cherenkov reads version {FORMAT_VERSION} only"
@@ -292,10 +325,11 @@ impl Partial {
         let pixel_bytes = usize::try_from(n_pixels)
             .ok()
             .and_then(|n| n.checked_mul(PIXEL_BYTES));
-        if pixel_bytes != Some(r.remaining()) {
+        // The time axis's bin count (4 bytes) follows the pixel data.
+        let avail = r.remaining().saturating_sub(4);
+        if !pixel_bytes.is_some_and(|n| n <= avail) {
             return Err(format!(
-                "{} bytes of pixel data, but {n_pixels} pixels need {}",
-                r.remaining(),
+                "{avail} bytes of pixel data, but {n_pixels} pixels need {}",
                 u128::from(n_pixels) * PIXEL_BYTES as u128
             ));
         }
@@ -311,6 +345,35 @@ impl Partial {
                 splat: [v[4], v[5], v[6]],
             });
         }
+        let n_bins = r.u32()?;
+        let time = if n_bins == 0 {
+            None
+        } else {
+            let start = f64::from_le_bytes(r.array::<8>()?);
+            let width = f64::from_le_bytes(r.array::<8>()?);
+            let bins = TimeBins::new(start, width, n_bins).map_err(|e| format!("bad {e}"))?;
+            let time_rejected = r.u64()?;
+            let count = (n_pixels as usize).checked_mul(n_bins as usize);
+            if count.and_then(|c| c.checked_mul(BIN_BYTES)) != Some(r.remaining()) {
+                return Err(format!(
+                    "{} bytes of time-bin data, but {n_pixels} pixels x {n_bins} bins need {}",
+                    r.remaining(),
+                    u128::from(n_pixels) * u128::from(n_bins) * BIN_BYTES as u128
+                ));
+            }
+            let mut sums = Vec::with_capacity(count.unwrap_or(0));
+            for _ in 0..count.unwrap_or(0) {
+                let mut v = [0i128; 3];
+                for x in &mut v {
+                    *x = i128::from_le_bytes(r.array::<16>()?);
+                }
+                sums.push(v);
+            }
+            Some(TransientFilm::from_sums(bounds, bins, sums, time_rejected)?)
+        };
+        if r.remaining() != 0 {
+            return Err(format!("{} bytes after the sums", r.remaining()));
+        }
         Ok(Partial {
             identity,
             seed,
@@ -323,6 +386,7 @@ impl Partial {
             full,
             bounds,
             sums,
+            time,
         })
     }
 
@@ -415,6 +479,7 @@ mod tests {
             full: (4, 2),
             bounds,
             sums: film.sums().to_vec(),
+            time: None,
         }
     }
 
@@ -424,7 +489,7 @@ mod tests {
         let bytes = p.encode();
         assert_eq!(
             bytes.len(),
-            12 + 32 + 32 + 8 + 4 + 8 * 4 + 7 * 4 + 4 + 23 + 4 + 16 + 8 + 4 * 112 + 32
+            12 + 32 + 32 + 8 + 4 + 8 * 4 + 7 * 4 + 4 + 23 + 4 + 16 + 8 + 4 * 112 + 4 + 32
         );
         assert_eq!(Partial::decode(&bytes).unwrap(), p);
         assert_eq!(
@@ -448,11 +513,36 @@ mod tests {
     }
 
     #[test]
+    fn the_time_axis_round_trips_and_is_checked() {
+        let mut p = sample();
+        let bins = TimeBins::new(-0.5, 0.125, 3).unwrap();
+        let mut t = TransientFilm::new(p.bounds, bins);
+        t.add(0, 2, [1.5, -2.0, 1e-9]);
+        t.add(3, 0, [7.0, 0.0, 0.25]);
+        p.time = Some(t);
+        let bytes = p.encode();
+        assert_eq!(bytes.len(), sample().encode().len() + 24 + 4 * 3 * 48);
+        let back = Partial::decode(&bytes).unwrap();
+        assert_eq!(back, p);
+        // A changed bin count no longer fits the data (the checksum is fixed up to reach the check).
+        let at = sample().encode().len() - 36;
+        let mut b = bytes[..bytes.len() - 32].to_vec();
+        b[at..at + 4].copy_from_slice(&4u32.to_le_bytes());
+        let digest = sha256(&b);
+        b.extend_from_slice(&digest);
+        assert!(Partial::decode(&b).unwrap_err().contains("time-bin data"));
+    }
+
+    #[test]
     fn refusals_say_why() {
         let bytes = sample().encode();
         let mut b = bytes.clone();
-        b[8] = 2;
-        assert!(Partial::decode(&b).unwrap_err().contains("version 2"));
+        b[8] = 3;
+        assert!(Partial::decode(&b).unwrap_err().contains("version 3"));
+        b[8] = 1;
+        assert!(Partial::decode(&b)
+            .unwrap_err()
+            .contains("version 1 (written before time-resolved rendering)"));
         assert!(Partial::decode(b"hello world, not a partial")
             .unwrap_err()
             .contains("magic"));
@@ -484,9 +574,10 @@ mod tests {
         p.bounds = bounds;
         p.sums = Vec::new();
         let mut b = p.encode();
-        let at = b.len() - 32 - 8;
+        // The pixel count, then the time axis's bin count (0), then the checksum.
+        let at = b.len() - 32 - 4 - 8;
         b.truncate(b.len() - 32);
-        b[at..].copy_from_slice(&n_pixels.to_le_bytes());
+        b[at..at + 8].copy_from_slice(&n_pixels.to_le_bytes());
         let digest = sha256(&b);
         b.extend_from_slice(&digest);
         b
@@ -503,7 +594,7 @@ mod tests {
             y1: side,
         };
         let b = crafted((side, side), bounds, 1 << 60);
-        assert_eq!(b.len(), 196);
+        assert_eq!(b.len(), 200);
         let e = Partial::decode(&b).unwrap_err();
         assert!(e.contains("0 bytes of pixel data"), "{e}");
         // Counts that fit in usize but not in the file, and the largest bounds, are refused too.

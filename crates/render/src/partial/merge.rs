@@ -27,6 +27,7 @@ impl Merger {
             self.owners
                 .push((name.to_string(), part.iterations.clone()));
             let mut header = part.clone_header();
+            header.time = part.time.clone();
             let film = part.into_film().map_err(|e| format!("{name}: {e}"))?;
             header.rejected = film.rejected_samples();
             self.sum = Some((name.to_string(), header, film));
@@ -45,6 +46,14 @@ impl Merger {
                  iteration count, seed or photons per iteration)"
             ));
         }
+        let bins = |p: &Partial| p.time.as_ref().map(|t| t.bins());
+        if bins(first) != bins(&part) {
+            return Err(format!(
+                "{name} cannot be merged with {first_name}: their time bins differ ({:?} vs {:?})",
+                bins(&part),
+                bins(first)
+            ));
+        }
         for (other_name, other) in &self.owners {
             let both = other.intersection(&part.iterations);
             if !both.is_empty() {
@@ -59,6 +68,9 @@ impl Merger {
         first.iterations = first.iterations.union(&part.iterations);
         first.photons += part.photons;
         first.render_seconds += part.render_seconds;
+        if let (Some(sum), Some(t)) = (first.time.as_mut(), part.time.as_ref()) {
+            sum.try_merge(t).map_err(|e| format!("{name}: {e}"))?;
+        }
         let other = part.into_film().map_err(|e| format!("{name}: {e}"))?;
         film.try_merge(&other).map_err(|e| format!("{name}: {e}"))?;
         first.rejected = film.rejected_samples();
@@ -125,6 +137,7 @@ mod tests {
             full: (2, 1),
             bounds,
             sums: film.sums().to_vec(),
+            time: None,
         }
     }
 

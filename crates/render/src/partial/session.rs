@@ -53,6 +53,7 @@ impl<'a> PauseState<'a> {
             full: self.film.full_resolution(),
             bounds: self.film.bounds(),
             sums: self.film.sums(),
+            time: None,
         }
     }
 }
