@@ -529,6 +529,7 @@ impl Scene {
             done: IterationSet::new(),
             photons: 0,
             seconds: 0.0,
+            time: None,
         };
         let ticker = Ticker::new(&flags.progress, target.len(), "iterations");
         let built = &p.built;

@@ -2,6 +2,7 @@
 
 pub mod atomic;
 pub mod exr_file;
+pub mod frames;
 pub mod gamut;
 pub mod png_file;
 

@@ -6,9 +6,11 @@
 //! receives the same additions in the same order as one uninterrupted call.
 
 use super::iterations::IterationSet;
-use crate::integrator::sppm::{render_sppm, SppmProgress, SppmSettings};
+use crate::integrator::sppm::{
+    render_sppm, render_sppm_transient, SppmProgress, SppmSettings, TransientSetup,
+};
 use crate::scene::RenderScene;
-use cherenkov_film::Film;
+use cherenkov_film::{Film, TransientFilm};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::time::{Duration, Instant};
 
@@ -32,6 +34,8 @@ pub struct PauseState<'a> {
     pub photons: u64,
     /// Render time for the film (earlier runs included).
     pub seconds: f64,
+    /// A transient render's per pixel and bin sums, holding the same iterations.
+    pub time: Option<&'a TransientFilm>,
 }
 
 impl<'a> PauseState<'a> {
@@ -53,7 +57,7 @@ impl<'a> PauseState<'a> {
             full: self.film.full_resolution(),
             bounds: self.film.bounds(),
             sums: self.film.sums(),
-            time: None,
+            time: self.time,
         }
     }
 }
@@ -82,6 +86,9 @@ pub struct SessionState {
     pub photons: u64,
     /// Render time for the film.
     pub seconds: f64,
+    /// A transient render (docs/transient.md): its setup and its per pixel and bin sums, which
+    /// receive the same iterations as `film`; `None` for a steady-state render.
+    pub time: Option<(TransientSetup, TransientFilm)>,
 }
 
 impl SessionState {
@@ -92,6 +99,7 @@ impl SessionState {
             done: &self.done,
             photons: self.photons,
             seconds: self.seconds,
+            time: self.time.as_ref().map(|(_, t)| t),
         }
     }
 }
@@ -163,7 +171,18 @@ pub fn render_session(
                     || pause_at.is_some_and(|t| Instant::now() >= t)
             };
             let call_start = Instant::now();
-            let out = render_sppm(scene, &s, next..range.end, &mut state.film, &report, &stop);
+            let out = match &mut state.time {
+                None => render_sppm(scene, &s, next..range.end, &mut state.film, &report, &stop),
+                Some((setup, tf)) => render_sppm_transient(
+                    scene,
+                    &s,
+                    setup,
+                    next..range.end,
+                    (&mut state.film, tf),
+                    &report,
+                    &stop,
+                )?,
+            };
             let n = out.iterations.end - out.iterations.start;
             state.done.insert(out.iterations.clone());
             state.photons += out.photons;
@@ -240,6 +259,7 @@ mod tests {
             done: IterationSet::new(),
             photons: 0,
             seconds: 0.0,
+            time: None,
         }
     }
 
