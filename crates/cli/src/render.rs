@@ -9,8 +9,9 @@
 //! Ctrl-C / SIGTERM (then exits 0), and `--resume FILE` continues from one.
 
 use cherenkov_film::{Film, Image};
+use cherenkov_film::TransientFilm;
 use cherenkov_render::integrator::sppm::{
-    CherenkovEstimator, RadiusUpdate, SppmProgress, SppmSettings,
+    CherenkovEstimator, RadiusUpdate, SppmProgress, SppmSettings, TransientSetup,
 };
 use cherenkov_render::partial::{
     render_session, scene_hash, sppm_settings_text, IterationSet, Partial, PauseState, Pauses,
@@ -103,6 +104,22 @@ pub struct Args {
     /// Continue from this checkpoint or partial file (same scene and settings).
     #[arg(long, value_name = "FILE")]
     pub resume: Option<PathBuf>,
+    /// Time-resolved rendering (SPPM; docs/transient.md): this many time bins over --time-range;
+    /// each image output `DIR/t.EXT` then also gets one frame per bin (`t_0000.EXT`, ...), a streak
+    /// image (`t_streak.EXT`) and, for PNG, an animation (`t_anim.png`).
+    #[arg(long = "time-bins", value_name = "N", requires = "time_range")]
+    pub time_bins: Option<u32>,
+    /// The time range of the bins, T0:T1 in ns after the first particle left its origin, or in
+    /// optical path length with a unit: `0:3m` (t = l / c, as mitransient counts).
+    #[arg(long = "time-range", value_name = "T0:T1", requires = "time_bins")]
+    pub time_range: Option<String>,
+    /// Time-resolved: bin the light by its time at the visible point (mitransient's unwarped view)
+    /// instead of at the sensor.
+    #[arg(long = "time-unwarped", requires = "time_bins")]
+    pub time_unwarped: bool,
+    /// Time-resolved: the image row of the streak image (default: the middle row).
+    #[arg(long = "streak-row", requires = "time_bins")]
+    pub streak_row: Option<u32>,
     /// Treat every warning (of the scene file and of the render setup) as an error: print them,
     /// render nothing, write nothing and exit non-zero.
     #[arg(long)]
@@ -153,6 +170,30 @@ fn parse_cadence(s: &str) -> Result<Cadence, String> {
         return Err(bad());
     }
     Ok(Cadence::Time(Duration::from_secs_f64(secs)))
+}
+
+/// The time bins of `--time-bins N --time-range T0:T1` (ns, or metres of optical path with `m`).
+pub fn parse_time_bins(count: u32, range: &str) -> Result<cherenkov_film::TimeBins, String> {
+    let (a, b) = range
+        .split_once(':')
+        .ok_or_else(|| format!("--time-range: expected T0:T1, found '{range}'"))?;
+    let metres = b.trim().ends_with('m') && !b.trim().ends_with("nm");
+    let num = |v: &str| -> Result<f64, String> {
+        let v = v.trim().trim_end_matches("ns").trim_end_matches('m');
+        v.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("--time-range: bad number '{v}' in '{range}'"))
+    };
+    let (t0, t1) = (num(a)?, num(b)?);
+    let (t0, t1) = if metres {
+        let c = cherenkov_film::transient::C_M_PER_NS;
+        (t0 / c, t1 / c)
+    } else {
+        (t0, t1)
+    };
+    cherenkov_film::TimeBins::over(t0, t1, count).map_err(|e| format!("--time-bins/--time-range: {e}"))
 }
 
 /// True if `path` names a partial file.
@@ -310,9 +351,24 @@ fn render(args: &Args) -> Result<(), String> {
         }
     }
     let built = built?;
+    let time = match (args.time_bins, &args.time_range) {
+        (Some(n), Some(r)) => {
+            if integrator != "sppm" {
+                return Err(
+                    "--time-bins needs the SPPM integrator (--integrator sppm): the path tracer \
+                     does not render time yet"
+                        .to_string(),
+                );
+            }
+            Some(parse_time_bins(n, r)?)
+        }
+        _ => None,
+    };
     let (image, metadata, summary, rejected) = match &settings.integrator {
         IntegratorSettings::Sppm(s) => {
             let job = SppmJob {
+                desc: &scene,
+                time,
                 settings: s,
                 write_every: settings.image_write_every,
                 scene_name: &scene_name,
@@ -417,6 +473,8 @@ fn render_path_cmd(
 
 /// An SPPM render as the CLI runs it: the settings and where its parts go.
 struct SppmJob<'a> {
+    desc: &'a cherenkov_scene::Scene,
+    time: Option<cherenkov_film::TimeBins>,
     settings: &'a SppmSettings,
     write_every: Option<u32>,
     scene_name: &'a str,
@@ -444,6 +502,8 @@ fn render_sppm_cmd(
     job: &SppmJob,
 ) -> Result<Option<Rendered>, String> {
     let SppmJob {
+        desc,
+        time,
         settings,
         write_every,
         scene_name,
@@ -453,6 +513,7 @@ fn render_sppm_cmd(
     let iterations = settings.iterations;
     let photons = settings.photons_per_iteration;
     let film = Film::new(&built.film);
+    let setup = time.map(|bins| TransientSetup::new(desc, built, bins, args.time_unwarped));
     let identity = match source_hash {
         Some(scene_hash) => {
             if settings.radius_update == RadiusUpdate::Pixel {
@@ -464,7 +525,8 @@ fn render_sppm_cmd(
             }
             Some(RenderIdentity {
                 scene_hash,
-                settings: sppm_settings_text(settings, film.full_resolution(), film.bounds()),
+                settings: sppm_settings_text(settings, film.full_resolution(), film.bounds())
+                    + &setup.as_ref().map_or(String::new(), |s| s.settings_lines()),
             })
         }
         None => None,
@@ -477,11 +539,16 @@ fn render_sppm_cmd(
         Some(s) => Shard::parse(s, mode)?.iterations(iterations),
         None => IterationSet::from_range(0..iterations),
     };
+    let time = setup.map(|s| {
+        let tf = TransientFilm::new(film.bounds(), s.bins);
+        (s, tf)
+    });
     let mut state = SessionState {
         film,
         done: IterationSet::new(),
         photons: 0,
         seconds: 0.0,
+        time,
     };
     if let (Some(path), Some(identity)) = (&args.resume, &identity) {
         let p = Partial::read(path)?;
@@ -498,11 +565,22 @@ fn render_sppm_cmd(
                 p.iterations
             ));
         }
+        let time = match (state.time.take(), p.time.clone()) {
+            (None, None) => None,
+            (Some((setup, _)), Some(tf)) if tf.bins() == setup.bins => Some((setup, tf)),
+            _ => {
+                return Err(format!(
+                    "{}: cannot resume from it: its time bins differ from this render's",
+                    path.display()
+                ))
+            }
+        };
         state = SessionState {
             done: p.iterations.clone(),
             photons: p.photons,
             seconds: p.render_seconds,
             film: p.into_film()?,
+            time,
         };
     }
 
@@ -638,6 +716,39 @@ fn render_sppm_cmd(
         "{done} iterations{covered} x {photons} photons, radius {radius}, {secs:.2} s, {:.0} photons/s",
         (end.rendered * photons) as f64 / secs.max(1e-9),
     );
+    let mut summary = summary;
+    if let Some((setup, tf)) = &state.time {
+        let b = setup.bins;
+        let row = args
+            .streak_row
+            .unwrap_or((state.film.bounds().y0 + state.film.bounds().y1) / 2);
+        let mut meta = metadata.clone();
+        meta.push((
+            "timeConvention",
+            if setup.unwarped { "unwarped" } else { "sensor" }.to_string(),
+        ));
+        let mut written = 0usize;
+        for o in outputs.iter().filter(|o| !is_partial_path(o)) {
+            let files = cherenkov_film::output::frames::write_transient(
+                o,
+                tf,
+                &state.film,
+                row,
+                args.exposure,
+                &meta,
+                args.gamut,
+            )?;
+            written += files.paths.len();
+        }
+        summary += &format!(
+            ", {} time bins of {:.4} ns from {:.4} ns ({} frame files, {} MB of bins)",
+            b.count,
+            b.width_ns,
+            b.start_ns,
+            written,
+            (tf.sums().len() * TransientFilm::BYTES_PER_PIXEL_BIN) >> 20
+        );
+    }
     let rejected = state.film.rejected_samples();
     Ok(Some((state.film.image(0.0), metadata, summary, rejected)))
 }
