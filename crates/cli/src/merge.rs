@@ -107,6 +107,19 @@ fn merge(args: &Args) -> Result<(), String> {
         } else {
             let meta: Vec<(&str, String)> = metadata.iter().map(|(k, v)| (*k, v.clone())).collect();
             cherenkov_film::write_image_in(o, &image, args.exposure, &meta, args.gamut)?;
+            // A transient render's frames, streak image (middle row) and animation beside it.
+            if let Some(tf) = &merged.time {
+                let row = (film.bounds().y0 + film.bounds().y1) / 2;
+                cherenkov_film::output::frames::write_transient(
+                    o,
+                    tf,
+                    &film,
+                    row,
+                    args.exposure,
+                    &meta,
+                    args.gamut,
+                )?;
+            }
         }
     }
     if !args.quiet {

@@ -8,8 +8,8 @@
 //! `--checkpoint FILE` rewrites such a file every `--checkpoint-every` iterations or seconds and on
 //! Ctrl-C / SIGTERM (then exits 0), and `--resume FILE` continues from one.
 
-use cherenkov_film::{Film, Image};
 use cherenkov_film::TransientFilm;
+use cherenkov_film::{Film, Image};
 use cherenkov_render::integrator::sppm::{
     CherenkovEstimator, RadiusUpdate, SppmProgress, SppmSettings, TransientSetup,
 };
@@ -193,7 +193,8 @@ pub fn parse_time_bins(count: u32, range: &str) -> Result<cherenkov_film::TimeBi
     } else {
         (t0, t1)
     };
-    cherenkov_film::TimeBins::over(t0, t1, count).map_err(|e| format!("--time-bins/--time-range: {e}"))
+    cherenkov_film::TimeBins::over(t0, t1, count)
+        .map_err(|e| format!("--time-bins/--time-range: {e}"))
 }
 
 /// True if `path` names a partial file.
