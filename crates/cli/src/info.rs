@@ -56,6 +56,10 @@ pub fn run(args: Args) -> ExitCode {
             "{}",
             cherenkov_render::cherenkov::track_summary(&built.lights, 8)
         );
+        print!(
+            "{}",
+            cherenkov_render::cherenkov::timing::time_summary(&built)
+        );
     }
     let warnings = scene.warnings.len() + built.warnings.len();
     if args.strict && warnings > 0 {

@@ -52,7 +52,7 @@ impl TimeBins {
 
     /// `count` bins covering [t0, t1) ns.
     pub fn over(t0: f64, t1: f64, count: u32) -> Result<TimeBins, String> {
-        if !(t1 > t0) {
+        if t1.is_nan() || t0.is_nan() || t1 <= t0 {
             return Err(format!(
                 "time range {t0}:{t1}: the end must be after the start"
             ));
@@ -87,7 +87,7 @@ impl TimeBins {
     /// one). `h <= 0` is a histogram: the whole weight to the bin of `t`.
     #[inline]
     pub fn spread(&self, t: f64, h: f64, mut f: impl FnMut(u32, f64)) {
-        if !(h > 0.0) {
+        if h.is_nan() || h <= 0.0 {
             if let Some(k) = self.bin_of(t) {
                 f(k, 1.0);
             }

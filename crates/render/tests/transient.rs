@@ -176,18 +176,22 @@ fn the_sum_over_bins_is_the_steady_state_render() {
         // The steady film of a transient render is the steady render, bit for bit.
         assert_eq!(film.sums(), steady.sums());
         // The bins add up to it to the rounding of the colour of each bin (f32, then fixed point).
-        let mut lit = 0;
+        let (mut lit, mut worst) = (0, 0.0f64);
         for (i, p) in steady.sums().iter().enumerate() {
             let total = tf.pixel_total(i);
-            for c in 0..3 {
-                let (a, b) = (p.rgb_f64()[c], cherenkov_film::film::fixed_to_f64(total[c]));
+            for (c, (a, t)) in p.rgb_f64().into_iter().zip(total).enumerate() {
+                let b = cherenkov_film::film::fixed_to_f64(t);
                 assert!(
-                    (a - b).abs() <= 1e-5 * a.abs().max(1e-30) + 1e-18,
+                    (a - b).abs() <= 1e-5 * a.abs() + 1e-18,
                     "pixel {i} channel {c}: {a} vs {b}"
                 );
+                if a != 0.0 {
+                    worst = worst.max((a - b).abs() / a.abs());
+                }
             }
             lit += (p.rgb_f64()[1] != 0.0) as usize;
         }
+        eprintln!("unwarped {unwarped}: largest relative difference {worst:e}");
         assert!(lit > 10);
     }
 }

@@ -497,6 +497,18 @@ impl CherenkovLight {
         }
     }
 
+    /// beta at the start and the end of emitting segment `segment`, `None` for an unknown one.
+    pub fn segment_beta(&self, segment: usize) -> Option<(f64, f64)> {
+        let s = &self.inner;
+        match &s.slowing {
+            Some(slow) => slow
+                .segments
+                .get(segment)
+                .map(|g| (g.beta_start, g.beta_end)),
+            None => (segment < s.tracks.segments.len()).then_some((s.beta, s.beta)),
+        }
+    }
+
     /// Metres per scene unit of this light.
     pub fn meters_per_unit(&self) -> f64 {
         self.inner.cm_per_unit / 100.0

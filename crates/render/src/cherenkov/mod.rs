@@ -21,6 +21,7 @@ pub mod report;
 pub mod segment_tree;
 pub mod slowing;
 pub mod substances;
+pub mod timing;
 pub mod track_file;
 pub mod tracks;
 

@@ -327,7 +327,7 @@ impl Partial {
             .and_then(|n| n.checked_mul(PIXEL_BYTES));
         // The time axis's bin count (4 bytes) follows the pixel data.
         let avail = r.remaining().saturating_sub(4);
-        if !pixel_bytes.is_some_and(|n| n <= avail) {
+        if pixel_bytes.is_none_or(|n| n > avail) {
             return Err(format!(
                 "{avail} bytes of pixel data, but {n_pixels} pixels need {}",
                 u128::from(n_pixels) * PIXEL_BYTES as u128

@@ -167,6 +167,9 @@ impl TimeSums {
     }
 }
 
+/// One chunk's deposits: (visible point, flux).
+type DepositList = Vec<(u32, SampledSpectrum)>;
+
 /// Adds the deposits of one wave (`lists`, with their photon times in `times`) to the
 /// per-bin sums: at visible point v with camera time t_v, a deposit of photon time t counts at
 /// t + t_v (t unwarped), spread by the kernel of half-width `h` ns.
@@ -174,7 +177,7 @@ pub(super) fn reduce_wave(
     setup: &TransientSetup,
     h: f64,
     vps: &[Option<VisiblePoint>],
-    (lists, times): (&[Vec<(u32, SampledSpectrum)>], &[Vec<f32>]),
+    (lists, times): (&[DepositList], &[Vec<f32>]),
     out: &mut TimeSums,
 ) {
     let nb = setup.bins.count as usize;
@@ -228,8 +231,7 @@ pub(super) fn add_transient_estimate(
                 *d += e;
             }
             let direct_bin = setup.bins.bin_of(direct_at).map(|k| k as usize);
-            for k in 0..nb {
-                let phi = &sums.phi[i * nb + k];
+            for (k, (sum, phi)) in pixel.iter_mut().zip(&sums.phi[i * nb..]).enumerate() {
                 let mut rgb = [0.0f32; 3];
                 let mut any = false;
                 if let Some(vp) = vp {
@@ -249,7 +251,7 @@ pub(super) fn add_transient_estimate(
                     }
                     any = true;
                 }
-                if any && !TransientFilm::add_into(&mut pixel[k], rgb) {
+                if any && !TransientFilm::add_into(sum, rgb) {
                     rejected += 1;
                 }
             }
