@@ -352,19 +352,25 @@ fn render(args: &Args) -> Result<(), String> {
         }
     }
     let built = built?;
+    // The flags' time bins, else the film's ("integer timebins"; docs/transient.md).
+    let film_time = scene.film.time.clone();
     let time = match (args.time_bins, &args.time_range) {
-        (Some(n), Some(r)) => {
-            if integrator != "sppm" {
-                return Err(
-                    "--time-bins needs the SPPM integrator (--integrator sppm): the path tracer \
-                     does not render time yet"
-                        .to_string(),
-                );
-            }
-            Some(parse_time_bins(n, r)?)
-        }
-        _ => None,
+        (Some(n), Some(r)) => Some(parse_time_bins(n, r)?),
+        _ => film_time
+            .as_ref()
+            .map(|t| cherenkov_film::TimeBins::new(t.start_ns, t.bin_ns, t.bins))
+            .transpose()
+            .map_err(|e| format!("{}: {e}", scene.film.loc))?,
     };
+    let unwarped = args.time_unwarped || film_time.is_some_and(|t| t.unwarped);
+    if time.is_some() && integrator != "sppm" {
+        return Err(
+            "--time-bins needs the SPPM integrator (--integrator sppm): the path tracer does not \
+             render time yet"
+                .to_string(),
+        );
+    }
+    let time = time.map(|b| (b, unwarped));
     let (image, metadata, summary, rejected) = match &settings.integrator {
         IntegratorSettings::Sppm(s) => {
             let job = SppmJob {
@@ -475,7 +481,7 @@ fn render_path_cmd(
 /// An SPPM render as the CLI runs it: the settings and where its parts go.
 struct SppmJob<'a> {
     desc: &'a cherenkov_scene::Scene,
-    time: Option<cherenkov_film::TimeBins>,
+    time: Option<(cherenkov_film::TimeBins, bool)>,
     settings: &'a SppmSettings,
     write_every: Option<u32>,
     scene_name: &'a str,
@@ -514,7 +520,7 @@ fn render_sppm_cmd(
     let iterations = settings.iterations;
     let photons = settings.photons_per_iteration;
     let film = Film::new(&built.film);
-    let setup = time.map(|bins| TransientSetup::new(desc, built, bins, args.time_unwarped));
+    let setup = time.map(|(bins, unwarped)| TransientSetup::new(desc, built, bins, unwarped));
     let identity = match source_hash {
         Some(scene_hash) => {
             if settings.radius_update == RadiusUpdate::Pixel {

@@ -73,6 +73,25 @@ fn a_transient_render_writes_frames_a_streak_and_an_animation() {
     assert!((1..16).filter(|k| lit(*k)).count() >= 8);
     let streak = cherenkov_film::read_exr(&dir.join("t_streak.exr")).unwrap();
     assert_eq!((streak.width, streak.height), (40, 16));
+    // The film's own bins ("integer timebins" 64 in the scene) without any flag.
+    let out = run(
+        &dir,
+        &[
+            "render".to_string(),
+            tank(),
+            "--resolution".into(),
+            "20x12".into(),
+            "--photons".into(),
+            "5000".into(),
+            "--iterations".into(),
+            "1".into(),
+            "-q".into(),
+            "-o".into(),
+            "f.exr".into(),
+        ],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(dir.join("f_0063.exr").exists() && !dir.join("f_0064.exr").exists());
     // The path tracer renders no time yet: refused with a reason.
     let mut pt = flags(&["-o", "p.exr"]);
     pt.extend(["--integrator".to_string(), "path".to_string()]);

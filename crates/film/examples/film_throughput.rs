@@ -28,6 +28,7 @@ fn main() {
         crop_window: [0.0, 1.0, 0.0, 1.0],
         filename: None,
         loc: Loc::default(),
+        time: None,
     };
     let camera_desc = CameraDesc {
         kind: CameraKind::Perspective { fov: 19.5 },

@@ -208,6 +208,7 @@ mod tests {
             y_resolution: y,
             crop_window: [0.0, 1.0, 0.0, 1.0],
             filename: None,
+            time: None,
             loc: Loc::default(),
         }
     }

@@ -457,6 +457,7 @@ mod tests {
             y_resolution: y,
             crop_window: crop,
             filename: None,
+            time: None,
             loc: Loc::default(),
         }
     }

@@ -35,6 +35,7 @@ fn cornell_camera() -> Camera {
         crop_window: [0.0, 1.0, 0.0, 1.0],
         filename: None,
         loc: Loc::default(),
+        time: None,
     };
     Camera::from_scene(&desc, &film).unwrap()
 }

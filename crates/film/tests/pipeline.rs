@@ -74,6 +74,7 @@ fn filtered_render_in_parallel_bands_writes_and_reads_back() {
         crop_window: [0.25, 0.75, 0.5, 1.0],
         filename: None,
         loc: Loc::default(),
+        time: None,
     };
     let filter = Filter::from_desc(&FilterDesc {
         kind: FilterKind::Triangle,

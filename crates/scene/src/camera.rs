@@ -25,6 +25,7 @@ pub(crate) fn default_film() -> FilmDesc {
         y_resolution: 720,
         crop_window: [0.0, 1.0, 0.0, 1.0],
         filename: None,
+        time: None,
         loc: Loc::default(),
     }
 }
@@ -128,7 +129,7 @@ pub(crate) fn film(
     loc: Loc,
     w: &mut Vec<Warning>,
 ) -> Result<FilmDesc, SceneError> {
-    if !matches!(name, "image" | "rgb" | "gbuffer" | "spectral") {
+    if !matches!(name, "image" | "rgb" | "gbuffer" | "spectral" | "transient") {
         w.push(Warning {
             loc: loc.clone(),
             message: format!("unknown film \"{name}\"; an RGB film is used instead"),
@@ -167,13 +168,81 @@ pub(crate) fn film(
             m,
         )
     })?;
+    let time = film_time(p, &loc, w)?;
     Ok(FilmDesc {
         x_resolution,
         y_resolution,
         crop_window: crop,
         filename: p.string("filename", w),
+        time,
         loc,
     })
+}
+
+/// Light speed in vacuum, metres per ns (exact), for time bins given in optical path length.
+const C_M_PER_NS: f64 = 0.299_792_458;
+
+/// The film's time bins, if `"integer timebins"` is given (docs/transient.md).
+fn film_time(
+    p: &mut Params,
+    loc: &Loc,
+    w: &mut Vec<Warning>,
+) -> Result<Option<FilmTime>, SceneError> {
+    let at = |p: &Params, name: &str| p.loc(name).unwrap_or_else(|| loc.clone());
+    let unit = p.string("timeunit", w);
+    let Some(bins) = p.int("timebins", w) else {
+        for name in ["timestart", "timebin", "timeunwarped"] {
+            if p.peek(name).is_some() {
+                let l = at(p, name);
+                p.ignore(&[name]);
+                w.push(Warning {
+                    loc: l,
+                    message: format!("\"{name}\" without \"integer timebins\" is not used"),
+                });
+            }
+        }
+        return Ok(None);
+    };
+    if !(1..=100_000).contains(&bins) {
+        return Err(SceneError::new(
+            at(p, "timebins"),
+            format!("expected \"timebins\" in 1..=100000, found {bins}"),
+        ));
+    }
+    let scale = match unit.as_deref() {
+        None | Some("ns") => 1.0,
+        Some("m") => 1.0 / C_M_PER_NS,
+        Some(other) => {
+            return Err(SceneError::new(
+                at(p, "timeunit"),
+                format!("unknown \"timeunit\" \"{other}\" (expected ns or m)"),
+            ))
+        }
+    };
+    let start_loc = at(p, "timestart");
+    let start = p.float("timestart", w).unwrap_or(0.0);
+    if !start.is_finite() {
+        return Err(SceneError::new(start_loc, "\"timestart\" must be finite"));
+    }
+    let bin_loc = at(p, "timebin");
+    let bin = p.float("timebin", w).ok_or_else(|| {
+        SceneError::new(
+            bin_loc.clone(),
+            "\"integer timebins\" needs \"float timebin\", the width of a bin",
+        )
+    })?;
+    if !(bin > 0.0 && bin.is_finite()) {
+        return Err(SceneError::new(
+            bin_loc,
+            format!("expected a positive \"timebin\", found {bin}"),
+        ));
+    }
+    Ok(Some(FilmTime {
+        start_ns: start * scale,
+        bin_ns: bin * scale,
+        bins: bins as u32,
+        unwarped: p.bool("timeunwarped", w).unwrap_or(false),
+    }))
 }
 
 /// `Sampler "name" ...`: keeps the name, the samples per pixel and the seed.

@@ -607,8 +607,26 @@ pub struct FilmDesc {
     pub crop_window: [f32; 4],
     /// Output file name from the scene (the command line overrides it).
     pub filename: Option<String>,
+    /// Time bins of a time-resolved render (`"integer timebins"`; docs/transient.md), `None` for a
+    /// steady-state film.
+    pub time: Option<FilmTime>,
     /// Where it was declared.
     pub loc: Loc,
+}
+
+/// The time bins a film asks for: `"float timestart"`, `"float timebin"`, `"integer timebins"`,
+/// in ns (or, with `"string timeunit" "m"`, in metres of optical path length, converted to ns),
+/// and `"bool timeunwarped"` (time at the visible point instead of at the sensor).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FilmTime {
+    /// Start of the first bin, ns.
+    pub start_ns: f64,
+    /// Width of a bin, ns.
+    pub bin_ns: f64,
+    /// Number of bins.
+    pub bins: u32,
+    /// Time at the first scene point the camera sees (mitransient's unwarped view).
+    pub unwarped: bool,
 }
 
 /// Pixel reconstruction filter.

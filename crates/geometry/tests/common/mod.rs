@@ -151,6 +151,7 @@ pub fn scene(
             crop_window: [0.0, 1.0, 0.0, 1.0],
             filename: None,
             loc: Loc::default(),
+            time: None,
         },
         sampler: SamplerDesc {
             name: "random".into(),

@@ -197,6 +197,7 @@ pub fn scene_with(materials: Vec<MaterialKind>) -> Scene {
             crop_window: [0.0, 1.0, 0.0, 1.0],
             filename: None,
             loc: loc.clone(),
+            time: None,
         },
         sampler: SamplerDesc {
             name: "random".into(),
