@@ -271,3 +271,29 @@ fn a_transient_render_resumed_from_its_partial_file_equals_an_uninterrupted_one(
     assert_eq!(merged.time.as_ref().unwrap().sums(), whole.1.sums());
     assert_eq!(merged.sums, whole.0.sums());
 }
+
+#[test]
+fn the_transient_scenes_build_with_their_time_bins_over_their_light() {
+    use cherenkov_render::cherenkov::timing::light_times;
+    use cherenkov_render::light::Light;
+    for name in ["transient-tank", "transient-slab", "transient-shower"] {
+        let path = common::repo_root().join(format!("scenes/{name}.pbrt"));
+        let desc = cherenkov_scene::parse_file(&path).unwrap();
+        assert!(desc.warnings.is_empty(), "{name}: {:?}", desc.warnings);
+        let scene = RenderScene::build(&desc).unwrap();
+        let t = desc.film.time.clone().expect("the film's time bins");
+        let Light::Cherenkov(c) = &scene.lights[0] else {
+            panic!("{name}: a Cherenkov light")
+        };
+        let camera = scene
+            .camera
+            .generate_ray(cherenkov_core::math::Vec2::splat(0.5), cherenkov_core::math::Vec2::splat(0.5))
+            .o;
+        let times = light_times(c, camera).unwrap();
+        // The bins start after the particles start and no later than the light can first arrive
+        // (the straight-line estimate, within half a nanosecond: the camera leg in air counts as
+        // the medium's group index there).
+        assert!(t.start_ns >= times.particles_ns.0, "{name}: {t:?} {times:?}");
+        assert!(t.start_ns < times.last_direct_arrival_ns + 0.5, "{name}: {t:?} {times:?}");
+    }
+}
