@@ -185,7 +185,7 @@ fn render_refuses_what_cannot_be_split_or_resumed() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// A 196-byte partial with a valid checksum whose header claims 2^60 pixels (and holds none): the
+/// A 200-byte partial with a valid checksum whose header claims 2^60 pixels (and holds none): the
 /// pixel byte count 2^60 * 112 wraps to 0 in 64 bits, so an unchecked reader allocates 2^60 pixels.
 fn crafted_huge_partial() -> Vec<u8> {
     use cherenkov_film::PixelBounds;
@@ -216,11 +216,12 @@ fn crafted_huge_partial() -> Vec<u8> {
     };
     let mut b = p.encode();
     b.truncate(b.len() - 32);
-    let at = b.len() - 8;
-    b[at..].copy_from_slice(&(1u64 << 60).to_le_bytes());
+    // The pixel count sits before the time axis's bin count (4 bytes, 0).
+    let at = b.len() - 4 - 8;
+    b[at..at + 8].copy_from_slice(&(1u64 << 60).to_le_bytes());
     let digest = sha256(&b);
     b.extend_from_slice(&digest);
-    assert_eq!(b.len(), 196);
+    assert_eq!(b.len(), 200);
     b
 }
 

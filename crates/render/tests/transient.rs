@@ -21,6 +21,15 @@ const D: f64 = 0.3;
 /// water; a white strip x = D, |y| < 0.1, 0 < z < 1.2 faces it, seen by an orthographic camera in
 /// the water. maxdepth 1: only the light straight from the track.
 fn front_scene(res: (u32, u32)) -> (cherenkov_scene::Scene, RenderScene) {
+    front_scene_in(res, "\"spectrum eta\" \"water\"")
+}
+
+/// A strongly dispersive medium: n falls linearly from 1.7 at 360 nm to 1.4 at 830 nm, so its group
+/// index is 1.93 at every wavelength, far from its phase index (1.4 to 1.7).
+const STEEP_ETA: &str = "\"spectrum eta\" [ 360 1.7 830 1.4 ]";
+
+/// [`front_scene`] in the medium of `eta` (a dielectric parameter).
+fn front_scene_in(res: (u32, u32), eta: &str) -> (cherenkov_scene::Scene, RenderScene) {
     let text = format!(
         r#"
 Integrator "sppm" "integer maxdepth" [ 1 ]
@@ -39,7 +48,7 @@ AttributeBegin
     "point3 P" [ {D} -0.1 0   {D} 0.1 0   {D} 0.1 1.2   {D} -0.1 1.2 ]
 AttributeEnd
 AttributeBegin
-    Material "dielectric" "spectrum eta" "water"
+    Material "dielectric" {eta}
     Shape "sphere" "float radius" [ 3 ]
 AttributeEnd
 "#,
@@ -54,19 +63,23 @@ AttributeEnd
 /// t*/(beta c) + r* n_g / c, with t* = s - rho cot(theta) the emitting point on the beam
 /// (connection.rs's closed form) and r* = rho / sin(theta) its distance; `None` where no point of
 /// the 1.2 m track emits toward p.
-fn analytic_first_arrival(y: f64, z: f64) -> Option<f64> {
-    let water = RefractiveIndex::named("water").unwrap();
+fn analytic_first_arrival(medium: &RefractiveIndex, y: f64, z: f64, group: bool) -> Option<f64> {
     let c = SPEED_OF_LIGHT_CM_PER_NS / 100.0;
     let rho = D.hypot(y);
     (0..=470)
         .filter_map(|i| {
             let lambda = 360.0 + i as f64;
-            let cos = 1.0 / (BETA * water.n(lambda));
+            let cos = 1.0 / (BETA * medium.n(lambda));
             let sin = (1.0 - cos * cos).sqrt();
             let t_star = z - rho * cos / sin;
-            (0.0..=1.2)
-                .contains(&t_star)
-                .then(|| t_star / (BETA * c) + rho / sin * water.group_index(lambda) / c)
+            (0.0..=1.2).contains(&t_star).then(|| {
+                let speed_index = if group {
+                    medium.group_index(lambda)
+                } else {
+                    medium.n(lambda)
+                };
+                t_star / (BETA * c) + rho / sin * speed_index / c
+            })
         })
         .reduce(f64::min)
 }
@@ -104,14 +117,18 @@ fn lum(p: [f32; 3]) -> f64 {
     common::lum(p)
 }
 
-#[test]
-fn the_front_reaches_five_screen_points_at_the_analytic_time() {
-    let (desc, scene) = front_scene((48, 8));
-    let (film, tf) = render_transient(&desc, &scene, 4, 0..4, true);
+/// Checks the first arrival at five screen points of a render of `scene` in `medium` against the
+/// closed form; returns how many bins the phase-index prediction is off at the worst point.
+fn check_front(
+    desc: &cherenkov_scene::Scene,
+    scene: &RenderScene,
+    medium: &RefractiveIndex,
+) -> i64 {
+    let (film, tf) = render_transient(desc, scene, 4, 0..4, true);
     let b = bins();
     let frames: Vec<_> = (0..b.count).map(|k| tf.frame(k, &film)).collect();
     let y = 4u32;
-    let mut checked = 0;
+    let mut phase_off = 0i64;
     for x in [2u32, 9, 16, 23, 30] {
         // Where the pixel's centre lands on the screen.
         let c = cherenkov_core::math::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
@@ -119,7 +136,8 @@ fn the_front_reaches_five_screen_points_at_the_analytic_time() {
             .camera
             .generate_ray(c, cherenkov_core::math::Vec2::splat(0.5));
         let hit = scene.intersect(&ray).expect("the screen");
-        let expect = analytic_first_arrival(hit.p.y as f64, hit.p.z as f64)
+        let (py, pz) = (hit.p.y as f64, hit.p.z as f64);
+        let expect = analytic_first_arrival(medium, py, pz, true)
             .unwrap_or_else(|| panic!("pixel {x}: {} is not lit", hit.p));
         let values: Vec<f64> = frames.iter().map(|f| lum(f.get(x, y).unwrap())).collect();
         let peak = values.iter().cloned().fold(0.0, f64::max);
@@ -129,22 +147,37 @@ fn the_front_reaches_five_screen_points_at_the_analytic_time() {
         let k_expect = b.bin_of(expect).unwrap() as i64;
         assert!(
             (first as i64 - k_expect).abs() <= 1,
-            "pixel {x} (z = {:.3}): first light in bin {first} ({measured:.2} ns), analytic {expect:.3} ns (bin {k_expect})",
-            hit.p.z
+            "pixel {x} (z = {pz:.3}): first light in bin {first} ({measured:.2} ns), analytic {expect:.3} ns (bin {k_expect})"
         );
         // Nothing arrives more than a bin before the front.
         assert!(values[..(k_expect - 1).max(0) as usize]
             .iter()
             .all(|v| *v == 0.0));
-        checked += 1;
+        let phase = analytic_first_arrival(medium, py, pz, false).unwrap();
+        phase_off = phase_off.max((first as i64 - b.bin_of(phase).map_or(-99, |k| k as i64)).abs());
     }
-    assert_eq!(checked, 5);
     // The front moves: later screen points (larger z) light up later.
     let first_at = |x: u32| {
         let v: Vec<f64> = frames.iter().map(|f| lum(f.get(x, y).unwrap())).collect();
         v.iter().position(|l| *l > 0.0).unwrap()
     };
     assert!(first_at(2) > first_at(30) + 5);
+    phase_off
+}
+
+#[test]
+fn the_front_reaches_five_screen_points_at_the_analytic_time() {
+    // Water: the group index is 1.3 % above the phase index, less than a bin here.
+    let (desc, scene) = front_scene((48, 8));
+    check_front(&desc, &scene, &RefractiveIndex::named("water").unwrap());
+    // A steeply dispersive medium: the arrival follows the group index (1.93), and the phase
+    // index's prediction misses by more than a bin, so the test tells them apart.
+    let (desc, scene) = front_scene_in((48, 8), STEEP_ETA);
+    let steep =
+        RefractiveIndex::tabulated(&[(360.0, 1.7f32 as f64), (830.0, 1.4f32 as f64)]).unwrap();
+    let off = check_front(&desc, &scene, &steep);
+    eprintln!("steep medium: the phase index's prediction is {off} bins off");
+    assert!(off >= 2, "the phase index is only {off} bins off");
 }
 
 #[test]
@@ -287,13 +320,47 @@ fn the_transient_scenes_build_with_their_time_bins_over_their_light() {
         };
         let camera = scene
             .camera
-            .generate_ray(cherenkov_core::math::Vec2::splat(0.5), cherenkov_core::math::Vec2::splat(0.5))
+            .generate_ray(
+                cherenkov_core::math::Vec2::splat(0.5),
+                cherenkov_core::math::Vec2::splat(0.5),
+            )
             .o;
         let times = light_times(c, camera).unwrap();
         // The bins start after the particles start and no later than the light can first arrive
         // (the straight-line estimate, within half a nanosecond: the camera leg in air counts as
         // the medium's group index there).
-        assert!(t.start_ns >= times.particles_ns.0, "{name}: {t:?} {times:?}");
-        assert!(t.start_ns < times.last_direct_arrival_ns + 0.5, "{name}: {t:?} {times:?}");
+        assert!(
+            t.start_ns >= times.particles_ns.0,
+            "{name}: {t:?} {times:?}"
+        );
+        assert!(
+            t.start_ns < times.last_direct_arrival_ns + 0.5,
+            "{name}: {t:?} {times:?}"
+        );
+    }
+}
+
+#[test]
+fn the_sensor_time_adds_the_camera_leg_at_the_group_velocity_of_the_cameras_medium() {
+    // The orthographic camera of the front scene sits in the water, 0.5 m from the screen: the
+    // sensor time is the screen's time plus 0.5 m x n_g / c (about 2.25 ns, 11 bins of 0.2 ns);
+    // in vacuum it would be 1.67 ns.
+    let (desc, scene) = front_scene((48, 8));
+    let (film_u, tf_u) = render_transient(&desc, &scene, 2, 0..2, true);
+    let (film_s, tf_s) = render_transient(&desc, &scene, 2, 0..2, false);
+    let first = |tf: &TransientFilm, film: &Film, x: u32| {
+        (0..tf.bins().count)
+            .position(|k| lum(tf.frame(k, film).get(x, 4).unwrap()) > 0.0)
+            .unwrap() as i64
+    };
+    let water = RefractiveIndex::named("water").unwrap();
+    let c = SPEED_OF_LIGHT_CM_PER_NS / 100.0;
+    let leg = 0.5 * water.group_index(450.0) / c / bins().width_ns;
+    for x in [5u32, 15, 25] {
+        let shift = first(&tf_s, &film_s, x) - first(&tf_u, &film_u, x);
+        assert!(
+            (shift as f64 - leg).abs() <= 1.5,
+            "pixel {x}: the sensor time is {shift} bins after the screen's, expected {leg:.2}"
+        );
     }
 }

@@ -242,7 +242,7 @@ fn camera_path(
     let mut depth = 0u32;
     let mut specular = true;
     // A transient render's camera clock (time.rs), at the camera's wavelength (slot 0).
-    let mut clock = ctx.time.map(|_| super::time::Clock::new(0.0, w.lambda[0]));
+    let mut clock = ctx.time.map(|t| t.camera_clock(w.lambda[0]));
     loop {
         let Some(hit) = scene.intersect_surface(&ray) else {
             // After a specular chain the full emission counts; after a sharp glossy bounce its

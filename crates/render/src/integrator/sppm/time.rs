@@ -5,7 +5,7 @@
 //!
 //! Light travels each straight leg at the group velocity c / n_g(lambda) of the dielectric it is in
 //! (`RefractiveIndex::group_index`). Which dielectric: a path starts in vacuum (a Cherenkov photon in
-//! the medium of its emitting segment) and toggles between vacuum and a dielectric's medium at every
+//! the medium of its emitting segment, the camera in the closed dielectric around it, if any) and toggles between vacuum and a dielectric's medium at every
 //! transmission through a dielectric surface, so nested dielectrics are not followed (a leg inside
 //! glass inside water counts as glass, the leg after it as vacuum).
 
@@ -37,6 +37,8 @@ pub struct TransientSetup {
     ns_per_unit: f64,
     /// Per material id, the refractive index of a dielectric.
     material_index: Vec<Option<RefractiveIndex>>,
+    /// The index of the dielectric around the camera, if it is inside one.
+    camera_index: Option<RefractiveIndex>,
 }
 
 impl TransientSetup {
@@ -61,12 +63,34 @@ impl TransientSetup {
                 _ => None,
             })
             .collect();
+        // The camera's medium: the innermost closed dielectric around its position, found by
+        // crossing parity as the particle tracker finds a track's start (substances.rs).
+        let mut warnings = Vec::new();
+        let substances =
+            crate::cherenkov::SceneSubstances::new(desc, &scene.geometry, &mut warnings);
+        let camera = scene
+            .camera
+            .generate_ray(cherenkov_core::math::Vec2::splat(0.5), cherenkov_core::math::Vec2::splat(0.5))
+            .o;
+        let camera_index = substances
+            .enclosing(&scene.geometry, camera)
+            .last()
+            .and_then(|&(_, m)| substances.indices.get(m as usize).cloned());
         TransientSetup {
             bins,
             unwarped,
             kernel_ns: 0.5 * bins.width_ns,
             ns_per_unit: mpu / C_M_PER_NS,
             material_index,
+            camera_index,
+        }
+    }
+
+    /// A clock for the camera sub-path at `lambda`: at 0, in the camera's medium.
+    pub(super) fn camera_clock(&self, lambda: f32) -> Clock {
+        match &self.camera_index {
+            Some(index) => Clock::inside(0.0, lambda, index),
+            None => Clock::new(0.0, lambda),
         }
     }
 
