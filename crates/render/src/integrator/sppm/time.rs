@@ -70,7 +70,10 @@ impl TransientSetup {
             crate::cherenkov::SceneSubstances::new(desc, &scene.geometry, &mut warnings);
         let camera = scene
             .camera
-            .generate_ray(cherenkov_core::math::Vec2::splat(0.5), cherenkov_core::math::Vec2::splat(0.5))
+            .generate_ray(
+                cherenkov_core::math::Vec2::splat(0.5),
+                cherenkov_core::math::Vec2::splat(0.5),
+            )
             .o;
         let camera_index = substances
             .enclosing(&scene.geometry, camera)
