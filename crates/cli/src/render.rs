@@ -365,8 +365,8 @@ fn render(args: &Args) -> Result<(), String> {
     let unwarped = args.time_unwarped || film_time.is_some_and(|t| t.unwarped);
     if time.is_some() && integrator != "sppm" {
         return Err(
-            "--time-bins needs the SPPM integrator (--integrator sppm): the path tracer does not \
-             render time yet"
+            "--time-bins (or the film's \"integer timebins\") needs the SPPM integrator \
+             (--integrator sppm): the path tracer does not render time yet"
                 .to_string(),
         );
     }

@@ -98,7 +98,7 @@ fn a_transient_render_writes_frames_a_streak_and_an_animation() {
     let out = run(&dir, &pt);
     assert!(!out.status.success());
     assert!(
-        stderr(&out).contains("--time-bins needs the SPPM integrator"),
+        stderr(&out).contains("needs the SPPM integrator"),
         "{}",
         stderr(&out)
     );
