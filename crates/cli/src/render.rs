@@ -546,6 +546,9 @@ fn render_sppm_cmd(
         Some(s) => Shard::parse(s, mode)?.iterations(iterations),
         None => IterationSet::from_range(0..iterations),
     };
+    if let Some(s) = &setup {
+        cherenkov_film::transient::check_transient_size(film.bounds().area(), s.bins.count)?;
+    }
     let time = setup.map(|s| {
         let tf = TransientFilm::new(film.bounds(), s.bins);
         (s, tf)

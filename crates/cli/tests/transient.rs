@@ -92,6 +92,19 @@ fn a_transient_render_writes_frames_a_streak_and_an_animation() {
     );
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(dir.join("f_0063.exr").exists() && !dir.join("f_0064.exr").exists());
+    // Too many pixel-bins are refused before anything is allocated.
+    let mut huge = flags(&["-o", "h.exr"]);
+    let at = huge.iter().position(|a| a == "16").unwrap();
+    huge[at] = "100000".to_string();
+    let at = huge.iter().position(|a| a == "40x24").unwrap();
+    huge[at] = "2000x1000".to_string();
+    let out = run(&dir, &huge);
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("exceed the limit"),
+        "{}",
+        stderr(&out)
+    );
     // The path tracer renders no time yet: refused with a reason.
     let mut pt = flags(&["-o", "p.exr"]);
     pt.extend(["--integrator".to_string(), "path".to_string()]);

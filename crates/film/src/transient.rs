@@ -121,6 +121,24 @@ impl TimeBins {
 /// Most time bins a film may have.
 pub const MAX_TIME_BINS: u32 = 100_000;
 
+/// Most pixel-bins (pixels x bins) a transient render may hold: 2^27, at 80 bytes each while
+/// rendering (48 in the film, 32 of per-iteration photon sums) about 10.7 GB.
+pub const MAX_PIXEL_BINS: u64 = 1 << 27;
+
+/// Refuses a transient film of `pixels` x `bins` beyond [`MAX_PIXEL_BINS`], before anything is
+/// allocated.
+pub fn check_transient_size(pixels: usize, bins: u32) -> Result<(), String> {
+    let n = pixels as u64 * u64::from(bins);
+    if n > MAX_PIXEL_BINS {
+        return Err(format!(
+            "{pixels} pixels x {bins} time bins = {n} pixel-bins exceed the limit of {MAX_PIXEL_BINS} \
+             ({} GB while rendering, 80 bytes each); use fewer bins, a smaller image or a crop window",
+            (n * 80) >> 30
+        ));
+    }
+    Ok(())
+}
+
 /// The per-pixel, per-bin sums of a transient render over the pixels of a crop window.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TransientFilm {
@@ -356,6 +374,10 @@ mod tests {
         assert!(TimeBins::new(0.0, 0.0, 4).is_err());
         assert!(TimeBins::new(0.0, 1.0, 0).is_err());
         assert!(TimeBins::over(2.0, 1.0, 4).is_err());
+        assert!(check_transient_size(1 << 20, 128).is_ok());
+        assert!(check_transient_size(1920 * 1080, 100_000)
+            .unwrap_err()
+            .contains("exceed the limit"));
         let m = TimeBins::from_path_length_m(0.0, C_M_PER_NS, 2).unwrap();
         assert!((m.width_ns - 1.0).abs() < 1e-15);
     }

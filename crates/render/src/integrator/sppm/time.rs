@@ -311,6 +311,7 @@ pub(super) fn check(
             settings.cherenkov.name()
         ));
     }
+    cherenkov_film::transient::check_transient_size(film.bounds().area(), setup.bins.count)?;
     if transient.bounds() != film.bounds() || transient.bins() != setup.bins {
         return Err("the transient film does not match the film or the time bins".into());
     }
