@@ -67,9 +67,17 @@ fn merge_refuses_other_scenes_settings_overlaps_versions_and_damage() {
     let good = std::fs::read(dir.join("b.partial")).unwrap();
     // Another format version.
     let mut v = good.clone();
-    v[8..12].copy_from_slice(&2u32.to_le_bytes());
-    std::fs::write(dir.join("v2.partial"), &v).unwrap();
-    refused(&dir, &["a.partial", "v2.partial"], "format version 2");
+    v[8..12].copy_from_slice(&3u32.to_le_bytes());
+    std::fs::write(dir.join("v3.partial"), &v).unwrap();
+    refused(&dir, &["a.partial", "v3.partial"], "format version 3");
+    // The version before the time axis is refused with a reason.
+    v[8..12].copy_from_slice(&1u32.to_le_bytes());
+    std::fs::write(dir.join("v1.partial"), &v).unwrap();
+    refused(
+        &dir,
+        &["a.partial", "v1.partial"],
+        "version 1 (written before time-resolved rendering)",
+    );
     // Truncated at a few places, and one flipped bit in the pixel data.
     for cut in [0, 5, 100, good.len() / 2, good.len() - 1] {
         std::fs::write(dir.join("cut.partial"), &good[..cut]).unwrap();
@@ -177,7 +185,7 @@ fn render_refuses_what_cannot_be_split_or_resumed() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// A 196-byte partial with a valid checksum whose header claims 2^60 pixels (and holds none): the
+/// A 200-byte partial with a valid checksum whose header claims 2^60 pixels (and holds none): the
 /// pixel byte count 2^60 * 112 wraps to 0 in 64 bits, so an unchecked reader allocates 2^60 pixels.
 fn crafted_huge_partial() -> Vec<u8> {
     use cherenkov_film::PixelBounds;
@@ -204,14 +212,16 @@ fn crafted_huge_partial() -> Vec<u8> {
             y1: side,
         },
         sums: Vec::new(),
+        time: None,
     };
     let mut b = p.encode();
     b.truncate(b.len() - 32);
-    let at = b.len() - 8;
-    b[at..].copy_from_slice(&(1u64 << 60).to_le_bytes());
+    // The pixel count sits before the time axis's bin count (4 bytes, 0).
+    let at = b.len() - 4 - 8;
+    b[at..at + 8].copy_from_slice(&(1u64 << 60).to_le_bytes());
     let digest = sha256(&b);
     b.extend_from_slice(&digest);
-    assert_eq!(b.len(), 196);
+    assert_eq!(b.len(), 200);
     b
 }
 

@@ -13,6 +13,7 @@ pub mod film;
 pub mod filter;
 pub mod image;
 pub mod output;
+pub mod transient;
 
 pub use camera::Camera;
 pub use film::{Film, FilmRows, PixelBounds, PixelSum};
@@ -24,3 +25,4 @@ pub use output::exr_file::{
 pub use output::gamut::Gamut;
 pub use output::png_file::write_png;
 pub use output::{write_image, write_image_in, write_image_window};
+pub use transient::{TimeBins, TransientFilm};

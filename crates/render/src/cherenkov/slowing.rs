@@ -44,6 +44,8 @@ pub struct SlowSegment {
     /// crate's `cone_spread`: the emission's cone axis wanders about the segment by it); zero where
     /// the medium's radiation length is not known.
     pub spread: f32,
+    /// Time the particle reaches the start, ns (docs/transient.md).
+    pub time_ns: f64,
 }
 
 /// Where along a segment light of one wavelength leaves and how much: the density runs linearly from
@@ -109,6 +111,7 @@ pub fn scene_segment(s: &TrackSegment, cm_per_unit: f64) -> Segment {
         dir: v(s.direction, 1.0),
         length: (s.length_cm * inv) as f32,
         medium: s.medium as u32,
+        time_ns: s.time_start_ns as f32,
     }
 }
 
@@ -246,6 +249,7 @@ impl SlowingTracks {
                 beta_start: s.beta_start,
                 beta_end: s.beta_end,
                 spread: self.widths.get(k).copied().unwrap_or(0.0) as f32,
+                time_ns: s.time_start_ns,
             });
         }
     }

@@ -35,6 +35,8 @@ pub struct Segment {
     pub length: f32,
     /// Substance index (into [`SceneSubstances::indices`]).
     pub medium: u32,
+    /// Time the particle reaches the start, ns after it left its origin (docs/transient.md).
+    pub time_ns: f32,
 }
 
 /// Where particles start.
@@ -271,6 +273,7 @@ pub fn trace(
                 ),
                 length: (s.length_cm * inv) as f32,
                 medium: s.medium as u32,
+                time_ns: s.time_start_ns as f32,
             });
         }
     }
@@ -287,6 +290,7 @@ mod tests {
             dir: Vec3::X,
             length,
             medium,
+            time_ns: 0.0,
         }
     }
 
