@@ -1,8 +1,17 @@
 //! Uniform hashed grid of SPPM visible points, rebuilt each iteration by a counting sort into flat
 //! arrays (no per-cell allocation). A cell is as wide as the search diameter and every visible point is
 //! entered into each cell its search sphere overlaps, so a photon looks up exactly one cell.
+//!
+//! The build is parallel where it costs: blocks of points find their cells and buckets (each point
+//! once per bucket, even where two of its cells share one) into reused per-block lists, in parallel;
+//! the counting sort over those lists is serial, in block order, a few instructions per entry. The
+//! grid is a function of the points only, the same for every thread count.
 
 use cherenkov_core::math::Vec3;
+use rayon::prelude::*;
+
+/// Points per parallel block of the build: fixed, so the grid never depends on the thread count.
+const GRID_POINTS_PER_BLOCK: usize = 4096;
 
 /// Visible-point indices bucketed by hashed grid cell.
 #[derive(Debug, Default)]
@@ -11,19 +20,31 @@ pub struct VisiblePointGrid {
     hi: Vec3,
     inv_cell: f32,
     res: [i32; 3],
+    /// The table has `1 << (32 - shift)` buckets (a power of two: Fibonacci hashing, no division).
+    shift: u32,
     /// `starts[h]..starts[h + 1]` indexes `entries` for bucket h.
     starts: Vec<u32>,
     entries: Vec<u32>,
     /// Scratch cursor per bucket for the counting sort (kept to reuse its allocation).
     fill: Vec<u32>,
+    /// Scratch per block of points: its (bucket, point) pairs, in point order (reused).
+    blocks: Vec<Vec<(u32, u32)>>,
 }
 
+/// Bucket of a cell in a table of `1 << (32 - shift)` buckets: the cell's coordinates mixed by
+/// large primes, then Fibonacci hashing (the top bits of a multiplication by 2^32 / phi).
 #[inline]
-fn hash_cell(c: [i32; 3], buckets: usize) -> usize {
+fn hash_cell(c: [i32; 3], shift: u32) -> usize {
     let h = (c[0] as u32).wrapping_mul(73_856_093)
         ^ (c[1] as u32).wrapping_mul(19_349_663)
         ^ (c[2] as u32).wrapping_mul(83_492_791);
-    h as usize % buckets
+    (h.wrapping_mul(0x9E37_79B9) >> shift) as usize
+}
+
+/// True if the radius makes a point part of the grid.
+#[inline]
+fn usable(r: f32) -> bool {
+    r > 0.0 && r.is_finite()
 }
 
 impl VisiblePointGrid {
@@ -37,18 +58,32 @@ impl VisiblePointGrid {
 
     /// As [`build`](Self::build) over `n` points given by `point(i) = (position, radius)`, reusing this
     /// grid's allocations.
-    pub fn rebuild(&mut self, n: usize, point: impl Fn(usize) -> (Vec3, f32)) {
-        let items = || (0..n).map(&point);
-        let mut lo = Vec3::splat(f32::INFINITY);
-        let mut hi = Vec3::splat(f32::NEG_INFINITY);
-        let mut max_r = 0.0f32;
-        for (p, r) in items() {
-            if r > 0.0 && r.is_finite() {
-                lo = lo.min(p - Vec3::splat(r));
-                hi = hi.max(p + Vec3::splat(r));
-                max_r = max_r.max(r);
-            }
-        }
+    pub fn rebuild(&mut self, n: usize, point: impl Fn(usize) -> (Vec3, f32) + Sync) {
+        let empty = (
+            Vec3::splat(f32::INFINITY),
+            Vec3::splat(f32::NEG_INFINITY),
+            0.0f32,
+        );
+        // Bounds: min and max are exact, so any split of the reduction gives the same bits.
+        let (lo, hi, max_r) = (0..n)
+            .into_par_iter()
+            .with_min_len(GRID_POINTS_PER_BLOCK)
+            .fold(
+                || empty,
+                |(lo, hi, m), i| {
+                    let (p, r) = point(i);
+                    if usable(r) {
+                        (
+                            lo.min(p - Vec3::splat(r)),
+                            hi.max(p + Vec3::splat(r)),
+                            m.max(r),
+                        )
+                    } else {
+                        (lo, hi, m)
+                    }
+                },
+            )
+            .reduce(|| empty, |a, b| (a.0.min(b.0), a.1.max(b.1), a.2.max(b.2)));
         self.entries.clear();
         self.starts.clear();
         if !(max_r > 0.0) {
@@ -64,46 +99,78 @@ impl VisiblePointGrid {
             ((ext.y * self.inv_cell).ceil() as i32).clamp(1, 1 << 20),
             ((ext.z * self.inv_cell).ceil() as i32).clamp(1, 1 << 20),
         ];
-        let buckets = n.max(1);
-        // Pass 1: count entries per bucket (in `starts`); prefix sum; pass 2: fill (counting sort).
+        // About one bucket per point, rounded up to a power of two.
+        let bits = n.max(2).next_power_of_two().trailing_zeros().min(31);
+        self.shift = 32 - bits;
+        let buckets = 1usize << bits;
+
+        // Parallel: each block's (bucket, point) pairs.
+        let nblocks = n.div_ceil(GRID_POINTS_PER_BLOCK);
+        let mut blocks = std::mem::take(&mut self.blocks);
+        blocks.resize_with(nblocks.max(blocks.len()), Vec::new);
+        let grid = &*self;
+        blocks[..nblocks]
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(b, list)| {
+                list.clear();
+                let first = b * GRID_POINTS_PER_BLOCK;
+                for i in first..(first + GRID_POINTS_PER_BLOCK).min(n) {
+                    let (p, r) = point(i);
+                    if usable(r) {
+                        grid.visit_buckets(p, r, |h| list.push((h as u32, i as u32)));
+                    }
+                }
+            });
+
+        // Serial counting sort over the pairs, in block order.
         self.starts.resize(buckets + 1, 0);
-        let mut starts = std::mem::take(&mut self.starts);
-        for (p, r) in items() {
-            if r > 0.0 && r.is_finite() {
-                self.visit_cells(p, r, |c| starts[hash_cell(c, buckets) + 1] += 1);
+        let starts = &mut self.starts;
+        for list in &blocks[..nblocks] {
+            for &(h, _) in list {
+                starts[h as usize + 1] += 1;
             }
         }
         for h in 0..buckets {
             starts[h + 1] += starts[h];
         }
         let total = starts[buckets] as usize;
-        let mut fill = std::mem::take(&mut self.fill);
+        let fill = &mut self.fill;
         fill.clear();
         fill.extend_from_slice(&starts[..buckets]);
-        let mut entries = std::mem::take(&mut self.entries);
+        let entries = &mut self.entries;
         entries.resize(total, 0);
-        for (i, (p, r)) in items().enumerate() {
-            if r > 0.0 && r.is_finite() {
-                self.visit_cells(p, r, |c| {
-                    let h = hash_cell(c, buckets);
-                    entries[fill[h] as usize] = i as u32;
-                    fill[h] += 1;
-                });
+        for list in &blocks[..nblocks] {
+            for &(h, i) in list {
+                let f = &mut fill[h as usize];
+                entries[*f as usize] = i;
+                *f += 1;
             }
         }
-        self.starts = starts;
-        self.entries = entries;
-        self.fill = fill;
+        self.blocks = blocks;
     }
 
-    /// Calls `f` for every cell overlapped by the box around `p` of half-width `r`.
-    fn visit_cells(&self, p: Vec3, r: f32, mut f: impl FnMut([i32; 3])) {
+    /// Calls `f` once for every bucket holding a cell overlapped by the box around `p` of
+    /// half-width `r` (a box at most one cell wide overlaps at most 8 cells; two of them may share
+    /// a bucket, which must list the point once).
+    #[inline]
+    fn visit_buckets(&self, p: Vec3, r: f32, mut f: impl FnMut(usize)) {
         let a = self.cell_of(p - Vec3::splat(r));
         let b = self.cell_of(p + Vec3::splat(r));
+        let mut seen = [usize::MAX; 8];
+        let mut k = 0;
         for z in a[2]..=b[2] {
             for y in a[1]..=b[1] {
                 for x in a[0]..=b[0] {
-                    f([x, y, z]);
+                    let h = hash_cell([x, y, z], self.shift);
+                    if seen[..k].contains(&h) {
+                        continue;
+                    }
+                    if k < seen.len() {
+                        seen[k] = h;
+                        k += 1;
+                    }
+                    f(h);
                 }
             }
         }
@@ -121,13 +188,13 @@ impl VisiblePointGrid {
     }
 
     /// The visible points that may lie within their radius of `p` (a superset: check the distance).
+    /// Each point is listed at most once.
     #[inline]
     pub fn candidates(&self, p: Vec3) -> &[u32] {
         if self.entries.is_empty() || !(p.cmpge(self.lo).all() && p.cmple(self.hi).all()) {
             return &[];
         }
-        let buckets = self.starts.len() - 1;
-        let h = hash_cell(self.cell_of(p), buckets);
+        let h = hash_cell(self.cell_of(p), self.shift);
         &self.entries[self.starts[h] as usize..self.starts[h + 1] as usize]
     }
 
@@ -163,6 +230,26 @@ mod tests {
             let cands = grid.candidates(q);
             for b in brute {
                 assert!(cands.contains(&b), "point {b} missed");
+            }
+        }
+    }
+
+    #[test]
+    fn no_point_is_listed_twice() {
+        // Few points, so few buckets: the cells of one point's box often share a bucket, and such a
+        // point was listed (and its photons counted) once per cell.
+        let mut rng = Pcg32::new(7, 9);
+        for n in 1..40 {
+            let pts: Vec<Vec3> = (0..n)
+                .map(|_| Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()))
+                .collect();
+            let grid = VisiblePointGrid::build(&pts, &vec![0.05; n]);
+            for p in &pts {
+                let mut c = grid.candidates(*p).to_vec();
+                let len = c.len();
+                c.sort_unstable();
+                c.dedup();
+                assert_eq!(c.len(), len, "a point listed twice among {n}");
             }
         }
     }

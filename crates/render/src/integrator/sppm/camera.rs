@@ -71,6 +71,9 @@ pub(super) struct VisiblePoints {
     pub(super) vps: Vec<Option<VisiblePoint>>,
     /// Per pixel, the visible point's key ([`NO_VISIBLE_POINT`] where there is none).
     pub(super) keys: Vec<VisiblePointKey>,
+    /// Per pixel, the key's position and squared radius `[x, y, z, r2]`: the 16 bytes the photon
+    /// pass reads for every candidate (most fail the distance test and need nothing else).
+    pub(super) spheres: Vec<[f32; 4]>,
     /// Grid over the keys' search spheres.
     pub(super) grid: VisiblePointGrid,
 }
@@ -81,25 +84,38 @@ impl VisiblePoints {
         VisiblePoints {
             vps: vec![None; npix],
             keys: vec![NO_VISIBLE_POINT; npix],
+            spheres: vec![[0.0; 4]; npix],
             grid: VisiblePointGrid::default(),
         }
     }
 
     /// Makes the keys of this iteration's visible points, pixel `i`'s with squared radius `r2_of(i)`,
     /// and rebuilds the grid over them; returns the grid's entry count.
-    pub(super) fn rebuild(&mut self, r2_of: impl Fn(usize) -> f32) -> usize {
-        for (i, (k, v)) in self.keys.iter_mut().zip(&self.vps).enumerate() {
-            *k = match v {
-                Some(v) => key_of(v, r2_of(i)),
-                None => NO_VISIBLE_POINT,
-            };
-        }
-        let keys = &self.keys;
-        self.grid
-            .rebuild(keys.len(), |i| (keys[i].p, keys[i].r2.sqrt()));
+    pub(super) fn rebuild(&mut self, r2_of: impl Fn(usize) -> f32 + Sync) -> usize {
+        self.keys
+            .par_iter_mut()
+            .zip(self.spheres.par_iter_mut())
+            .zip(self.vps.par_iter())
+            .enumerate()
+            .with_min_len(KEY_PIXELS_PER_TASK)
+            .for_each(|(i, ((k, s), v))| {
+                *k = match v {
+                    Some(v) => key_of(v, r2_of(i)),
+                    None => NO_VISIBLE_POINT,
+                };
+                *s = [k.p.x, k.p.y, k.p.z, k.r2];
+            });
+        let spheres = &self.spheres;
+        self.grid.rebuild(spheres.len(), |i| {
+            let s = spheres[i];
+            (Vec3::new(s[0], s[1], s[2]), s[3].sqrt())
+        });
         self.grid.entry_count()
     }
 }
+
+/// Pixels per parallel task when the keys are made (at least). Any value gives the same keys.
+const KEY_PIXELS_PER_TASK: usize = 1024;
 
 /// The key of visible point `v` with squared search radius `r2`.
 fn key_of(v: &VisiblePoint, r2: f32) -> VisiblePointKey {

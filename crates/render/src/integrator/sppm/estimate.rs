@@ -9,9 +9,10 @@ use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTH
 use cherenkov_film::Film;
 use rayon::prelude::*;
 
-/// Pixels per parallel task of the colour conversion (at least): the conversion is a few dozen flops,
-/// so tasks of a few hundred pixels keep rayon's scheduling cost small. Any value gives the same image.
-const COLOUR_PIXELS_PER_TASK: usize = 256;
+/// Rows per parallel task of the per-pixel estimate (colour conversion and film sample): a few
+/// hundred flops a pixel, so tasks of a few rows keep rayon's scheduling cost small. Any value gives
+/// the same image.
+const ESTIMATE_ROWS_PER_TASK: u32 = 4;
 
 /// Per-pixel state of pbrt-v3's radius update.
 #[derive(Clone, Copy, Debug)]
@@ -62,8 +63,9 @@ pub(super) fn density_scale(photons: u64, r2: f32) -> f32 {
 }
 
 /// Adds the iteration's estimate (flux sums times `scale`, [`density_scale`]) to `film`, one sample
-/// of weight 1 per pixel in pixel order; `rgb` is the colour buffer (one entry a pixel). The direct
-/// light is `lds` (at the iteration's wavelengths) plus `direct_rgb` (already in colour).
+/// of weight 1 per pixel, bands of rows in parallel (each pixel is written by one task, and the
+/// film's fixed-point sums do not depend on the order). The direct light is `lds` (at the
+/// iteration's wavelengths) plus `direct_rgb` (already in colour).
 pub(super) fn add_global_estimate(
     film: &mut Film,
     w: &SampledWavelengths,
@@ -71,21 +73,24 @@ pub(super) fn add_global_estimate(
     vps: &[Option<VisiblePoint>],
     sums: &PhotonSums,
     scale: f32,
-    rgb: &mut [[f32; 3]],
 ) {
-    // Colour conversion in parallel; the film receives the samples in pixel order.
-    rgb.par_iter_mut()
-        .enumerate()
-        .with_min_len(COLOUR_PIXELS_PER_TASK)
-        .for_each(|(i, out)| {
-            let c = crate::color::to_linear_srgb(lds[i] + indirect(vps, &sums.phi, i) * scale, w);
-            *out = std::array::from_fn(|k| c[k] + direct_rgb[i][k]);
-        });
     let b = film.bounds();
-    for (i, c) in rgb.iter().enumerate() {
-        let (x, y) = super::pixel_at(b, i);
-        film.add_sample(x, y, *c, 1.0);
-    }
+    let width = (b.x1 - b.x0) as usize;
+    film.rows_mut(ESTIMATE_ROWS_PER_TASK)
+        .into_par_iter()
+        .for_each(|mut band| {
+            let bb = band.bounds();
+            for y in bb.y0..bb.y1 {
+                for x in bb.x0..bb.x1 {
+                    let i = (y - b.y0) as usize * width + (x - b.x0) as usize;
+                    let c = crate::color::to_linear_srgb(
+                        lds[i] + indirect(vps, &sums.phi, i) * scale,
+                        w,
+                    );
+                    band.add_sample(x, y, std::array::from_fn(|k| c[k] + direct_rgb[i][k]), 1.0);
+                }
+            }
+        });
 }
 
 /// pbrt-v3's update: accumulates each pixel's direct light, shrinks its radius by its photon count

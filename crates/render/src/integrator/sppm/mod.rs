@@ -276,7 +276,6 @@ pub fn render_sppm(
     let mut direct_rgb = vec![[0.0f32; 3]; npix];
     let mut vis = VisiblePoints::new(npix);
     let mut sums = PhotonSums::new(npix, per_pixel);
-    let mut rgb = vec![[0.0f32; 3]; npix];
     let media = scene.has_media();
     let mut volume = VolumeState::new(scene, if media { npix } else { 0 });
 
@@ -350,15 +349,7 @@ pub fn render_sppm(
             );
         } else {
             let scale = density_scale(photons_per, global_r2);
-            add_global_estimate(
-                film,
-                &w,
-                (&lds, &direct_rgb),
-                &vis.vps,
-                &sums,
-                scale,
-                &mut rgb,
-            );
+            add_global_estimate(film, &w, (&lds, &direct_rgb), &vis.vps, &sums, scale);
         }
         stats.iterations.end = it + 1;
         last_iteration = it_start.elapsed();

@@ -134,19 +134,20 @@ pub(super) fn deposit(
     flux: SampledSpectrum,
     deposits: &mut Vec<(u32, SampledSpectrum)>,
 ) {
-    let (vps, grid, keys) = (&vis.vps, &vis.grid, &vis.keys);
+    let (vps, grid, keys, spheres) = (&vis.vps, &vis.grid, &vis.keys, &vis.spheres);
     let n_face = if hit.ng.dot(wi) >= 0.0 {
         hit.ng
     } else {
         -hit.ng
     };
     for &v in grid.candidates(hit.p) {
+        let s = spheres[v as usize];
+        if (Vec3::new(s[0], s[1], s[2]) - hit.p).length_squared() > s[3] {
+            continue;
+        }
         let k = &keys[v as usize];
         // Photons from the far side count only where the BSDF transmits.
-        if (k.p - hit.p).length_squared() > k.r2
-            || (!k.transmits && k.n_face.dot(n_face) <= 0.0)
-            || hits + k.depth > max_depth + 1
-        {
+        if (!k.transmits && k.n_face.dot(n_face) <= 0.0) || hits + k.depth > max_depth + 1 {
             continue;
         }
         let f = if k.lambertian {
