@@ -39,6 +39,15 @@ pub(crate) struct Tri {
     pub shape: u32,
 }
 
+/// Per-triangle surface data that does not depend on the hit point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct TriPre {
+    /// Winding normal, flipped per the shape ([`triangle::winding_normal`]).
+    pub ng: Vec3,
+    /// dp/du ([`triangle::dpdu`] of the mesh's uvs, or of pbrt's default uvs).
+    pub dpdu: Vec3,
+}
+
 /// An analytic shape placed by its transform.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct QuadricPrim {
@@ -133,6 +142,12 @@ pub(crate) struct PrimSet {
     pub uvs: Vec<Vec2>,
     /// Triangles in leaf order.
     pub tris: Vec<Tri>,
+    /// Per triangle (parallel to `tris`): its vertex positions, read by the intersection test
+    /// without going through the vertex indices.
+    pub tri_p: Vec<[Vec3; 3]>,
+    /// Per triangle (parallel to `tris`): what the surface at a hit needs that does not depend on
+    /// where the triangle is hit, computed once at build (the same numbers the hit would compute).
+    pub tri_pre: Vec<TriPre>,
     /// Analytic shapes in leaf order.
     pub quadrics: Vec<QuadricPrim>,
     /// Bounds of everything in the set.
@@ -157,8 +172,7 @@ impl PrimSet {
     pub fn hit_item(&self, i: u32, r: &TraversalRay, t_max: &mut f32, rec: &mut HitRec) -> bool {
         match self.items[i as usize] {
             Item::Tri(k, v) => {
-                let p = &self.positions;
-                let (p0, p1, p2) = (p[v[0] as usize], p[v[1] as usize], p[v[2] as usize]);
+                let [p0, p1, p2] = self.tri_p[k as usize];
                 match triangle::intersect(r, p0, p1, p2, *t_max) {
                     Some(h) => {
                         *t_max = h.t;
@@ -200,15 +214,16 @@ impl PrimSet {
     pub fn tri_surface(&self, k: u32, b: Vec3, shapes: &[ShapeRec]) -> LocalSurface {
         let t = &self.tris[k as usize];
         let s = &shapes[t.shape as usize];
-        let p = self.tri_positions(t);
+        let p = self.tri_p[k as usize];
+        let pre = &self.tri_pre[k as usize];
         let pos = p[0] * b.x + p[1] * b.y + p[2] * b.z;
-        let mut ng = triangle::winding_normal(p[0], p[1], p[2], s.flip);
+        let mut ng = pre.ng;
         let uv = if s.uvs {
             t.v.map(|v| self.uvs[v as usize])
         } else {
             DEFAULT_UV
         };
-        let dpdu = triangle::dpdu(p, uv, ng);
+        let dpdu = pre.dpdu;
         let mut ns = ng;
         if s.normals {
             let n = t.v.map(|v| self.normals[v as usize]);
@@ -288,8 +303,9 @@ pub(crate) struct SetBuilder {
 }
 
 impl SetBuilder {
-    /// Builds the BVH, reorders items into leaf order and renumbers vertices by first use.
-    pub fn finish(mut self) -> PrimSet {
+    /// Builds the BVH, reorders items into leaf order and renumbers vertices by first use; `shapes`
+    /// are the shape records the triangles refer to (their orientation is precomputed).
+    pub fn finish(mut self, shapes: &[ShapeRec]) -> PrimSet {
         let any_normals = !self.normals.is_empty();
         let any_uvs = !self.uvs.is_empty();
         if any_normals {
@@ -354,6 +370,28 @@ impl SetBuilder {
                 inst @ Item::Instance(_) => leaf_items.push(inst),
             }
         }
+        let tri_p: Vec<[Vec3; 3]> = tris
+            .iter()
+            .map(|t| t.v.map(|v| positions[v as usize]))
+            .collect();
+        let tri_pre = tris
+            .iter()
+            .zip(&tri_p)
+            .map(|(t, p)| {
+                let s = shapes.get(t.shape as usize);
+                let flip = s.is_some_and(|s| s.flip);
+                let uv = if s.is_some_and(|s| s.uvs) && !uvs.is_empty() {
+                    t.v.map(|v| uvs[v as usize])
+                } else {
+                    DEFAULT_UV
+                };
+                let ng = triangle::winding_normal(p[0], p[1], p[2], flip);
+                TriPre {
+                    ng,
+                    dpdu: triangle::dpdu(*p, uv, ng),
+                }
+            })
+            .collect();
         PrimSet {
             bvh,
             items: leaf_items,
@@ -361,6 +399,8 @@ impl SetBuilder {
             normals,
             uvs,
             tris,
+            tri_p,
+            tri_pre,
             quadrics,
             bounds,
         }

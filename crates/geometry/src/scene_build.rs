@@ -47,7 +47,7 @@ impl Geometry {
                 ctx.add_shape(&mut b, sd)?;
                 ranges.push(start as u32..ctx.next_prim as u32);
             }
-            protos.push(b.finish());
+            protos.push(b.finish(&ctx.shapes));
             proto_shape_prims.push(ranges);
         }
 
@@ -72,7 +72,7 @@ impl Geometry {
             });
         }
 
-        let world = world.finish();
+        let world = world.finish(&ctx.shapes);
         let mut prim_items = vec![Item::Quadric(0); world_prims as usize];
         let mut areas = vec![0.0f32; world_prims as usize];
         for (k, t) in world.tris.iter().enumerate() {
