@@ -86,16 +86,20 @@ fn trace_photons(
             // emitting point is the photons' (the connection skips it).
             let near_first =
                 connected && hits == 1 && (hit.p - le.ray.o).length_squared() < ctx.near * ctx.near;
-            if hits >= first_deposit || near_first {
-                // The photon's throughput in the iteration's wavelength order.
-                let flux = beta.unrotated(hero);
+            // The photon's throughput in the iteration's wavelength order, as it arrived (before
+            // a dispersive surface keeps one wavelength).
+            let flux = beta.unrotated(hero);
+            let u = sampler.get_1d();
+            let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut beta, u);
+            // Visible points lie on surfaces with a non-specular part only: a photon on a purely
+            // specular surface (glass, a mirror) is not light arriving at any of them, even within
+            // the radius of one (a water surface 2 mm above a floor counted its photons on the floor).
+            if (hits >= first_deposit || near_first) && bsdf.flags().has_non_specular() {
                 deposit(settings.max_depth, vis, &hit, wi, hits, flux, deposits);
             }
             if hits >= settings.max_depth {
                 break;
             }
-            let u = sampler.get_1d();
-            let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut beta, u);
             let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
             let Some(bs) = bsdf.sample_f(wi, uc, u2, TransportMode::Importance) else {
                 break;

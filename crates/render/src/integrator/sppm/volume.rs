@@ -675,15 +675,17 @@ fn trace_photons(
                 }
                 vertices += 1;
                 let wi = -ray.d.normalize();
-                if vertices >= first_deposit {
-                    let phi = flux(&pw, single);
+                // The flux as it arrived; deposited only on surfaces with a non-specular part
+                // (where visible points are), as in the surface photon pass.
+                let phi = flux(&pw, single);
+                let u = sampler.get_1d();
+                let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut pw.beta, u);
+                if vertices >= first_deposit && bsdf.flags().has_non_specular() {
                     deposit(settings.max_depth, vis, &hit, wi, vertices, phi, deposits);
                 }
                 if vertices >= settings.max_depth {
                     break;
                 }
-                let u = sampler.get_1d();
-                let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut pw.beta, u);
                 let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
                 let Some(bs) = bsdf.sample_f(wi, uc, u2, TransportMode::Importance) else {
                     break;
