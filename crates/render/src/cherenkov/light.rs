@@ -36,6 +36,9 @@ use crate::light::LightLeSample;
 
 /// Joules per electronvolt (exact, SI 2019).
 const JOULE_PER_EV: f64 = 1.602_176_634e-19;
+/// Media whose emission a photon keeps on the stack while choosing where it is emitted (more are
+/// evaluated again, with the same result).
+const INLINE_MEDIA: usize = 8;
 
 /// A medium that tracks of this light cross, with their total length in it.
 #[derive(Clone, Debug)]
@@ -350,20 +353,36 @@ impl CherenkovLight {
                 (le, p.segment)
             });
         }
-        let (seg, value, pdf_pos, pdf_dir, cone) = match s.sampling {
+        // The emitting segment, the photon's value and pdfs, whether it leaves on the cone, and the
+        // refractive index at the segment when already known.
+        let (seg, value, pdf_pos, pdf_dir, cone, n_known) = match s.sampling {
             Sampling::Yield => {
-                let total: f64 = s
-                    .media
-                    .iter()
-                    .map(|m| m.length * s.emission(m, lambda).0)
-                    .sum();
+                // Each medium's emission (its refractive index is the costly part) is evaluated
+                // once per photon, kept on the stack for the usual few media.
+                let mut em = [(0.0f64, true, 1.0f64); INLINE_MEDIA];
+                let inline = s.media.len() <= INLINE_MEDIA;
+                let mut total = 0.0f64;
+                for (i, m) in s.media.iter().enumerate() {
+                    let e = s.emission_n(m, lambda);
+                    if inline {
+                        em[i] = e;
+                    }
+                    total += m.length * e.0;
+                }
                 if !(total > 0.0) {
                     return None;
                 }
+                let emission_of = |i: usize| {
+                    if inline {
+                        em[i]
+                    } else {
+                        s.emission_n(&s.media[i], lambda)
+                    }
+                };
                 let mut target = u1.x as f64 * total;
                 let mut chosen = s.media.len() - 1;
                 for (i, m) in s.media.iter().enumerate() {
-                    let e = m.length * s.emission(m, lambda).0;
+                    let e = m.length * emission_of(i).0;
                     if target < e || i + 1 == s.media.len() {
                         chosen = i;
                         target = if e > 0.0 { target / e } else { 0.0 };
@@ -372,13 +391,18 @@ impl CherenkovLight {
                     target -= e;
                 }
                 let m = &s.media[chosen];
-                let (_, cone) = s.emission(m, lambda);
+                let (_, cone, _) = emission_of(chosen);
                 let base = s.tracks.before(m.range.start as usize);
                 let seg = s
                     .tracks
                     .find(m.range.clone(), base + target.clamp(0.0, 1.0) * m.length);
                 let value = total * s.rate_per_track * HC_EV_NM / lambda * JOULE_PER_EV;
-                (seg, value, 1.0f32, 1.0f32, cone)
+                let n = s
+                    .media
+                    .iter()
+                    .position(|m| m.range.contains(&(seg as u32)))
+                    .map(|i| emission_of(i).2);
+                (seg, value, 1.0f32, 1.0f32, cone, n)
             }
             Sampling::Paper => {
                 let total = s.tracks.total_length;
@@ -403,17 +427,18 @@ impl CherenkovLight {
                 let pdf_dir = p_s * INV_2PI as f64 + (1.0 - p_s) * INV_4PI as f64;
                 let per_dir = if cone { INV_2PI } else { INV_4PI } as f64;
                 let value = e * per_dir * s.rate_per_track * HC_EV_NM / lambda * JOULE_PER_EV;
-                (seg, value, (1.0 / total) as f32, pdf_dir as f32, cone)
+                (seg, value, (1.0 / total) as f32, pdf_dir as f32, cone, None)
             }
         };
         let segment = &s.tracks.segments[seg];
         let o = segment.start + segment.dir * (u1.y * segment.length);
         let d = if cone {
-            let n = s
-                .media
-                .iter()
-                .find(|m| m.range.contains(&(seg as u32)))
-                .map_or(1.0, |m| m.index.n(lambda));
+            let n = n_known.unwrap_or_else(|| {
+                s.media
+                    .iter()
+                    .find(|m| m.range.contains(&(seg as u32)))
+                    .map_or(1.0, |m| m.index.n(lambda))
+            });
             let cos = (1.0 / (s.beta * n)).min(1.0) as f32;
             let sin = (1.0 - cos * cos).max(0.0).sqrt();
             let phi = 2.0 * PI * u2.x;
@@ -651,20 +676,27 @@ impl Inner {
     /// cone (else isotropically).
     #[inline]
     fn emission(&self, m: &TrackSubstance, lambda: f64) -> (f64, bool) {
+        let (e, cone, _) = self.emission_n(m, lambda);
+        (e, cone)
+    }
+
+    /// [`emission`](Self::emission) and the medium's refractive index at `lambda`.
+    #[inline]
+    fn emission_n(&self, m: &TrackSubstance, lambda: f64) -> (f64, bool, f64) {
         let n = m.index.n(lambda);
         let bn = self.beta * n;
         if bn > 1.0 {
             let per_cm =
                 frank_tamm::photons_per_cm_per_nm_at_n(self.charge_e, self.beta, n, lambda);
-            (per_cm * self.cm_per_unit, true)
+            (per_cm * self.cm_per_unit, true, n)
         } else if self.subluminal == Subluminal::Isotropic && bn > 0.0 {
             let z2 = self.charge_e * self.charge_e;
             let per_cm = 2.0 * std::f64::consts::PI * FINE_STRUCTURE * z2 / (lambda * lambda)
                 * (1.0 / (bn * bn) - 1.0)
                 * NM_PER_CM;
-            (per_cm * self.cm_per_unit, false)
+            (per_cm * self.cm_per_unit, false, n)
         } else {
-            (0.0, true)
+            (0.0, true, n)
         }
     }
 
