@@ -13,9 +13,13 @@ use cherenkov_core::SurfaceHit;
 use cherenkov_shading::TransportMode;
 use rayon::prelude::*;
 
-/// Photons per parallel work chunk: fixed, so results never depend on the thread count.
-pub(super) const PHOTON_CHUNK: u64 = 4096;
-/// Chunks traced before their deposits are reduced (bounds the memory of deposit lists).
+/// Photons per parallel work chunk: fixed, so results never depend on the thread count (nor on
+/// this value: photon j's random stream is keyed by j and its deposits are added in photon order).
+/// Small enough that a wave of chunks splits evenly over the threads.
+pub(super) const PHOTON_CHUNK: u64 = 1024;
+/// Chunks traced before their deposits are reduced (bounds the memory of deposit lists). A wave is
+/// added up while the next one is traced, so the serial reduction hides behind the tracing except
+/// for the last wave of an iteration.
 pub(super) const CHUNKS_PER_WAVE: u64 = 16;
 
 /// Traces photons `photons` and appends their deposits (visible point, flux) in order.
@@ -180,7 +184,8 @@ pub(super) struct PhotonSums {
     pub(super) phi: Vec<[f64; N_WAVELENGTHS]>,
     /// Per pixel, the photons that arrived (only for pbrt-v3's per-pixel radius update; else empty).
     pub(super) counts: Vec<u32>,
-    /// Deposit lists, one per chunk of a wave.
+    /// Deposit lists, one per chunk of two waves (the surface photon pass traces one wave while it
+    /// adds up the other; the volume pass uses the first wave's).
     pub(super) lists: Vec<Vec<(u32, SampledSpectrum)>>,
 }
 
@@ -190,7 +195,7 @@ impl PhotonSums {
         PhotonSums {
             phi: vec![[0.0f64; N_WAVELENGTHS]; npix],
             counts: vec![0u32; if count_photons { npix } else { 0 }],
-            lists: (0..CHUNKS_PER_WAVE).map(|_| Vec::new()).collect(),
+            lists: (0..2 * CHUNKS_PER_WAVE).map(|_| Vec::new()).collect(),
         }
     }
 }
@@ -216,10 +221,9 @@ pub(super) fn photon_pass(
     phi.fill([0.0; N_WAVELENGTHS]);
     counts.fill(0);
     let chunks = photons.div_ceil(PHOTON_CHUNK);
-    let mut c0 = 0u64;
-    while c0 < chunks {
+    let trace_wave = |c0: u64, wave: &mut [Vec<(u32, SampledSpectrum)>]| {
         let c1 = (c0 + CHUNKS_PER_WAVE).min(chunks);
-        let wave = &mut lists[..(c1 - c0) as usize];
+        let wave = &mut wave[..(c1 - c0) as usize];
         wave.par_iter_mut().enumerate().for_each(|(k, deposits)| {
             let first = (c0 + k as u64) * PHOTON_CHUNK;
             let count = PHOTON_CHUNK.min(photons - first);
@@ -233,17 +237,35 @@ pub(super) fn photon_pass(
                 deposits,
             );
         });
-        for list in &lists[..(c1 - c0) as usize] {
-            for (v, f) in list {
-                let acc = &mut phi[*v as usize];
-                for k in 0..N_WAVELENGTHS {
-                    acc[k] += f[k] as f64;
-                }
-                if let Some(c) = counts.get_mut(*v as usize) {
-                    *c += 1;
+        (c1 - c0) as usize
+    };
+    // Two sets of lists: while one wave is traced in parallel, the previous one is added up (on
+    // the thread that joins), in chunk order, so the sums are those of one wave after the other.
+    let (mut ready, mut next) = lists.split_at_mut(CHUNKS_PER_WAVE as usize);
+    let mut filled = if chunks > 0 { trace_wave(0, ready) } else { 0 };
+    let mut c0 = CHUNKS_PER_WAVE;
+    while filled > 0 {
+        let mut reduce = || {
+            for list in &ready[..filled] {
+                for (v, f) in list {
+                    let acc = &mut phi[*v as usize];
+                    for k in 0..N_WAVELENGTHS {
+                        acc[k] += f[k] as f64;
+                    }
+                    if let Some(c) = counts.get_mut(*v as usize) {
+                        *c += 1;
+                    }
                 }
             }
-        }
-        c0 = c1;
+        };
+        let traced = if c0 < chunks {
+            rayon::join(reduce, || trace_wave(c0, next)).1
+        } else {
+            reduce();
+            0
+        };
+        std::mem::swap(&mut ready, &mut next);
+        filled = traced;
+        c0 += CHUNKS_PER_WAVE;
     }
 }
