@@ -1,9 +1,16 @@
 #!/usr/bin/env bash
 # Side-by-side speed of cherenkov and pbrt-v3 on the same scenes, in one run on one machine.
 #
-# Usage: scripts/bench-vs-pbrt-v3.sh [--threads N] [--repeat R] [--quick] [CASE...]
-#   CASE: path512 sppm512 sppm256 fog256 (default: all)
+# Usage: scripts/bench-vs-pbrt-v3.sh [--threads N] [--repeat R] [--quick] [--scaling] [--before BIN] [CASE...]
+#   CASE: path512 sppm512 sppm256 fog256 beam (default: all but beam)
 #   --quick renders the same scenes at a quarter of the samples / iterations, for a smoke run.
+#   --scaling also renders ours with one thread and prints the speed-up of N threads over one.
+#   --before BIN also runs another cherenkov binary (an older build) in the same run and prints
+#     its time over ours.
+#   beam is the built-in example as measured on 2026-12-16 (crates/render/benches/data/
+#     cornell-beam-2026-12-16.pbrt: cornell-beam, 256x256, 32 x 300,000 photons). pbrt-v3 has no
+#     Cherenkov light, so its row is pbrt-v3 on sppm256 in the same run: the ratio of the two is a
+#     time measured in units of the machine's speed, comparable across runs and machines.
 #
 # pbrt-v3 is found on PATH as `pbrt-v3` (and `pbrt-v3-spectral` for its 60-bin spectral build); the
 # script says so when a peer is absent and measures ours alone. Both are run one after the other, each
@@ -17,12 +24,16 @@ threads=2
 repeat=1
 quick=0
 cases=()
+scaling=0
+before=""
 while [ $# -gt 0 ]; do
     case "$1" in
+        --scaling) scaling=1; shift ;;
+        --before) before="$2"; shift 2 ;;
         --threads) threads="$2"; shift 2 ;;
         --repeat) repeat="$2"; shift 2 ;;
         --quick) quick=1; shift ;;
-        -h|--help) sed -n 2,12p "$0"; exit 0 ;;
+        -h|--help) sed -n 2,20p "$0"; exit 0 ;;
         *) cases+=("$1"); shift ;;
     esac
 done
@@ -31,6 +42,8 @@ done
 ours="$root/target/release/cherenkov"
 (cd "$root" && cargo build --release -q -p cherenkov)
 box="$root/crates/scene/tests/data/cornell-box"
+beam="$root/crates/render/benches/data/cornell-beam-2026-12-16.pbrt"
+if [ -n "$before" ] && [ ! -x "$before" ]; then echo "# --before $before: not an executable" >&2; exit 2; fi
 fog="$root/crates/scene/tests/data/cornell-fog"
 
 peers=()
@@ -50,6 +63,7 @@ scene_of() {
         sppm512) echo "$box/cornell-glass-sppm-512.pbrt" ;;
         sppm256) echo "$box/cornell-glass-sppm-256.pbrt" ;;
         fog256) echo "$fog/cornell-fog-volpath-256.pbrt" ;;
+        beam) echo "$beam" ;;
         *) echo "unknown case $1" >&2; exit 2 ;;
     esac
 }
@@ -87,28 +101,55 @@ printf "%-8s %-18s %10s %10s %8s  %s\n" case renderer seconds peak_MiB ratio not
 for c in "${cases[@]}"; do
     scene="$(scene_for_run "$(scene_of "$c")")"
     [ -f "$scene" ] || { echo "# $c: $scene missing"; continue; }
+    # The peers' scene: the same one, or for the Cherenkov scene the 256x256 SPPM Cornell box.
+    peer_scene="$scene"
+    [ "$c" = beam ] && peer_scene="$(scene_for_run "$(scene_of sppm256)")"
     declare -A secs=() mems=()
     note=""
+    renderers=(ours)
+    [ -n "$before" ] && renderers+=(before)
+    [ "$scaling" = 1 ] && renderers+=(ours-1thread)
     for ((i = 0; i < repeat; i++)); do
         read -r s m < <(timed "$ours" render "$scene" --threads "$threads" -o "$tmp/ours.exr")
         secs[ours]+="$s "; mems[ours]=$m
         note=$(grep -Eo '[0-9.]+ M?(rays|photons|samples)/s' "$tmp/log" | head -1 || true)
+        if [ -n "$before" ]; then
+            read -r s m < <(timed "$before" render "$scene" --threads "$threads" -o "$tmp/before.exr")
+            secs[before]+="$s "; mems[before]=$m
+        fi
+        if [ "$scaling" = 1 ]; then
+            read -r s m < <(timed "$ours" render "$scene" --threads 1 -o "$tmp/ours1.exr")
+            secs[ours-1thread]+="$s "; mems[ours-1thread]=$m
+        fi
         for p in "${peers[@]}"; do
-            (cd "$(dirname "$scene")" && read -r s m < <(timed "$p" --nthreads "$threads" --outfile "$tmp/$p.exr" "$scene") && echo "$s $m" >"$tmp/$p.res")
+            (cd "$(dirname "$peer_scene")" && read -r s m < <(timed "$p" --nthreads "$threads" --outfile "$tmp/$p.exr" "$peer_scene") && echo "$s $m" >"$tmp/$p.res")
             read -r s m <"$tmp/$p.res"
             secs[$p]+="$s "; mems[$p]=$m
         done
     done
     ours_med=$(echo "${secs[ours]}" | tr ' ' '\n' | grep . | median)
-    for r in ours "${peers[@]}"; do
+    for r in "${renderers[@]}" "${peers[@]}"; do
         med=$(echo "${secs[$r]}" | tr ' ' '\n' | grep . | median)
         mem="${mems[$r]}"
         [ "$mem" != "-" ] && mem=$(echo "$mem / 1024" | bc)
         ratio="-"
-        [ "$r" != ours ] && ratio=$(printf "%.2fx" "$(echo "$med / $ours_med" | bc -l)")
-        printf "%-8s %-18s %10.2f %10s %8s  %s\n" "$c" "$r" "$med" "$mem" "$ratio" "$( [ "$r" = ours ] && echo "$note")"
+        label="$r"
+        extra=""
+        case "$r" in
+            ours) extra="$note" ;;
+            ours-1thread) ratio=$(printf "%.2fx" "$(echo "$med / $ours_med" | bc -l)"); extra="speed-up of $threads threads over 1" ;;
+            before) ratio=$(printf "%.2fx" "$(echo "$med / $ours_med" | bc -l)"); extra="$before" ;;
+            *)
+                ratio=$(printf "%.2fx" "$(echo "$med / $ours_med" | bc -l)")
+                if [ "$c" = beam ]; then label="$r(sppm256)"; extra="ours on beam = $(printf "%.2f" "$(echo "$ours_med / $med" | bc -l)") x $r on sppm256"; fi
+                ;;
+        esac
+        printf "%-8s %-18s %10.2f %10s %8s  %s\n" "$c" "$label" "$med" "$mem" "$ratio" "$extra"
     done
-    [ "$quick" = 1 ] && rm -f "$scene"
+    if [ "$quick" = 1 ]; then
+        rm -f "$scene"
+        [ "$peer_scene" != "$scene" ] && rm -f "$peer_scene"
+    fi
     unset secs mems
 done
-echo "# ratio = peer seconds / our seconds (above 1: we are faster)"
+echo "# ratio = other seconds / our seconds (above 1: we are faster; for ours-1thread: the thread speed-up)"
