@@ -323,7 +323,6 @@ fn render_iterations(
     let mut direct_rgb = vec![[0.0f32; 3]; npix];
     let mut vis = VisiblePoints::new(npix);
     let mut sums = PhotonSums::new(npix, per_pixel);
-    let mut rgb = vec![[0.0f32; 3]; npix];
     let media = scene.has_media();
     let mut volume = VolumeState::new(scene, if media { npix } else { 0 });
     let mut time_sums = time
@@ -424,15 +423,7 @@ fn render_iterations(
             );
         } else {
             let scale = density_scale(photons_per, global_r2);
-            add_global_estimate(
-                film,
-                &w,
-                (&lds, &direct_rgb),
-                &vis.vps,
-                &sums,
-                scale,
-                &mut rgb,
-            );
+            add_global_estimate(film, &w, (&lds, &direct_rgb), &vis.vps, &sums, scale);
             if let (Some((setup, transient)), Some(ts)) = (time.as_mut(), time_sums.as_ref()) {
                 let direct = (&lds[..], &direct_rgb[..]);
                 time::add_transient_estimate(setup, transient, &w, direct, &vis.vps, ts, scale);

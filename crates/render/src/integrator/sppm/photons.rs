@@ -13,9 +13,13 @@ use cherenkov_core::SurfaceHit;
 use cherenkov_shading::TransportMode;
 use rayon::prelude::*;
 
-/// Photons per parallel work chunk: fixed, so results never depend on the thread count.
-pub(super) const PHOTON_CHUNK: u64 = 4096;
-/// Chunks traced before their deposits are reduced (bounds the memory of deposit lists).
+/// Photons per parallel work chunk: fixed, so results never depend on the thread count (nor on
+/// this value: photon j's random stream is keyed by j and its deposits are added in photon order).
+/// Small enough that a wave of chunks splits evenly over the threads.
+pub(super) const PHOTON_CHUNK: u64 = 1024;
+/// Chunks traced before their deposits are reduced (bounds the memory of deposit lists). A wave is
+/// added up while the next one is traced, so the serial reduction hides behind the tracing except
+/// for the last wave of an iteration.
 pub(super) const CHUNKS_PER_WAVE: u64 = 16;
 
 /// Traces photons `photons` and appends their deposits (visible point, flux) in order.
@@ -107,9 +111,15 @@ fn trace_photons(
             // emitting point is the photons' (the connection skips it).
             let near_first =
                 connected && hits == 1 && (hit.p - le.ray.o).length_squared() < ctx.near * ctx.near;
-            if hits >= first_deposit || near_first {
-                // The photon's throughput in the iteration's wavelength order.
-                let flux = beta.unrotated(hero);
+            // The photon's throughput in the iteration's wavelength order, as it arrived (before
+            // a dispersive surface keeps one wavelength).
+            let flux = beta.unrotated(hero);
+            let u = sampler.get_1d();
+            let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut beta, u);
+            // Visible points lie on surfaces with a non-specular part only: a photon on a purely
+            // specular surface (glass, a mirror) is not light arriving at any of them, even within
+            // the radius of one (a water surface 2 mm above a floor counted its photons on the floor).
+            if (hits >= first_deposit || near_first) && bsdf.flags().has_non_specular() {
                 deposit(settings.max_depth, vis, &hit, wi, hits, flux, deposits);
                 if let Some(c) = &clock {
                     times.resize(deposits.len(), c.t as f32);
@@ -118,8 +128,6 @@ fn trace_photons(
             if hits >= settings.max_depth {
                 break;
             }
-            let u = sampler.get_1d();
-            let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut beta, u);
             let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
             let Some(bs) = bsdf.sample_f(wi, uc, u2, TransportMode::Importance) else {
                 break;
@@ -161,19 +169,20 @@ pub(super) fn deposit(
     flux: SampledSpectrum,
     deposits: &mut Vec<(u32, SampledSpectrum)>,
 ) {
-    let (vps, grid, keys) = (&vis.vps, &vis.grid, &vis.keys);
+    let (vps, grid, keys, spheres) = (&vis.vps, &vis.grid, &vis.keys, &vis.spheres);
     let n_face = if hit.ng.dot(wi) >= 0.0 {
         hit.ng
     } else {
         -hit.ng
     };
     for &v in grid.candidates(hit.p) {
+        let s = spheres[v as usize];
+        if (Vec3::new(s[0], s[1], s[2]) - hit.p).length_squared() > s[3] {
+            continue;
+        }
         let k = &keys[v as usize];
         // Photons from the far side count only where the BSDF transmits.
-        if (k.p - hit.p).length_squared() > k.r2
-            || (!k.transmits && k.n_face.dot(n_face) <= 0.0)
-            || hits + k.depth > max_depth + 1
-        {
+        if (!k.transmits && k.n_face.dot(n_face) <= 0.0) || hits + k.depth > max_depth + 1 {
             continue;
         }
         let f = if k.lambertian {
@@ -202,7 +211,8 @@ pub(super) struct PhotonSums {
     pub(super) phi: Vec<[f64; N_WAVELENGTHS]>,
     /// Per pixel, the photons that arrived (only for pbrt-v3's per-pixel radius update; else empty).
     pub(super) counts: Vec<u32>,
-    /// Deposit lists, one per chunk of a wave.
+    /// Deposit lists, one per chunk of two waves (the surface photon pass traces one wave while it
+    /// adds up the other; the volume pass uses the first wave's).
     pub(super) lists: Vec<Vec<(u32, SampledSpectrum)>>,
     /// A transient render's photon time of each deposit, ns (time.rs); empty otherwise.
     pub(super) times: Vec<Vec<f32>>,
@@ -214,8 +224,8 @@ impl PhotonSums {
         PhotonSums {
             phi: vec![[0.0f64; N_WAVELENGTHS]; npix],
             counts: vec![0u32; if count_photons { npix } else { 0 }],
-            lists: (0..CHUNKS_PER_WAVE).map(|_| Vec::new()).collect(),
-            times: (0..CHUNKS_PER_WAVE).map(|_| Vec::new()).collect(),
+            lists: (0..2 * CHUNKS_PER_WAVE).map(|_| Vec::new()).collect(),
+            times: (0..2 * CHUNKS_PER_WAVE).map(|_| Vec::new()).collect(),
         }
     }
 }
@@ -250,11 +260,11 @@ pub(super) fn photon_pass(
     phi.fill([0.0; N_WAVELENGTHS]);
     counts.fill(0);
     let chunks = photons.div_ceil(PHOTON_CHUNK);
-    let mut c0 = 0u64;
-    while c0 < chunks {
+    type Wave<'a> = (&'a mut [Vec<(u32, SampledSpectrum)>], &'a mut [Vec<f32>]);
+    let trace_wave = |c0: u64, (wave, wave_times): Wave| {
         let c1 = (c0 + CHUNKS_PER_WAVE).min(chunks);
-        let wave = &mut lists[..(c1 - c0) as usize];
-        let wave_times = &mut times[..(c1 - c0) as usize];
+        let n = (c1 - c0) as usize;
+        let (wave, wave_times) = (&mut wave[..n], &mut wave_times[..n]);
         wave.par_iter_mut()
             .zip(wave_times.par_iter_mut())
             .enumerate()
@@ -273,22 +283,45 @@ pub(super) fn photon_pass(
                     times,
                 );
             });
-        for list in &lists[..(c1 - c0) as usize] {
-            for (v, f) in list {
-                let acc = &mut phi[*v as usize];
-                for k in 0..N_WAVELENGTHS {
-                    acc[k] += f[k] as f64;
-                }
-                if let Some(c) = counts.get_mut(*v as usize) {
-                    *c += 1;
+        n
+    };
+    // Two sets of lists: while one wave is traced in parallel, the previous one is added up (on
+    // the thread that joins), in chunk order, so the sums are those of one wave after the other.
+    let (mut ready, mut next) = lists.split_at_mut(CHUNKS_PER_WAVE as usize);
+    let (mut ready_t, mut next_t) = times.split_at_mut(CHUNKS_PER_WAVE as usize);
+    let mut filled = if chunks > 0 {
+        trace_wave(0, (ready, ready_t))
+    } else {
+        0
+    };
+    let mut c0 = CHUNKS_PER_WAVE;
+    while filled > 0 {
+        let mut reduce = || {
+            for list in &ready[..filled] {
+                for (v, f) in list {
+                    let acc = &mut phi[*v as usize];
+                    for k in 0..N_WAVELENGTHS {
+                        acc[k] += f[k] as f64;
+                    }
+                    if let Some(c) = counts.get_mut(*v as usize) {
+                        *c += 1;
+                    }
                 }
             }
-        }
-        if let (Some(t), Some(setup)) = (time_sums.as_deref_mut(), ctx.time) {
-            let n = (c1 - c0) as usize;
-            let (h, vps) = (ctx.time_kernel_ns, &vis.vps);
-            super::time::reduce_wave(setup, h, vps, (&lists[..n], &times[..n]), t);
-        }
-        c0 = c1;
+            if let (Some(t), Some(setup)) = (time_sums.as_deref_mut(), ctx.time) {
+                let (h, vps) = (ctx.time_kernel_ns, &vis.vps);
+                super::time::reduce_wave(setup, h, vps, (&ready[..filled], &ready_t[..filled]), t);
+            }
+        };
+        let traced = if c0 < chunks {
+            rayon::join(reduce, || trace_wave(c0, (next, next_t))).1
+        } else {
+            reduce();
+            0
+        };
+        std::mem::swap(&mut ready, &mut next);
+        std::mem::swap(&mut ready_t, &mut next_t);
+        filled = traced;
+        c0 += CHUNKS_PER_WAVE;
     }
 }
