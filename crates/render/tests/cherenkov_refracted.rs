@@ -24,7 +24,7 @@ fn segment() -> EmittingSegment {
         charge_e: -1.0,
         beta_start: 0.99,
         beta_end: 0.99,
-        spread: 0.0,
+        scatter: cherenkov_render::cherenkov::slowing::Scatter::NONE,
     }
 }
 

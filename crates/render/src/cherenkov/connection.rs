@@ -55,9 +55,9 @@ pub struct EmittingSegment {
     pub beta_start: f64,
     /// beta at the end.
     pub beta_end: f64,
-    /// Projected width of the particle's direction change over the segment, radians: the direct view
-    /// deflects the cone's axis by the physics crate's `cone_spread` with it (zero: a sharp cone).
-    pub spread: f32,
+    /// How the particle scatters along the segment: the direct view spreads the cone's axis by it
+    /// (`Scatter::NONE`: a sharp cone about the segment).
+    pub scatter: slowing::Scatter,
 }
 
 /// The point of a segment that emits toward a receiver at one wavelength.
@@ -430,7 +430,7 @@ mod tests {
             charge_e: -1.0,
             beta_start,
             beta_end,
-            spread: 0.0,
+            scatter: slowing::Scatter::NONE,
         }
     }
 

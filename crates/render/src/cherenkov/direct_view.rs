@@ -58,7 +58,7 @@ pub const VIEW_STREAM: u64 = 3;
 /// View samples per parallel task.
 pub const VIEW_CHUNK: u64 = 1024;
 /// Sub-intervals of the root scan for spread cones.
-pub const SPREAD_SCAN: usize = 16;
+pub const SPREAD_SCAN: usize = 32;
 
 /// One contribution to the image.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -85,8 +85,8 @@ pub struct ViewNumbers {
     pub wavelength: f32,
     /// Chooses the segment (the tree's descent and its leaf).
     pub segment: Vec2,
-    /// The deflection of spread cones.
-    pub deflection: [f32; 3],
+    /// The bridge deviation of scattering particles' cones.
+    pub deflection: [f32; 2],
     /// Chooses the segment connected through a face.
     pub refracted: Vec2,
 }
@@ -98,7 +98,7 @@ impl ViewNumbers {
             light: s.get_1d(),
             wavelength: s.get_1d(),
             segment: s.get_2d(),
-            deflection: [s.get_1d(), s.get_1d(), s.get_1d()],
+            deflection: [s.get_1d(), s.get_1d()],
             refracted: s.get_2d(),
         }
     }
@@ -133,15 +133,16 @@ pub fn available(scene: &RenderScene) -> bool {
 }
 
 /// The emitting points of `seg` (in index `n` at `lambda`, `cm_per_unit` cm per scene unit) toward
-/// `p` when the cone's axis is `axis` (unit; the segment's direction deflected), with their photons
-/// per nm per scene unit^2 normal to the ray, per track: up to two. `axis` equal to the segment's
-/// direction gives [`connect_segment`]'s one point.
+/// `p` when the cone's axis along it is `axis(t)` (unit; the scattered particle's direction), with
+/// their photons per nm per scene unit^2 normal to the ray, per track: up to two. With `sharp` (the
+/// axis is the segment's direction) this is [`connect_segment`]'s one point. Otherwise the points
+/// solve h(t) = angle(axis(t), p - x(t)) - theta(t) = 0 (scan and Illinois) and
+/// E = N'(t) / (2 pi r^2 sin(theta) |h'(t)|), h' by central differences.
 pub fn connect_axis(
     seg: &EmittingSegment,
-    axis: DVec3,
-    n: f64,
-    lambda: f64,
-    cm_per_unit: f64,
+    axis: impl Fn(f64) -> DVec3,
+    sharp: bool,
+    (n, lambda, cm_per_unit): (f64, f64, f64),
     p: Vec3,
 ) -> ([ConePoint; 2], usize) {
     let none = ConePoint {
@@ -150,8 +151,7 @@ pub fn connect_axis(
         photons: 0.0,
     };
     let mut out = ([none; 2], 0);
-    let d = seg.dir.as_dvec3();
-    if axis == d {
+    if sharp {
         if let Some(c) = connect_segment(seg, n, lambda, cm_per_unit, p) {
             out.0[0] = c;
             out.1 = 1;
@@ -168,44 +168,52 @@ pub fn connect_axis(
     let (t0, t1) = (e.from * len, e.to * len);
     let slope = (seg.beta_end - seg.beta_start) / len;
     let a = seg.start.as_dvec3();
+    let d = seg.dir.as_dvec3();
     let pd = p.as_dvec3();
-    let cos_at = |t: f64| (1.0 / ((seg.beta_start + slope * t) * n)).min(1.0);
+    let theta_at = |t: f64| (1.0 / ((seg.beta_start + slope * t) * n)).min(1.0).acos();
     let h = |t: f64| {
         let v = pd - (a + t * d);
-        axis.dot(v) / v.length() - cos_at(t)
+        let ax = axis(t);
+        ax.cross(v).length().atan2(ax.dot(v)) - theta_at(t)
     };
+    let half = 0.5 * len;
+    let delta = 1e-6 * len;
     let mut prev = (t0, h(t0));
     for k in 1..=SPREAD_SCAN {
         let t = t0 + (t1 - t0) * k as f64 / SPREAD_SCAN as f64;
         let ht = h(t);
         if (prev.1 <= 0.0) != (ht <= 0.0) && prev.1.is_finite() && ht.is_finite() && out.1 < 2 {
             let root = illinois(&h, prev, (t, ht), 1e-13 * (1.0 + len));
-            let beta = seg.beta_start + slope * root;
-            let cos = cos_at(root);
-            let sin = (1.0 - cos * cos).max(0.0).sqrt();
-            let x = a + root * d;
-            let v = pd - x;
-            let r = v.length();
-            if sin > 1e-9 && r > 0.0 {
-                let w = v / r;
-                let e_theta = (cos * w - axis) / sin;
-                let dtheta = slope / (beta * beta * n * sin);
-                let den = (d.dot(e_theta) + r * dtheta).abs();
-                let frac = if e.to > e.from {
-                    ((root / len - e.from) / (e.to - e.from)).clamp(0.0, 1.0)
+            // h' by central differences, one-sided at the kink of the axis (the step's middle) and
+            // at the ends of the emitting part.
+            let (lo, hi) = if (root - half).abs() < 2.0 * delta {
+                if root < half {
+                    (root - delta, root)
                 } else {
-                    0.0
-                };
-                let per_unit = (e.yield_from + (e.yield_to - e.yield_from) * frac) * cm_per_unit;
-                let photons = per_unit / (2.0 * std::f64::consts::PI * r * sin * den);
-                if den > 1e-12 && photons.is_finite() && photons > 0.0 {
-                    out.0[out.1] = ConePoint {
-                        t: root,
-                        point: x,
-                        photons,
-                    };
-                    out.1 += 1;
+                    (root, root + delta)
                 }
+            } else {
+                ((root - delta).max(t0), (root + delta).min(t1))
+            };
+            let dh = (h(hi) - h(lo)) / (hi - lo);
+            let theta = theta_at(root);
+            let sin = theta.sin();
+            let x = a + root * d;
+            let r = (pd - x).length();
+            let frac = if e.to > e.from {
+                ((root / len - e.from) / (e.to - e.from)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let per_unit = (e.yield_from + (e.yield_to - e.yield_from) * frac) * cm_per_unit;
+            let photons = per_unit / (2.0 * std::f64::consts::PI * r * r * sin * dh.abs());
+            if hi > lo && sin > 1e-9 && photons.is_finite() && photons > 0.0 {
+                out.0[out.1] = ConePoint {
+                    t: root,
+                    point: x,
+                    photons,
+                };
+                out.1 += 1;
             }
         }
         prev = (t, ht);
@@ -252,30 +260,25 @@ fn illinois(f: &impl Fn(f64) -> f64, a: (f64, f64), b: (f64, f64), tol: f64) -> 
     root
 }
 
-/// The cone axis of segment `seg` for the deflection numbers `u`.
-#[inline]
-fn axis_of(seg: &EmittingSegment, u: [f32; 3]) -> DVec3 {
-    let d = seg.dir.as_dvec3();
-    if !(seg.spread > 0.0) {
-        return d;
-    }
-    let u = [u[0] as f64, u[1] as f64, u[2] as f64];
-    let v = cone_spread::deflect_axis([d.x, d.y, d.z], seg.spread as f64, u);
-    DVec3::new(v[0], v[1], v[2])
-}
-
-/// The connections of segment `i` of `c` to `p` at the carried wavelengths of `w` with the deflection
-/// `u`: per wavelength up to two points with irradiances (spectral power per scene unit^2).
+/// The connections of segment `i` of `c` to `p` at the carried wavelengths of `w` with the bridge
+/// deviation drawn from `u`: per wavelength up to two points with irradiances (spectral power per
+/// scene unit^2).
 #[inline]
 fn connect_view(
     c: &Connector,
     i: usize,
     p: Vec3,
     w: &SampledWavelengths,
-    u: [f32; 3],
+    u: [f32; 2],
 ) -> [([ConePoint; 2], usize); N_WAVELENGTHS] {
     let seg = &c.segments()[i];
-    let axis = axis_of(seg, u);
+    let sharp = seg.scatter.is_sharp();
+    let bridge = seg.scatter.bridge(seg.dir, seg.length);
+    let g = cone_spread::sample_normal2([u[0] as f64, u[1] as f64]);
+    let axis = |t: f64| {
+        let v = bridge.axis_at(t, g);
+        DVec3::new(v[0], v[1], v[2])
+    };
     std::array::from_fn(|k| {
         let none = (
             [ConePoint {
@@ -292,7 +295,7 @@ fn connect_view(
         let Some(n) = c.index_n(i, lambda) else {
             return none;
         };
-        let (mut pts, count) = connect_axis(seg, axis, n, lambda, c.cm_per_unit(), p);
+        let (mut pts, count) = connect_axis(seg, axis, sharp, (n, lambda, c.cm_per_unit()), p);
         for pt in &mut pts[..count] {
             pt.photons *= c.watts_nm() / lambda;
         }
@@ -349,6 +352,14 @@ pub fn sample_splats(
     // Straight legs: a segment by the tree's bound, among a leaf's in proportion to its irradiance
     // at the camera with this sample's deflection.
     let weight = |i: usize| -> f64 {
+        let seg = &c.segments()[i];
+        if !seg.scatter.is_sharp() {
+            // Scattering particles: by length over the squared distance (positive for every
+            // segment, so every one that reaches the camera can be chosen), connecting only the one
+            // chosen.
+            let mid = seg.start + seg.dir * (0.5 * seg.length);
+            return seg.length as f64 / (mid - cam).length_squared().max(1e-30) as f64;
+        }
         connect_view(c, i, cam, w, u.deflection)
             .iter()
             .map(|(pts, n)| pts[..*n].iter().map(|q| q.photons).sum::<f64>())

@@ -481,7 +481,7 @@ impl CherenkovLight {
                     charge_e: g.charge_e,
                     beta_start: g.beta_start,
                     beta_end: g.beta_end,
-                    spread: g.spread,
+                    scatter: g.scatter,
                 })
                 .collect();
             return Some(ConnectionInput {
@@ -522,7 +522,7 @@ impl CherenkovLight {
                 charge_e: s.charge_e,
                 beta_start: s.beta,
                 beta_end: s.beta,
-                spread: 0.0,
+                scatter: super::slowing::Scatter::NONE,
             })
             .collect();
         Some(ConnectionInput {

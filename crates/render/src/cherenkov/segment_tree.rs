@@ -14,15 +14,14 @@
 //! positive for every segment that emits toward p, so the estimate is unbiased with no MIS (the light
 //! is a delta light).
 //!
-//! A segment whose cone is spread (`EmittingSegment::spread`, the physics crate's `cone_spread`) has
-//! its angle range widened by its largest deflection, so the bound holds for the spread emission too.
+//! A segment whose cone is spread (`EmittingSegment::scatter`, the physics crate's `cone_spread`)
+//! has its angle range widened by the largest deviation of its cone's axis, so the bound holds for the spread emission too.
 //!
 //! Nodes are built by median splits along the longest axis of the centroids (deterministic).
 
 use super::connection::{ConnectionSample, EmittingSegment};
 use cherenkov_core::math::{Vec2, Vec3};
 use cherenkov_core::spectrum::{SampledSpectrum, N_WAVELENGTHS};
-use cherenkov_physics::cone_spread::max_deflection_rad;
 
 /// Segments per leaf at most.
 const LEAF_SEGMENTS: usize = 4;
@@ -79,7 +78,7 @@ impl SegmentTree {
                     return None;
                 }
                 // A spread cone (cone_spread) reaches up to its largest deflection beyond the range.
-                let margin = max_deflection_rad(s.spread as f64) as f32;
+                let margin = s.scatter.max_deviation(s.dir, s.length) as f32;
                 let theta_hi = (1.0 / (b_max * n_max)).acos() as f32 + margin;
                 let theta_lo = if b_min * n_min > 1.0 {
                     ((1.0 / (b_min * n_min)).acos() as f32 - margin).max(0.0)

@@ -40,10 +40,72 @@ pub struct SlowSegment {
     pub beta_start: f64,
     /// beta at the end.
     pub beta_end: f64,
-    /// Projected width of the particle's direction change over the segment, radians (the physics
-    /// crate's `cone_spread`: the emission's cone axis wanders about the segment by it); zero where
-    /// the medium's radiation length is not known.
-    pub spread: f32,
+    /// How the particle scatters along the segment (the emission's cone axis, [`Scatter`]).
+    pub scatter: Scatter,
+}
+
+/// How the particle scatters along a segment: the physics crate's `cone_spread::StepBridge` in
+/// scene units. The cone's axis runs from the previous step's direction to the next one's through
+/// the segment's own at its middle, spread by a Brownian bridge of the widths of the deflections
+/// between the steps' middles (docs/cherenkov-light.md, "The spread of a step's cone"). Zero widths
+/// and the segment's own direction as both neighbours: a sharp cone about the segment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scatter {
+    /// The previous step's direction (unit).
+    pub prev_dir: Vec3,
+    /// The previous step's length, scene units.
+    pub prev_len: f32,
+    /// The next step's direction (unit).
+    pub next_dir: Vec3,
+    /// The next step's length, scene units.
+    pub next_len: f32,
+    /// Projected width of the deflection from the previous step's middle to this one's, radians.
+    pub width_in: f32,
+    /// From this step's middle to the next one's.
+    pub width_out: f32,
+}
+
+impl Scatter {
+    /// No scattering: the axis is the segment's direction.
+    pub const NONE: Scatter = Scatter {
+        prev_dir: Vec3::ZERO,
+        prev_len: 0.0,
+        next_dir: Vec3::ZERO,
+        next_len: 0.0,
+        width_in: 0.0,
+        width_out: 0.0,
+    };
+
+    /// True if the cone's axis is the segment's direction everywhere.
+    pub fn is_sharp(&self) -> bool {
+        self.prev_dir == Vec3::ZERO
+    }
+
+    /// The bridge of a segment of direction `dir` and length `length` (f64, scene units).
+    pub fn bridge(&self, dir: Vec3, length: f32) -> cherenkov_physics::cone_spread::StepBridge {
+        use cherenkov_physics::cone_spread::StepBridge;
+        let v = |a: Vec3| [a.x as f64, a.y as f64, a.z as f64];
+        if self.is_sharp() {
+            return StepBridge::sharp(v(dir), length as f64);
+        }
+        StepBridge {
+            dir: v(dir),
+            length: length as f64,
+            prev: (v(self.prev_dir), self.prev_len as f64),
+            next: (v(self.next_dir), self.next_len as f64),
+            width_in: self.width_in as f64,
+            width_out: self.width_out as f64,
+        }
+    }
+
+    /// The largest angle between the cone's axis and `dir` (the physics crate's
+    /// `cone_spread::max_deviation_rad`), zero for a sharp cone.
+    pub fn max_deviation(&self, dir: Vec3, length: f32) -> f64 {
+        if self.is_sharp() {
+            return 0.0;
+        }
+        cherenkov_physics::cone_spread::max_deviation_rad(&self.bridge(dir, length))
+    }
 }
 
 /// Where along a segment light of one wavelength leaves and how much: the density runs linearly from
@@ -162,6 +224,23 @@ impl Emission {
     }
 }
 
+/// A bridge of the physics crate (lengths in cm) as a [`Scatter`] in scene units (`inv` scene units
+/// per cm); sharp if it has no width.
+fn scatter_of(b: &cherenkov_physics::cone_spread::StepBridge, inv: f64) -> Scatter {
+    if !(b.width_in > 0.0 || b.width_out > 0.0) {
+        return Scatter::NONE;
+    }
+    let v = |a: [f64; 3]| Vec3::new(a[0] as f32, a[1] as f32, a[2] as f32).normalize_or_zero();
+    Scatter {
+        prev_dir: v(b.prev.0),
+        prev_len: (b.prev.1 * inv) as f32,
+        next_dir: v(b.next.0),
+        next_len: (b.next.1 * inv) as f32,
+        width_in: b.width_in as f32,
+        width_out: b.width_out as f32,
+    }
+}
+
 /// The slowing tracks of one light, with the table that picks a segment.
 #[derive(Clone, Debug, Default)]
 pub struct SlowingTracks {
@@ -179,8 +258,8 @@ pub struct SlowingTracks {
     pub total_length: f64,
     /// Radiation length per medium, cm (empty: no spread; [`SlowingTracks::for_substances`]).
     radiation_lengths_cm: Vec<f64>,
-    /// Scratch for the widths of one track's steps.
-    widths: Vec<f64>,
+    /// Scratch for the bridges of one track's steps.
+    bridges: Vec<cherenkov_physics::cone_spread::StepBridge>,
 }
 
 impl SlowingTracks {
@@ -211,11 +290,11 @@ impl SlowingTracks {
         self.tracks += 1;
         let mut sum = self.band_photons();
         let x0 = &self.radiation_lengths_cm;
-        cherenkov_physics::cone_spread::track_widths(
+        cherenkov_physics::cone_spread::track_bridges(
             segments,
             charge_e,
             |m| x0.get(m).copied(),
-            &mut self.widths,
+            &mut self.bridges,
         );
         for (k, s) in segments.iter().enumerate() {
             let Some(index) = self.indices.get(s.medium) else {
@@ -245,7 +324,10 @@ impl SlowingTracks {
                 charge_e,
                 beta_start: s.beta_start,
                 beta_end: s.beta_end,
-                spread: self.widths.get(k).copied().unwrap_or(0.0) as f32,
+                scatter: self
+                    .bridges
+                    .get(k)
+                    .map_or(Scatter::NONE, |b| scatter_of(b, inv)),
             });
         }
     }
