@@ -122,11 +122,8 @@ pub fn momentum_mev(kinetic_mev: f64, beta: f64) -> Option<f64> {
         return None;
     }
     let gamma = 1.0 / (1.0 - beta * beta).sqrt();
-    if !(gamma > 1.0) {
-        return None;
-    }
     let p = kinetic_mev * gamma * beta / (gamma - 1.0);
-    p.is_finite().then_some(p)
+    (gamma > 1.0 && p.is_finite()).then_some(p)
 }
 
 /// The bridges of one track's steps (in order, as transport made them) for a particle of charge

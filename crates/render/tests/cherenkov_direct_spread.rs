@@ -143,8 +143,8 @@ fn the_image_of_scattering_electrons_converges_as_the_steps_shrink() {
         for pass in 0..passes {
             let (one, _) = direct_view::view_image(&scene, 0, pass, 25_000, b);
             for (o, v) in img.iter_mut().zip(one) {
-                for c in 0..3 {
-                    *o.get_mut(c).unwrap() += v[c] / passes as f32;
+                for (oc, vc) in o.iter_mut().zip(v) {
+                    *oc += vc / passes as f32;
                 }
             }
         }

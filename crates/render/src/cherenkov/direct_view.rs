@@ -514,6 +514,9 @@ fn through_face(
     }
 }
 
+/// The splats of one chunk of samples: (pixel index, linear sRGB), in sample order.
+type ChunkSplats = Vec<(usize, [f32; 3])>;
+
 /// Adds `samples` view samples of pass `pass` (an SPPM iteration, a path-traced sample index)
 /// under `seed` to `out`, the linear sRGB of the pixels of `bounds` in row-major order: each splat
 /// divided by `samples`, converted with its sample's wavelengths. Deterministic for any thread
@@ -532,7 +535,7 @@ pub fn add_view(
     }
     let inv = 1.0 / samples as f64;
     let chunks = samples.div_ceil(VIEW_CHUNK);
-    let parts: Vec<(Vec<(usize, [f32; 3])>, ViewStats)> = (0..chunks)
+    let parts: Vec<(ChunkSplats, ViewStats)> = (0..chunks)
         .into_par_iter()
         .map(|chunk| {
             let mut splats = Vec::new();
