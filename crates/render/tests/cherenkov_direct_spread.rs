@@ -1,10 +1,12 @@
 //! The direct view of scattering electrons converges as the walk's steps shrink
 //! (docs/cherenkov-light.md, "The spread of a step's cone"): 2 MeV electrons random-walked through
 //! water by the physics crate at step limits x 2, x 1 and x 0.5 of the default, written as track
-//! files, seen by a camera in the water. Each step's cone is spread by the scattering within it
-//! (`cherenkov_physics::cone_spread`), so the camera sees a band per step, not a point. The
-//! image's light (luminance times solid angle, absolute), its centroid and its width change by less
-//! between x 1 and x 0.5 than the statistics of the tracks allow, and the same holds from x 2.
+//! files, seen by a camera in the water at 70 deg to the beam. Each step's cone is spread by the
+//! scattering within it (`cherenkov_physics::cone_spread`, a Brownian bridge between the walk's
+//! mid-step directions), so the camera sees a band per step, not a point. From one step limit to
+//! the next the image's light (luminance times solid angle, absolute) changes by less than 12 %, its
+//! centroid by less than 0.6 pixel and its mean radius by less than 6 % (measured: -4.7 % and
+//! -1.6 %, 0.15 and 0.40 pixel, -2.0 % and +2.4 %; docs/cherenkov-light.md).
 
 mod common;
 use cherenkov_core::math::Vec2;

@@ -19,20 +19,21 @@
 //! index 1). Both legs are shadow-tested (and attenuated by the media they cross). Every splat is
 //! `I / (pmf_light pmf_segment)`, divided by the number of samples of the pass.
 //!
-//! Spread cones (`EmittingSegment::spread`, the physics crate's `cone_spread`): a particle that
-//! scatters within its step emits around a deflected axis d'. A sample draws one deflection
-//! (wavelength independent, as it is the particle's) and every segment it weighs is connected with
-//! its own width: the emitting points solve angle(d', c - x(t)) = theta(t) on the segment (a scan
-//! over [`SPREAD_SCAN`] sub-intervals refined by the Illinois method; up to two roots), with
+//! Scattering particles (`EmittingSegment::scatter`, the physics crate's `cone_spread`): the cone's
+//! axis a(t) runs along a Brownian bridge between the walk's mid-step directions. A sample draws one
+//! bridge deviation (wavelength independent, as it is the particle's) and every segment it connects
+//! uses it: the emitting points solve h(t) = angle(a(t), c - x(t)) - theta(t) = 0 on the segment (a
+//! scan over [`SPREAD_SCAN`] sub-intervals refined by the Illinois method; up to two roots), with
 //!
 //! ```text
-//! E = N'(t) / (2 pi r sin(theta) |d . e_theta + r theta'(t)|)
+//! E = N'(t) / (2 pi r^2 sin(theta) |h'(t)|)
 //! ```
 //!
-//! (r = |c - x|, e_theta = (cos(theta) w - d') / sin(theta) the direction of growing cone angle at
-//! the arriving direction w; d' = d gives E = N'/(2 pi rho sin theta) back). The mean over
-//! deflections is the image of the spread emission: a consistent estimator whose band converges as
-//! the samples grow, and whose spread itself shrinks with the steps.
+//! (r = |c - x|; a fixed axis gives r h' = sin(theta) and E = N'/(2 pi rho sin theta) back). The mean
+//! over deviations is the image of the spread emission (a consistent estimator); the spread itself
+//! shrinks with the steps. Among a leaf's segments a scattering one is chosen by length over squared
+//! distance (positive for all, so every segment that reaches the camera can be chosen), a sharp one
+//! by its exact irradiance.
 //!
 //! Photons never reach a pinhole and camera paths never meet a track, so this light is counted by
 //! nothing else. Determinism: sample j of pass k draws from the stream keyed by (seed, k, j,
