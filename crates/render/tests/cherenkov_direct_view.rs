@@ -360,3 +360,48 @@ fn a_track_seen_through_a_flat_water_surface_matches_its_photons() {
     println!("image centroid {centroid:?}, photons' crossing seen at {at:?}");
     assert!((centroid - at).length() < 1.0, "{centroid:?} {at:?}");
 }
+
+#[test]
+fn the_direct_view_is_attenuated_by_the_water_it_crosses_and_merges_exactly() {
+    // The in-water scene filled with an absorbing medium (sigma_a = 2 per unit, no scattering): the
+    // light at the camera is the closed form times exp(-2 r(lambda)), r the distance to the
+    // emitting point.
+    let text = IN_WATER
+        .replace(
+            "WorldBegin",
+            "MakeNamedMedium \"absorb\" \"string type\" \"homogeneous\" \"spectrum sigma_a\" [ 360 2 830 2 ] \"spectrum sigma_s\" [ 360 0 830 0 ]\nWorldBegin",
+        )
+        .replace("LookAt", "MediumInterface \"\" \"absorb\"\nLookAt")
+        .replace(
+            "    Material \"dielectric\"",
+            "    MediumInterface \"absorb\" \"absorb\"\n    Material \"dielectric\"",
+        );
+    let scene = build(&scene_from_str(&text, &repo_root()));
+    assert!(scene.has_media());
+    let c = scene.camera.position().as_dvec3();
+    let want = luminance_of(|l| {
+        let (t, e) = expected(c, l);
+        e * (-2.0 * (c - DVec3::new(0.0, 0.0, t)).length()).exp()
+    });
+    let img = path(&scene, 4, 3, 0);
+    let got = luminance_times_solid_angle(&scene, &img);
+    println!("absorbing water: image {got:.6e}, closed form x transmittance {want:.6e}");
+    assert!((got / want - 1.0).abs() < 0.02, "{got} {want}");
+    let s = sppm_settings(4, 1000, 0.01, 3, 0);
+    let whole = sppm(&scene, &s);
+    assert!((luminance_times_solid_angle(&scene, &whole) / want - 1.0).abs() < 0.02);
+
+    // Iterations 0..2 and 2..4 rendered apart and merged are the bits of 0..4 (no medium here).
+    let scene = build(&scene_from_str(IN_WATER, &repo_root()));
+    let s = sppm_settings(4, 1000, 0.01, 3, 0);
+    let run = |r: std::ops::Range<u32>| {
+        let mut film = cherenkov_film::Film::new(&scene.film);
+        cherenkov_render::integrator::sppm::render_sppm(&scene, &s, r, &mut film, &|_| {}, &|| {
+            false
+        });
+        film
+    };
+    let mut first = run(0..2);
+    first.merge(&run(2..4));
+    assert_eq!(bits(&first.image(0.0)), bits(&run(0..4).image(0.0)));
+}
