@@ -148,3 +148,38 @@ fn the_cherenkov_estimator_is_read_from_the_scene_and_the_flag_wins() {
         Ok("photons")
     );
 }
+
+#[test]
+fn the_direct_view_switch_is_read_from_the_scene_and_the_flag_wins() {
+    let direct = |text: &str, o: &Overrides| {
+        let desc = scene_from_str(text, Path::new("."));
+        RenderSettings::from_scene(&desc, o).map(|s| match s.integrator {
+            IntegratorSettings::Sppm(s) => s.cherenkov_direct,
+            IntegratorSettings::Path(s) => s.cherenkov_direct,
+        })
+    };
+    let none = Overrides::default();
+    assert_eq!(direct(SCENE, &none), Ok(true));
+    let off = SCENE.replace(
+        "\"float radius\" [ 0.2 ]",
+        "\"float radius\" [ 0.2 ] \"string cherenkovdirect\" \"off\"",
+    );
+    assert_eq!(direct(&off, &none), Ok(false));
+    let on = Overrides {
+        cherenkov_direct: Some(true),
+        ..Default::default()
+    };
+    assert_eq!(direct(&off, &on), Ok(true));
+    let path = Overrides {
+        integrator: Some("path".into()),
+        ..Default::default()
+    };
+    assert_eq!(direct(&off, &path), Ok(false));
+    let bad = SCENE.replace(
+        "\"float radius\" [ 0.2 ]",
+        "\"float radius\" [ 0.2 ] \"string cherenkovdirect\" \"maybe\"",
+    );
+    let e = direct(&bad, &none).unwrap_err();
+    assert!(e.starts_with("<test>:3:") && e.contains("maybe"), "{e}");
+    assert_eq!(cherenkov_render::settings::parse_on_off("off"), Ok(false));
+}
