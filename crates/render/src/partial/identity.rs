@@ -300,7 +300,7 @@ mod tests {
     #[test]
     fn every_image_setting_changes_the_identity_but_time_limits_do_not() {
         let base = sppm_settings_text(&settings(), (4, 4), BOUNDS);
-        let changes: [fn(&mut SppmSettings); 10] = [
+        let changes: [fn(&mut SppmSettings); 11] = [
             |s| s.iterations = 9,
             |s| s.photons_per_iteration = 999,
             |s| s.radius = None,
@@ -311,6 +311,7 @@ mod tests {
             |s| s.radius_update = RadiusUpdate::Pixel,
             |s| s.cherenkov = CherenkovEstimator::Both,
             |s| s.cherenkov = CherenkovEstimator::Connection,
+            |s| s.cherenkov_direct = false,
         ];
         for change in changes {
             let mut s = settings();
