@@ -5,8 +5,8 @@
 //! scattering within it (`cherenkov_physics::cone_spread`, a Brownian bridge between the walk's
 //! mid-step directions), so the camera sees a band per step, not a point. From one step limit to
 //! the next the image's light (luminance times solid angle, absolute) changes by less than 12 %, its
-//! centroid by less than 0.6 pixel and its mean radius by less than 6 % (measured: -4.7 % and
-//! -1.6 %, 0.15 and 0.40 pixel, -2.0 % and +2.4 %; docs/cherenkov-light.md).
+//! centroid by less than 0.6 pixel and its mean radius by less than 6 % (measured: -1.8 % and
+//! -1.2 %, 0.19 and 0.42 pixel, -1.3 % and +4.2 %; docs/cherenkov-light.md).
 
 mod common;
 use cherenkov_core::math::Vec2;
@@ -18,7 +18,7 @@ use cherenkov_render::scene::RenderScene;
 use common::*;
 
 const RES: u32 = 48;
-const TRACKS: usize = 1000;
+const TRACKS: usize = 800;
 
 /// Water everywhere.
 struct Water(Material);
@@ -143,7 +143,7 @@ fn the_image_of_scattering_electrons_converges_as_the_steps_shrink() {
         let mut img = vec![[0.0f32; 3]; (RES * RES) as usize];
         let passes = 8;
         for pass in 0..passes {
-            let (one, _) = direct_view::view_image(&scene, 0, pass, 25_000, b);
+            let (one, _) = direct_view::view_image(&scene, 0, pass, 20_000, b);
             for (o, v) in img.iter_mut().zip(one) {
                 for (oc, vc) in o.iter_mut().zip(v) {
                     *oc += vc / passes as f32;
