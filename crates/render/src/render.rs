@@ -118,7 +118,7 @@ pub fn render_path_until(
                 scene,
                 settings.seed,
                 (first + k as u32) as u64,
-                w as u64 * h as u64,
+                crate::cherenkov::direct_view::samples_per_pass(w, h),
                 film.bounds(),
                 v,
             );

@@ -301,6 +301,15 @@ impl Connector {
             .map(|s| (s.segment as usize, s.pmf))
     }
 
+    /// The probability that [`Connector::choose`] with the same `weight` chooses segment `i` for `p`.
+    pub fn choose_pmf(&self, p: Vec3, i: usize, weight: impl Fn(usize) -> f64) -> f32 {
+        self.tree.pmf(p, i, |k| {
+            let mut e = SampledSpectrum::zero();
+            e[0] = weight(k) as f32;
+            ([Vec3::ZERO; N_WAVELENGTHS], e)
+        })
+    }
+
     /// The refractive index around segment `i` at `lambda`.
     #[inline]
     pub fn index_n(&self, i: usize, lambda: f64) -> Option<f64> {

@@ -16,7 +16,7 @@
 //! Cherenkov light by power, four wavelengths of its own, a segment by the segment tree's bound for
 //! c, and connects it; it also chooses a segment uniformly and, if the ray from c toward its
 //! midpoint first meets a flat face of a smooth dielectric, connects through that face's plane (c in
-//! index 1). Both legs are shadow-tested (and attenuated by the media they cross). Every splat is
+//! index 1) at one of its wavelengths chosen uniformly. Both legs are shadow-tested (and attenuated by the media they cross). Every splat is
 //! `I / (pmf_light pmf_segment)`, divided by the number of samples of the pass.
 //!
 //! Scattering particles (`EmittingSegment::scatter`, the physics crate's `cone_spread`): the cone's
@@ -58,6 +58,9 @@ use rayon::prelude::*;
 pub const VIEW_STREAM: u64 = 3;
 /// View samples per parallel task.
 pub const VIEW_CHUNK: u64 = 1024;
+/// View samples per pass per pixel of the full image ([`samples_per_pass`]).
+pub const SAMPLES_PER_PIXEL: f64 = 0.25;
+
 /// Sub-intervals of the root scan for spread cones.
 pub const SPREAD_SCAN: usize = 32;
 
@@ -88,8 +91,12 @@ pub struct ViewNumbers {
     pub segment: Vec2,
     /// The bridge deviation of scattering particles' cones.
     pub deflection: [f32; 2],
-    /// Chooses the segment connected through a face.
+    /// Chooses the segment connected through a face uniformly (x) and its wavelength (y).
     pub refracted: Vec2,
+    /// Chooses between the tree and the uniform choice for the face.
+    pub face_choice: f32,
+    /// The tree's descent for the face.
+    pub face_tree: Vec2,
 }
 
 impl ViewNumbers {
@@ -101,6 +108,8 @@ impl ViewNumbers {
             segment: s.get_2d(),
             deflection: [s.get_1d(), s.get_1d()],
             refracted: s.get_2d(),
+            face_choice: s.get_1d(),
+            face_tree: s.get_2d(),
         }
     }
 }
@@ -125,6 +134,12 @@ impl std::ops::AddAssign for ViewStats {
         self.shadow_rays += o.shadow_rays;
         self.failed += o.failed;
     }
+}
+
+/// The view samples of one pass for a full image of `width` x `height` pixels:
+/// [`SAMPLES_PER_PIXEL`] per pixel, at least [`VIEW_CHUNK`].
+pub fn samples_per_pass(width: u32, height: u32) -> u64 {
+    ((width as f64 * height as f64 * SAMPLES_PER_PIXEL) as u64).max(VIEW_CHUNK)
 }
 
 /// Whether the direct view can be taken: a pinhole perspective camera and a Cherenkov light with a
@@ -304,6 +319,71 @@ fn connect_view(
     })
 }
 
+/// The weight of segment `i` among its leaf's for a receiver at `p`: its irradiance there for a
+/// sharp cone, length over squared distance for a scattering particle's (positive for every
+/// segment, so every one that reaches the receiver can be chosen; only the chosen one is
+/// connected).
+fn leaf_weight(c: &Connector, i: usize, p: Vec3, w: &SampledWavelengths, u: [f32; 2]) -> f64 {
+    let seg = &c.segments()[i];
+    if !seg.scatter.is_sharp() {
+        let mid = seg.start + seg.dir * (0.5 * seg.length);
+        return seg.length as f64 / (mid - p).length_squared().max(1e-30) as f64;
+    }
+    connect_view(c, i, p, w, u)
+        .iter()
+        .map(|(pts, n)| pts[..*n].iter().map(|q| q.photons).sum::<f64>())
+        .sum()
+}
+
+/// A flat face of a smooth dielectric: the plane of `hit` if its material is one (shading normal
+/// = geometric normal, specular transmission, nothing diffuse).
+fn flat_dielectric(
+    scene: &RenderScene,
+    hit: &cherenkov_core::SurfaceHit,
+    w: &SampledWavelengths,
+) -> Option<Plane> {
+    use cherenkov_shading::BsdfFlags;
+    if hit.material == NONE || (hit.ns - hit.ng).length_squared() > 1e-10 {
+        return None;
+    }
+    let mut wl = *w;
+    let face = scene.materials.bsdf(hit.material, hit, &mut wl, 0.5);
+    let specular = BsdfFlags(BsdfFlags::SPECULAR.0 | BsdfFlags::TRANSMISSION.0);
+    if !face.flags().contains(specular) || face.flags().contains(BsdfFlags::DIFFUSE) {
+        return None;
+    }
+    Some(Plane {
+        point: hit.p.as_dvec3(),
+        normal: hit.ng.as_dvec3(),
+    })
+}
+
+/// Where the camera at `cam` appears from below the flat dielectric face its optical axis meets
+/// first (the paraxial image across a plane: n times its height above it, n the index around the
+/// light's first segment at 550 nm), for choosing the segments to connect through a face; `None`
+/// without such a face.
+fn apparent_camera(
+    scene: &RenderScene,
+    c: &Connector,
+    cam: Vec3,
+    w: &SampledWavelengths,
+    stats: &mut ViewStats,
+) -> Option<Vec3> {
+    stats.shadow_rays += 1;
+    let axis = Ray {
+        o: cam,
+        d: scene.camera.forward(),
+        t_max: f32::INFINITY,
+    };
+    let hit = scene.intersect(&axis)?;
+    let plane = flat_dielectric(scene, &hit, w)?;
+    let n = c.index_n(0, 550.0)?;
+    let nrm = plane.normal;
+    let h = (cam.as_dvec3() - plane.point).dot(nrm);
+    let foot = cam.as_dvec3() - h * nrm;
+    Some((foot + n * h * nrm).as_vec3())
+}
+
 /// Whether the straight leg from the camera at `o` to `x` is open, and its transmittance (media).
 fn leg(
     scene: &RenderScene,
@@ -352,20 +432,7 @@ pub fn sample_splats(
     let cam = scene.camera.position();
     // Straight legs: a segment by the tree's bound, among a leaf's in proportion to its irradiance
     // at the camera with this sample's deflection.
-    let weight = |i: usize| -> f64 {
-        let seg = &c.segments()[i];
-        if !seg.scatter.is_sharp() {
-            // Scattering particles: by length over the squared distance (positive for every
-            // segment, so every one that reaches the camera can be chosen), connecting only the one
-            // chosen.
-            let mid = seg.start + seg.dir * (0.5 * seg.length);
-            return seg.length as f64 / (mid - cam).length_squared().max(1e-30) as f64;
-        }
-        connect_view(c, i, cam, w, u.deflection)
-            .iter()
-            .map(|(pts, n)| pts[..*n].iter().map(|q| q.photons).sum::<f64>())
-            .sum()
-    };
+    let weight = |i: usize| leaf_weight(c, i, cam, w, u.deflection);
     if let Some((i, pmf)) = c.choose(cam, u.segment, weight) {
         let found = connect_view(c, i, cam, w, u.deflection);
         let scale = 1.0 / (pmf_light as f64 * pmf as f64);
@@ -405,7 +472,8 @@ pub fn sample_splats(
 }
 
 /// The refracted half of a view sample: a segment chosen uniformly, connected through the flat
-/// dielectric face the ray from the camera toward its midpoint meets first (if it is one).
+/// dielectric face the ray from the camera toward its midpoint meets first (if it is one), at one
+/// of the carried wavelengths chosen uniformly.
 #[allow(clippy::too_many_arguments)]
 fn through_face(
     scene: &RenderScene,
@@ -417,14 +485,35 @@ fn through_face(
     stats: &mut ViewStats,
     emit: &mut impl FnMut(Splat),
 ) {
-    use cherenkov_shading::BsdfFlags;
     let count = c.segments().len();
     if count == 0 {
         return;
     }
-    let j = ((u.refracted.x * count as f32) as usize).min(count - 1);
-    let seg = c.segments()[j];
     let cam = scene.camera.position();
+    // The segment: half the time by the segment tree's bound for the camera's paraxial image below
+    // the face its axis meets (if any), half the time uniformly; its probability is the mixture's,
+    // positive for every segment.
+    let uniform = 1.0 / count as f64;
+    let apparent = apparent_camera(scene, c, cam, w, stats);
+    let (j, pmf) = match apparent {
+        Some(pv) => {
+            let weight = |i: usize| leaf_weight(c, i, pv, w, u.deflection);
+            let j = if u.face_choice < 0.5 {
+                c.choose(pv, u.face_tree, weight).map(|(j, _)| j)
+            } else {
+                Some(((u.refracted.x * count as f32) as usize).min(count - 1))
+            };
+            let Some(j) = j else {
+                return;
+            };
+            (j, 0.5 * c.choose_pmf(pv, j, weight) as f64 + 0.5 * uniform)
+        }
+        None => (
+            ((u.refracted.x * count as f32) as usize).min(count - 1),
+            uniform,
+        ),
+    };
+    let seg = c.segments()[j];
     let mid = seg.start + seg.dir * (0.5 * seg.length);
     stats.shadow_rays += 1;
     let toward = Ray {
@@ -435,24 +524,21 @@ fn through_face(
     let Some(hit) = scene.intersect(&toward) else {
         return;
     };
-    if hit.material == NONE || (hit.ns - hit.ng).length_squared() > 1e-10 {
+    let Some(plane) = flat_dielectric(scene, &hit, w) else {
         return;
-    }
-    let mut wl = *w;
-    let face = scene.materials.bsdf(hit.material, &hit, &mut wl, 0.5);
-    let specular = BsdfFlags(BsdfFlags::SPECULAR.0 | BsdfFlags::TRANSMISSION.0);
-    if !face.flags().contains(specular) || face.flags().contains(BsdfFlags::DIFFUSE) {
-        return;
-    }
-    let plane = Plane {
-        point: hit.p.as_dvec3(),
-        normal: hit.ng.as_dvec3(),
     };
-    let scale = count as f64 / pmf_light as f64;
-    for slot in 0..N_WAVELENGTHS {
-        if !(w.pdf[slot] > 0.0) {
-            continue;
-        }
+    // One of the carried wavelengths, chosen uniformly (a refracted solve is the costly part of a
+    // sample): its splat counts for all of them.
+    let carried = (0..N_WAVELENGTHS).filter(|&k| w.pdf[k] > 0.0).count();
+    if carried == 0 {
+        return;
+    }
+    let pick = ((u.refracted.y * carried as f32) as usize).min(carried - 1);
+    let Some(slot) = (0..N_WAVELENGTHS).filter(|&k| w.pdf[k] > 0.0).nth(pick) else {
+        return;
+    };
+    let scale = carried as f64 / (pmf * pmf_light as f64);
+    {
         let r = c.connect_refracted(j, cam, w.lambda[slot] as f64, 1.0, &plane);
         if r.failed {
             stats.failed += 1;

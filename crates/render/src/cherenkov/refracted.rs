@@ -75,7 +75,7 @@ pub struct Refracted {
 
 /// Unpolarised Fresnel reflectance for light in index `n_i` meeting index `n_t` at incidence cosine
 /// `cos_i` (> 0); 1 under total internal reflection.
-fn fresnel(cos_i: f64, n_i: f64, n_t: f64) -> f64 {
+pub fn fresnel(cos_i: f64, n_i: f64, n_t: f64) -> f64 {
     let eta = n_t / n_i;
     let sin2_t = (1.0 - cos_i * cos_i).max(0.0) / (eta * eta);
     if sin2_t >= 1.0 {
@@ -89,7 +89,7 @@ fn fresnel(cos_i: f64, n_i: f64, n_t: f64) -> f64 {
 
 /// The point y of the plane (normal `nrm` pointing toward p, plane through `q0`) on the refracted
 /// path from `x` (medium 2, below) to `p` (medium 1, above).
-fn snell_point(x: DVec3, p: DVec3, q0: DVec3, nrm: DVec3, n1: f64, n2: f64) -> DVec3 {
+pub fn snell_point(x: DVec3, p: DVec3, q0: DVec3, nrm: DVec3, n1: f64, n2: f64) -> DVec3 {
     let hx = -(x - q0).dot(nrm);
     let hp = (p - q0).dot(nrm);
     let fx = x + hx * nrm;

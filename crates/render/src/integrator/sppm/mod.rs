@@ -324,7 +324,7 @@ pub fn render_sppm(
                 scene,
                 settings.seed,
                 it as u64,
-                w as u64 * h as u64,
+                crate::cherenkov::direct_view::samples_per_pass(w, h),
                 b,
                 &mut direct_rgb,
             );
