@@ -405,3 +405,80 @@ fn the_direct_view_is_attenuated_by_the_water_it_crosses_and_merges_exactly() {
     first.merge(&run(2..4));
     assert_eq!(bits(&first.image(0.0)), bits(&run(0..4).image(0.0)));
 }
+
+#[test]
+fn the_general_solvers_reduce_to_the_closed_forms_for_a_fixed_axis() {
+    use cherenkov_render::cherenkov::connection::{connect_segment, EmittingSegment};
+    use cherenkov_render::cherenkov::refracted::{connect_refracted, Plane};
+    use cherenkov_render::cherenkov::slowing::Scatter;
+    let seg = |b0: f64, b1: f64| EmittingSegment {
+        start: Vec3::new(-0.3, 0.0, -0.7),
+        dir: Vec3::new(1.0, 0.15, 0.8).normalize(),
+        length: 0.5,
+        medium: 0,
+        charge_e: -1.0,
+        beta_start: b0,
+        beta_end: b1,
+        scatter: Scatter::NONE,
+    };
+    // Straight and slowing segments, receivers in the water: the root scan with E from h' against
+    // the closed form and the slowing root of connection.rs.
+    let mut checked = 0;
+    for s in [seg(0.99, 0.99), seg(0.97, 0.8)] {
+        let d = s.dir.as_dvec3();
+        let perp = s.dir.cross(Vec3::X).normalize();
+        for (t, rho) in [(0.1f64, 0.05f64), (0.25, 0.2), (0.4, 0.1)] {
+            let beta = s.beta_start + (s.beta_end - s.beta_start) * t / 0.5;
+            let cos = 1.0 / (beta * 1.33);
+            let cot = cos / (1.0 - cos * cos).sqrt();
+            let p = s.start + s.dir * (t + rho * cot) as f32 + perp * rho as f32;
+            let exact = connect_segment(&s, 1.33, 450.0, 1.0, p);
+            let (pts, n) = direct_view::connect_axis(&s, |_| d, false, (1.33, 450.0, 1.0), p);
+            match exact {
+                Some(c) => {
+                    assert_eq!(n, 1, "{p:?}");
+                    assert!((pts[0].t - c.t).abs() < 1e-7);
+                    assert!(
+                        (pts[0].photons / c.photons - 1.0).abs() < 1e-5,
+                        "{} {}",
+                        pts[0].photons,
+                        c.photons
+                    );
+                    checked += 1;
+                }
+                None => assert_eq!(n, 0),
+            }
+        }
+    }
+    assert!(checked >= 4, "{checked}");
+    // Through the flat surface z = 0 to receivers in the air: against refracted.rs.
+    let plane = Plane {
+        point: DVec3::ZERO,
+        normal: DVec3::Z,
+    };
+    let s = seg(0.99, 0.99);
+    let d = s.dir.as_dvec3();
+    let mut found = 0;
+    for i in 0..8 {
+        for j in 0..8 {
+            let p = DVec3::new(-0.5 + 0.25 * i as f64, -0.6 + 0.2 * j as f64, 0.3);
+            let want = connect_refracted(&s, 1.33, 1.0, 450.0, 1.0, &plane, p);
+            let (pts, n, failed) =
+                direct_view::connect_refracted_axis(&s, |_| d, (1.33, 1.0, 450.0, 1.0), &plane, p);
+            assert!(!failed && !want.failed);
+            assert_eq!(n, want.count.min(2), "{p:?}");
+            for (got, exact) in pts[..n].iter().zip(&want.points) {
+                assert!(
+                    (got.t - exact.t).abs() < 1e-6,
+                    "{p:?} {} {}",
+                    got.t,
+                    exact.t
+                );
+                let rel = got.photons / exact.photons - 1.0;
+                assert!(rel.abs() < 1e-4, "{p:?}: {rel}");
+                found += 1;
+            }
+        }
+    }
+    assert!(found >= 8, "{found}");
+}

@@ -237,6 +237,153 @@ pub fn connect_axis(
     out
 }
 
+/// The refracted connections of `seg` (in index `n2` at `lambda`) to `p` (index `n1`) through
+/// `plane` when the cone's axis along the segment is `axis(t)`: refracted.rs's solution for a
+/// scattering or slowing particle. The roots of c(t) = axis(t) . w2(t) - cos(theta(t)) (w2 from x(t)
+/// toward the Snell point of the plane) on the emitting part below the plane, by a scan over
+/// [`SPREAD_SCAN`] sub-intervals and the Illinois method (up to two), and
+/// E = N'(t) T / (2 pi |dF/dt x dF/dphi|) with F the photon of (t, phi) on the cone about axis(t)
+/// traced to the plane, refracted and continued to the plane through p normal to its arrival
+/// (central differences). Returns (points as refracted.rs's, any root failed).
+#[allow(clippy::too_many_arguments)]
+pub fn connect_refracted_axis(
+    seg: &EmittingSegment,
+    axis: impl Fn(f64) -> DVec3,
+    (n2, n1, lambda, cm_per_unit): (f64, f64, f64, f64),
+    plane: &Plane,
+    p: DVec3,
+) -> ([super::refracted::RefractedPoint; 2], usize, bool) {
+    use super::refracted::{fresnel, snell_point, RefractedPoint};
+    let mut out = ([RefractedPoint::default(); 2], 0, false);
+    let len = seg.length as f64;
+    if !(len > 0.0) || !(n1 > 0.0) || !(n2 > 0.0) {
+        return out;
+    }
+    let Some(e) = slowing::emission(seg.charge_e, seg.beta_start, seg.beta_end, n2, lambda) else {
+        return out;
+    };
+    let q0 = plane.point;
+    let mut nrm = plane.normal.normalize();
+    let mut hp = (p - q0).dot(nrm);
+    if hp < 0.0 {
+        nrm = -nrm;
+        hp = -hp;
+    }
+    let scale = (p - q0).length() + 1.0;
+    if !(hp > 1e-9 * scale) {
+        return out;
+    }
+    let a = seg.start.as_dvec3();
+    let d = seg.dir.as_dvec3();
+    // The emitting part strictly below the plane.
+    let (mut t0, mut t1) = (e.from * len, e.to * len);
+    let (h0, hd) = ((a - q0).dot(nrm), d.dot(nrm));
+    let eps = 1e-9 * scale;
+    if hd.abs() < 1e-15 {
+        if h0 >= -eps {
+            return out;
+        }
+    } else {
+        let tc = (-eps - h0) / hd;
+        if hd > 0.0 {
+            t1 = t1.min(tc);
+        } else {
+            t0 = t0.max(tc);
+        }
+    }
+    if !(t1 > t0) {
+        return out;
+    }
+    let slope = (seg.beta_end - seg.beta_start) / len;
+    let cos_at = |t: f64| (1.0 / ((seg.beta_start + slope * t) * n2)).min(1.0);
+    let c = |t: f64| {
+        let x = a + t * d;
+        let y = snell_point(x, p, q0, nrm, n1, n2);
+        axis(t).dot((y - x).normalize()) - cos_at(t)
+    };
+    let frame = |ax: DVec3| {
+        let r = if ax.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
+        let b1 = ax.cross(r).normalize();
+        (b1, ax.cross(b1))
+    };
+    let mut prev = (t0, c(t0));
+    for k in 1..=SPREAD_SCAN {
+        let t = t0 + (t1 - t0) * k as f64 / SPREAD_SCAN as f64;
+        let ct = c(t);
+        if (prev.1 <= 0.0) != (ct <= 0.0) && prev.1.is_finite() && ct.is_finite() && out.1 < 2 {
+            let root = illinois(&c, prev, (t, ct), 1e-13 * (1.0 + len));
+            let x = a + root * d;
+            let y = snell_point(x, p, q0, nrm, n1, n2);
+            let w2 = (y - x).normalize();
+            let ax = axis(root);
+            let (b1, b2) = frame(ax);
+            let phi = w2.dot(b2).atan2(w2.dot(b1));
+            let arriving = (p - y).normalize();
+            let trace = |t: f64, phi: f64| -> Option<(DVec3, f64)> {
+                let x = a + t * d;
+                let ax = axis(t);
+                let (b1, b2) = frame(ax);
+                let cos = cos_at(t);
+                let sin = (1.0 - cos * cos).max(0.0).sqrt();
+                let w = cos * ax + sin * (phi.cos() * b1 + phi.sin() * b2);
+                let cos_i = w.dot(nrm);
+                if !(cos_i > 0.0) {
+                    return None;
+                }
+                let y = x + (-(x - q0).dot(nrm) / cos_i) * w;
+                let eta = n1 / n2;
+                let sin2_t = (1.0 - cos_i * cos_i) / (eta * eta);
+                if sin2_t >= 1.0 {
+                    return None;
+                }
+                let wt = (w - cos_i * nrm) / eta + (1.0 - sin2_t).sqrt() * nrm;
+                let r = (p - y).dot(arriving) / wt.dot(arriving);
+                Some((y + r * wt, cos_i))
+            };
+            let found = (|| {
+                let (q, cos_i) = trace(root, phi)?;
+                if !((q - p).length() <= 1e-6 * scale) {
+                    return None;
+                }
+                let ht = (1e-6 * scale).min(0.25 * (t1 - t0));
+                let (lo, hi) = ((root - ht).max(t0), (root + ht).min(t1));
+                let dt = (trace(hi, phi)?.0 - trace(lo, phi)?.0) / (hi - lo);
+                let hphi = 1e-6;
+                let dphi = (trace(root, phi + hphi)?.0 - trace(root, phi - hphi)?.0) / (2.0 * hphi);
+                let det = dt.cross(dphi).length();
+                (det > 0.0 && det.is_finite()).then_some((cos_i, det))
+            })();
+            match found {
+                Some((cos_i, det)) => {
+                    let frac = if e.to > e.from {
+                        ((root / len - e.from) / (e.to - e.from)).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    let per_unit =
+                        (e.yield_from + (e.yield_to - e.yield_from) * frac) * cm_per_unit;
+                    let transmittance = 1.0 - fresnel(cos_i, n2, n1);
+                    let photons = per_unit * transmittance / (2.0 * std::f64::consts::PI * det);
+                    if photons > 0.0 && photons.is_finite() {
+                        out.0[out.1] = RefractedPoint {
+                            t: root,
+                            emit: x,
+                            on_plane: y,
+                            arriving,
+                            transmittance,
+                            photons,
+                        };
+                        out.1 += 1;
+                    }
+                }
+                None => out.2 = true,
+            }
+        }
+        prev = (t, ct);
+    }
+    out
+}
+
 /// The root of `f` bracketed by (a, f(a)) and (b, f(b)) by the Illinois method.
 fn illinois(f: &impl Fn(f64) -> f64, a: (f64, f64), b: (f64, f64), tol: f64) -> f64 {
     let ((mut lo, mut flo), (mut hi, mut fhi)) = (a, b);
@@ -539,7 +686,32 @@ fn through_face(
     };
     let scale = carried as f64 / (pmf * pmf_light as f64);
     {
-        let r = c.connect_refracted(j, cam, w.lambda[slot] as f64, 1.0, &plane);
+        let lambda = w.lambda[slot] as f64;
+        let mut r = super::refracted::Refracted::default();
+        if seg.scatter.is_sharp() && seg.beta_start == seg.beta_end {
+            r = c.connect_refracted(j, cam, lambda, 1.0, &plane);
+        } else if let Some(n2) = c.index_n(j, lambda) {
+            // A scattering or slowing particle: the cone about its bridge axis.
+            let bridge = seg.scatter.bridge(seg.dir, seg.length);
+            let g = cone_spread::sample_normal2([u.deflection[0] as f64, u.deflection[1] as f64]);
+            let axis = |t: f64| {
+                let v = bridge.axis_at(t, g);
+                DVec3::new(v[0], v[1], v[2])
+            };
+            let (pts, count, failed) = connect_refracted_axis(
+                &seg,
+                axis,
+                (n2, 1.0, lambda, c.cm_per_unit()),
+                &plane,
+                cam.as_dvec3(),
+            );
+            for (k, pt) in pts[..count].iter().enumerate() {
+                r.points[k] = *pt;
+                r.points[k].photons *= c.watts_nm() / lambda;
+            }
+            r.count = count;
+            r.failed = failed;
+        }
         if r.failed {
             stats.failed += 1;
         }
