@@ -14,10 +14,12 @@
 //! theta the angle to the optical axis ([`cherenkov_film::Camera::pinhole_view`]; pbrt-v4's pinhole
 //! importance We = 1/(A cos^4 theta) times the receiver's cos theta). One view sample chooses a
 //! Cherenkov light by power, four wavelengths of its own, a segment by the segment tree's bound for
-//! c, and connects it; it also chooses a segment uniformly and, if the ray from c toward its
+//! c, and connects it; it also chooses a segment (half the time by the tree's bound for the camera's
+//! paraxial image below the face its axis meets, half uniformly) and, if the ray from c toward its
 //! midpoint first meets a flat face of a smooth dielectric, connects through that face's plane (c in
-//! index 1) at one of its wavelengths chosen uniformly. Both legs are shadow-tested (and attenuated by the media they cross). Every splat is
-//! `I / (pmf_light pmf_segment)`, divided by the number of samples of the pass.
+//! index 1) at one of its wavelengths chosen uniformly. Both legs are shadow-tested (and attenuated
+//! by the media they cross). Every splat is `I / (pmf_light pmf_segment)` (times 4 for the one
+//! refracted wavelength), divided by the number of samples of the pass.
 //!
 //! Scattering particles (`EmittingSegment::scatter`, the physics crate's `cone_spread`): the cone's
 //! axis a(t) runs along a Brownian bridge between the walk's mid-step directions. A sample draws one
