@@ -122,7 +122,7 @@ pub fn render_path_until(
                     scene,
                     settings.seed,
                     pass,
-                    w as u64 * h as u64,
+                    crate::cherenkov::direct_view::samples_per_pass(w, h),
                     film.bounds(),
                     v,
                 );

@@ -360,3 +360,125 @@ fn a_track_seen_through_a_flat_water_surface_matches_its_photons() {
     println!("image centroid {centroid:?}, photons' crossing seen at {at:?}");
     assert!((centroid - at).length() < 1.0, "{centroid:?} {at:?}");
 }
+
+#[test]
+fn the_direct_view_is_attenuated_by_the_water_it_crosses_and_merges_exactly() {
+    // The in-water scene filled with an absorbing medium (sigma_a = 2 per unit, no scattering): the
+    // light at the camera is the closed form times exp(-2 r(lambda)), r the distance to the
+    // emitting point.
+    let text = IN_WATER
+        .replace(
+            "WorldBegin",
+            "MakeNamedMedium \"absorb\" \"string type\" \"homogeneous\" \"spectrum sigma_a\" [ 360 2 830 2 ] \"spectrum sigma_s\" [ 360 0 830 0 ]\nWorldBegin",
+        )
+        .replace("LookAt", "MediumInterface \"\" \"absorb\"\nLookAt")
+        .replace(
+            "    Material \"dielectric\"",
+            "    MediumInterface \"absorb\" \"absorb\"\n    Material \"dielectric\"",
+        );
+    let scene = build(&scene_from_str(&text, &repo_root()));
+    assert!(scene.has_media());
+    let c = scene.camera.position().as_dvec3();
+    let want = luminance_of(|l| {
+        let (t, e) = expected(c, l);
+        e * (-2.0 * (c - DVec3::new(0.0, 0.0, t)).length()).exp()
+    });
+    let img = path(&scene, 4, 3, 0);
+    let got = luminance_times_solid_angle(&scene, &img);
+    println!("absorbing water: image {got:.6e}, closed form x transmittance {want:.6e}");
+    assert!((got / want - 1.0).abs() < 0.02, "{got} {want}");
+    let s = sppm_settings(4, 1000, 0.01, 3, 0);
+    let whole = sppm(&scene, &s);
+    assert!((luminance_times_solid_angle(&scene, &whole) / want - 1.0).abs() < 0.02);
+
+    // Iterations 0..2 and 2..4 rendered apart and merged are the bits of 0..4 (no medium here).
+    let scene = build(&scene_from_str(IN_WATER, &repo_root()));
+    let s = sppm_settings(4, 1000, 0.01, 3, 0);
+    let run = |r: std::ops::Range<u32>| {
+        let mut film = cherenkov_film::Film::new(&scene.film);
+        cherenkov_render::integrator::sppm::render_sppm(&scene, &s, r, &mut film, &|_| {}, &|| {
+            false
+        });
+        film
+    };
+    let mut first = run(0..2);
+    first.merge(&run(2..4));
+    assert_eq!(bits(&first.image(0.0)), bits(&run(0..4).image(0.0)));
+}
+
+#[test]
+fn the_general_solvers_reduce_to_the_closed_forms_for_a_fixed_axis() {
+    use cherenkov_render::cherenkov::connection::{connect_segment, EmittingSegment};
+    use cherenkov_render::cherenkov::refracted::{connect_refracted, Plane};
+    use cherenkov_render::cherenkov::slowing::Scatter;
+    let seg = |b0: f64, b1: f64| EmittingSegment {
+        start: Vec3::new(-0.3, 0.0, -0.7),
+        dir: Vec3::new(1.0, 0.15, 0.8).normalize(),
+        length: 0.5,
+        medium: 0,
+        charge_e: -1.0,
+        beta_start: b0,
+        beta_end: b1,
+        scatter: Scatter::NONE,
+    };
+    // Straight and slowing segments, receivers in the water: the root scan with E from h' against
+    // the closed form and the slowing root of connection.rs.
+    let mut checked = 0;
+    for s in [seg(0.99, 0.99), seg(0.97, 0.8)] {
+        let d = s.dir.as_dvec3();
+        let perp = s.dir.cross(Vec3::X).normalize();
+        for (t, rho) in [(0.1f64, 0.05f64), (0.25, 0.2), (0.4, 0.1)] {
+            let beta = s.beta_start + (s.beta_end - s.beta_start) * t / 0.5;
+            let cos = 1.0 / (beta * 1.33);
+            let cot = cos / (1.0 - cos * cos).sqrt();
+            let p = s.start + s.dir * (t + rho * cot) as f32 + perp * rho as f32;
+            let exact = connect_segment(&s, 1.33, 450.0, 1.0, p);
+            let (pts, n) = direct_view::connect_axis(&s, |_| d, false, (1.33, 450.0, 1.0), p);
+            match exact {
+                Some(c) => {
+                    assert_eq!(n, 1, "{p:?}");
+                    assert!((pts[0].t - c.t).abs() < 1e-7);
+                    assert!(
+                        (pts[0].photons / c.photons - 1.0).abs() < 1e-5,
+                        "{} {}",
+                        pts[0].photons,
+                        c.photons
+                    );
+                    checked += 1;
+                }
+                None => assert_eq!(n, 0),
+            }
+        }
+    }
+    assert!(checked >= 4, "{checked}");
+    // Through the flat surface z = 0 to receivers in the air: against refracted.rs.
+    let plane = Plane {
+        point: DVec3::ZERO,
+        normal: DVec3::Z,
+    };
+    let s = seg(0.99, 0.99);
+    let d = s.dir.as_dvec3();
+    let mut found = 0;
+    for i in 0..8 {
+        for j in 0..8 {
+            let p = DVec3::new(-0.5 + 0.25 * i as f64, -0.6 + 0.2 * j as f64, 0.3);
+            let want = connect_refracted(&s, 1.33, 1.0, 450.0, 1.0, &plane, p);
+            let (pts, n, failed) =
+                direct_view::connect_refracted_axis(&s, |_| d, (1.33, 1.0, 450.0, 1.0), &plane, p);
+            assert!(!failed && !want.failed);
+            assert_eq!(n, want.count.min(2), "{p:?}");
+            for (got, exact) in pts[..n].iter().zip(&want.points) {
+                assert!(
+                    (got.t - exact.t).abs() < 1e-6,
+                    "{p:?} {} {}",
+                    got.t,
+                    exact.t
+                );
+                let rel = got.photons / exact.photons - 1.0;
+                assert!(rel.abs() < 1e-4, "{p:?}: {rel}");
+                found += 1;
+            }
+        }
+    }
+    assert!(found >= 8, "{found}");
+}

@@ -55,9 +55,9 @@ pub struct EmittingSegment {
     pub beta_start: f64,
     /// beta at the end.
     pub beta_end: f64,
-    /// Projected width of the particle's direction change over the segment, radians: the direct view
-    /// deflects the cone's axis by the physics crate's `cone_spread` with it (zero: a sharp cone).
-    pub spread: f32,
+    /// How the particle scatters along the segment: the direct view spreads the cone's axis by it
+    /// (`Scatter::NONE`: a sharp cone about the segment).
+    pub scatter: slowing::Scatter,
 }
 
 /// The point of a segment that emits toward a receiver at one wavelength.
@@ -301,6 +301,15 @@ impl Connector {
             .map(|s| (s.segment as usize, s.pmf))
     }
 
+    /// The probability that [`Connector::choose`] with the same `weight` chooses segment `i` for `p`.
+    pub fn choose_pmf(&self, p: Vec3, i: usize, weight: impl Fn(usize) -> f64) -> f32 {
+        self.tree.pmf(p, i, |k| {
+            let mut e = SampledSpectrum::zero();
+            e[0] = weight(k) as f32;
+            ([Vec3::ZERO; N_WAVELENGTHS], e)
+        })
+    }
+
     /// The refractive index around segment `i` at `lambda`.
     #[inline]
     pub fn index_n(&self, i: usize, lambda: f64) -> Option<f64> {
@@ -430,7 +439,7 @@ mod tests {
             charge_e: -1.0,
             beta_start,
             beta_end,
-            spread: 0.0,
+            scatter: slowing::Scatter::NONE,
         }
     }
 
