@@ -1,4 +1,5 @@
-//! cornell-beam rendered by the path tracer (connection plus light tracing) and by SPPM's photons,
+//! cornell-beam as it was before its water became a participating medium
+//! (`crates/render/benches/data/cornell-beam-2026-12-16.pbrt`) rendered by the path tracer (connection plus light tracing) and by SPPM's photons,
 //! compared block by block outside the pixels where the camera sees the water block (there the
 //! camera looks through a specular surface at light that needs two or more specular bounces from
 //! the track, which neither the connection nor the light tracer reaches: docs/cherenkov-light.md,
@@ -31,8 +32,9 @@ fn main() {
         args.get(2).copied().unwrap_or(64),
     );
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let text = std::fs::read_to_string(root.join("scenes/cornell-beam.pbrt"))
-        .expect("scenes/cornell-beam.pbrt")
+    let file = root.join("crates/render/benches/data/cornell-beam-2026-12-16.pbrt");
+    let text = std::fs::read_to_string(&file)
+        .expect("crates/render/benches/data/cornell-beam-2026-12-16.pbrt")
         .replace(
             "\"integer xresolution\" [ 256 ] \"integer yresolution\" [ 256 ]",
             &format!("\"integer xresolution\" [ {res} ] \"integer yresolution\" [ {res} ]"),
