@@ -83,8 +83,8 @@ fn main() {
         }
     }
     let (mut inside, mut outside) = ([0.0f64; 2], [0.0f64; 2]);
-    for i in 0..n {
-        let s = if masked[i] { &mut inside } else { &mut outside };
+    for (i, &m) in masked.iter().enumerate() {
+        let s = if m { &mut inside } else { &mut outside };
         s[0] += lum(pt.pixels[i]);
         s[1] += lum(pm.pixels[i]);
     }
