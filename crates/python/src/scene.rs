@@ -35,8 +35,10 @@ const EXAMPLE_NAME: &str = "<built-in example>";
 const TRACKS_SOURCE: &str = "<tracks added from Python>";
 
 /// The overrides a render accepts, by the command's flag names.
-const OVERRIDE_NAMES: [&str; 12] = [
+const OVERRIDE_NAMES: [&str; 14] = [
     "integrator",
+    "cherenkov",
+    "cherenkov_direct",
     "spp",
     "iterations",
     "photons",
@@ -125,6 +127,26 @@ impl Flags {
             let o = &mut f.overrides;
             match key.as_str() {
                 "integrator" => o.integrator = Some(v.extract()?),
+                "cherenkov" => {
+                    let name: String = v.extract()?;
+                    o.cherenkov = Some(
+                        cherenkov_render::integrator::sppm::CherenkovEstimator::parse(&name)
+                            .map_err(|e| PyValueError::new_err(format!("cherenkov: {e}")))?,
+                    );
+                }
+                "cherenkov_direct" => {
+                    // `--cherenkov-direct on|off`, or a bool.
+                    o.cherenkov_direct = Some(match v.extract::<String>() {
+                        Ok(s) if s == "on" => true,
+                        Ok(s) if s == "off" => false,
+                        Ok(s) => {
+                            return Err(PyValueError::new_err(format!(
+                                "cherenkov_direct: expected 'on', 'off' or a bool, found '{s}'"
+                            )))
+                        }
+                        Err(_) => v.is_truthy()?,
+                    });
+                }
                 "spp" => o.spp = Some(count("spp", &v, MAX_PIXEL_SAMPLES.into())? as u32),
                 "iterations" => {
                     o.iterations = Some(count("iterations", &v, MAX_ITERATIONS.into())? as u32)

@@ -144,6 +144,21 @@ def test_options_are_checked_as_the_command_checks_its_flags():
         cherenkov.render(integrator="photon-magic", progress=False)
 
 
+def test_cherenkov_estimator_and_direct_view_options_are_the_commands_flags(cli, tmp_path):
+    flags, options = TINY_SPPM
+    cli("render", *flags, "--cherenkov", "both", "--cherenkov-direct", "off", "-q",
+        "-o", tmp_path / "cli.exr")
+    image, _ = cherenkov.render(progress=False, cherenkov="both", cherenkov_direct="off", **options)
+    pixels, _ = read_exr(tmp_path / "cli.exr")
+    assert same_bits(image, pixels)
+    also, _ = cherenkov.render(progress=False, cherenkov="both", cherenkov_direct=False, **options)
+    assert same_bits(also, pixels)
+    with pytest.raises(ValueError, match="cherenkov"):
+        cherenkov.render(progress=False, cherenkov="magic", **options)
+    with pytest.raises(ValueError, match="cherenkov_direct"):
+        cherenkov.render(progress=False, cherenkov_direct="sometimes", **options)
+
+
 def test_images_written_from_python_are_the_commands_files(tmp_path):
     image, meta = cherenkov.render(resolution=(8, 8), iterations=1, photons=200, progress=False)
     cherenkov.write_image(tmp_path / "a.exr", image, meta)
