@@ -250,6 +250,14 @@ impl Scene {
         }
         let settings = RenderSettings::from_scene(&scene, &flags.overrides).map_err(scene_error)?;
         warnings.extend(settings.warnings.iter().cloned());
+        if let Some(t) = &scene.film.time {
+            // Not silent: the module renders the steady image of a time-resolved film.
+            warnings.push(format!(
+                "the film has {} time bins (docs/transient.md), which the Python module does not \
+                 render yet: this is the steady image; `cherenkov render` writes the frames",
+                t.bins
+            ));
+        }
         let integrator = settings.integrator.name();
         if partial_mode && integrator != "sppm" {
             return Err(scene_error(

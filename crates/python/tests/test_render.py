@@ -159,6 +159,16 @@ def test_cherenkov_estimator_and_direct_view_options_are_the_commands_flags(cli,
         cherenkov.render(progress=False, cherenkov_direct="sometimes", **options)
 
 
+def test_a_time_resolved_film_is_rendered_steady_with_a_warning(tmp_path):
+    scene = tmp_path / "timed.pbrt"
+    scene.write_text(PATH_SCENE.replace(
+        'Film "rgb"', 'Film "rgb" "float timestart" [ 0 ] "float timebin" [ 0.1 ] "integer timebins" [ 4 ]'
+    ).replace('Integrator "path"', 'Integrator "sppm"').replace('"integer maxdepth" [ 3 ]', ''))
+    with pytest.warns(cherenkov.CherenkovWarning, match="time bins"):
+        image, _ = cherenkov.render(scene, iterations=1, photons=500, progress=False)
+    assert image.shape == (12, 16, 3)
+
+
 def test_images_written_from_python_are_the_commands_files(tmp_path):
     image, meta = cherenkov.render(resolution=(8, 8), iterations=1, photons=200, progress=False)
     cherenkov.write_image(tmp_path / "a.exr", image, meta)
