@@ -43,7 +43,7 @@
 //! in chunk order.
 
 use super::connection::{connect_segment, ConePoint, Connector, EmittingSegment};
-use super::refracted::Plane;
+use super::refracted::{illinois, Plane};
 use super::slowing;
 use crate::sampler::Sampler;
 use crate::scene::RenderScene;
@@ -384,45 +384,6 @@ pub fn connect_refracted_axis(
         prev = (t, ct);
     }
     out
-}
-
-/// The root of `f` bracketed by (a, f(a)) and (b, f(b)) by the Illinois method.
-fn illinois(f: &impl Fn(f64) -> f64, a: (f64, f64), b: (f64, f64), tol: f64) -> f64 {
-    let ((mut lo, mut flo), (mut hi, mut fhi)) = (a, b);
-    if flo == 0.0 {
-        return lo;
-    }
-    if fhi == 0.0 {
-        return hi;
-    }
-    let mut side = 0;
-    let mut root = 0.5 * (lo + hi);
-    for _ in 0..100 {
-        root = (lo * fhi - hi * flo) / (fhi - flo);
-        if !(root > lo.min(hi) && root < lo.max(hi)) {
-            root = 0.5 * (lo + hi);
-        }
-        let fr = f(root);
-        if fr == 0.0 || (hi - lo).abs() <= tol {
-            break;
-        }
-        if (fr <= 0.0) == (fhi <= 0.0) {
-            hi = root;
-            fhi = fr;
-            if side == 1 {
-                flo *= 0.5;
-            }
-            side = 1;
-        } else {
-            lo = root;
-            flo = fr;
-            if side == -1 {
-                fhi *= 0.5;
-            }
-            side = -1;
-        }
-    }
-    root
 }
 
 /// The connections of segment `i` of `c` to `p` at the carried wavelengths of `w` with the bridge

@@ -31,9 +31,9 @@
 
 use crate::distribution::Distribution1D;
 use crate::light::Light;
-use crate::medium::{sample_interaction, MediumEvent, PathWeights, VACUUM};
+use crate::medium::{sample_interaction, Crossing, MediumEvent, PathWeights, VACUUM};
 use crate::sampler::Sampler;
-use crate::scene::{RenderScene, MAX_INTERFACE_CROSSINGS};
+use crate::scene::RenderScene;
 use cherenkov_core::math::Vec3;
 use cherenkov_core::ray::{spawn_ray, spawn_ray_to, Ray};
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
@@ -174,7 +174,7 @@ fn trace(
         pw.beta[i] = 0.0;
     }
     let flux = |pw: &PathWeights| pw.beta / pw.r_u[0];
-    let at = Camera {
+    let at = Pinhole {
         p: scene.camera.position(),
         w: &w,
         bounds,
@@ -239,14 +239,10 @@ fn trace(
         let Some(hit) = hit else {
             return;
         };
-        if scene.is_boundary(&hit) {
-            crossings += 1;
-            if crossings > MAX_INTERFACE_CROSSINGS {
-                return;
-            }
-            medium = scene.medium_after(&hit, ray.d, medium);
-            ray = spawn_ray(hit.p, hit.ng, ray.d);
-            continue;
+        match scene.cross_boundary(&hit, &mut ray, &mut medium, &mut crossings) {
+            Crossing::Passed => continue,
+            Crossing::TooMany => return,
+            Crossing::Surface => {}
         }
         vertices += 1;
         let wi = -ray.d.normalize();
@@ -315,13 +311,13 @@ fn roulette(pw: &mut PathWeights, before: f32, sampler: &mut Sampler) -> bool {
 }
 
 /// The pinhole that photons connect to, with the pass's wavelengths and the film's pixels.
-struct Camera<'a> {
+struct Pinhole<'a> {
     p: Vec3,
     w: &'a SampledWavelengths,
     bounds: PixelBounds,
 }
 
-impl Camera<'_> {
+impl Pinhole<'_> {
     /// Connects a non-specular vertex (point, geometric normal (zero in a medium), the medium the
     /// leg to the camera leaves into) of photon flux `flux`, scattering `f` toward the camera, and
     /// pushes the pixel value beta f / d^2 T dA_raster/d(omega) if the camera sees the point.

@@ -210,37 +210,7 @@ pub fn connect_refracted(
         let ct = c(t);
         let bracket = (prev_c <= 0.0) != (ct <= 0.0) || ct == 0.0;
         if bracket && prev_c.is_finite() && ct.is_finite() && out.count < MAX_POINTS {
-            // Illinois regula falsi on [prev_t, t].
-            let (mut lo, mut flo, mut hi, mut fhi) = (prev_t, prev_c, t, ct);
-            let mut side = 0;
-            let mut root = if ct == 0.0 { t } else { 0.5 * (lo + hi) };
-            if ct != 0.0 {
-                for _ in 0..100 {
-                    root = (lo * fhi - hi * flo) / (fhi - flo);
-                    if !(root > lo.min(hi) && root < lo.max(hi)) {
-                        root = 0.5 * (lo + hi);
-                    }
-                    let fr = c(root);
-                    if fr == 0.0 || (hi - lo).abs() <= 1e-14 * (1.0 + len) {
-                        break;
-                    }
-                    if (fr <= 0.0) == (fhi <= 0.0) {
-                        hi = root;
-                        fhi = fr;
-                        if side == 1 {
-                            flo *= 0.5;
-                        }
-                        side = 1;
-                    } else {
-                        lo = root;
-                        flo = fr;
-                        if side == -1 {
-                            fhi *= 0.5;
-                        }
-                        side = -1;
-                    }
-                }
-            }
+            let root = illinois(&c, (prev_t, prev_c), (t, ct), 1e-14 * (1.0 + len));
             match refine(root, x_at, d, b1, b2, cos, sin, q0, nrm, n1, n2, p, scale) {
                 Some(mut pt) => {
                     pt.photons *= per_unit;
@@ -322,4 +292,43 @@ fn refine(
         transmittance,
         photons: transmittance / (2.0 * std::f64::consts::PI * det),
     })
+}
+
+/// The root of `f` bracketed by (a, f(a)) and (b, f(b)) by the Illinois method.
+pub(super) fn illinois(f: &impl Fn(f64) -> f64, a: (f64, f64), b: (f64, f64), tol: f64) -> f64 {
+    let ((mut lo, mut flo), (mut hi, mut fhi)) = (a, b);
+    if flo == 0.0 {
+        return lo;
+    }
+    if fhi == 0.0 {
+        return hi;
+    }
+    let mut side = 0;
+    let mut root = 0.5 * (lo + hi);
+    for _ in 0..100 {
+        root = (lo * fhi - hi * flo) / (fhi - flo);
+        if !(root > lo.min(hi) && root < lo.max(hi)) {
+            root = 0.5 * (lo + hi);
+        }
+        let fr = f(root);
+        if fr == 0.0 || (hi - lo).abs() <= tol {
+            break;
+        }
+        if (fr <= 0.0) == (fhi <= 0.0) {
+            hi = root;
+            fhi = fr;
+            if side == 1 {
+                flo *= 0.5;
+            }
+            side = 1;
+        } else {
+            lo = root;
+            flo = fr;
+            if side == -1 {
+                fhi *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    root
 }

@@ -12,11 +12,11 @@ use super::path::PathStats;
 use crate::light::sampling::{connect, Legs, Receiver, ShadingPoint};
 use crate::light::{Light, LightContext};
 use crate::medium::{
-    mis_mean, sample_interaction, transmittance, MediumEvent, MediumId, PathWeights, PhaseFunction,
-    ShadowWeights,
+    mis_mean, sample_interaction, transmittance, Crossing, MediumEvent, MediumId, PathWeights,
+    PhaseFunction, ShadowWeights,
 };
 use crate::sampler::Sampler;
-use crate::scene::{RenderScene, MAX_INTERFACE_CROSSINGS};
+use crate::scene::RenderScene;
 use cherenkov_core::interaction::NONE;
 use cherenkov_core::math::Vec3;
 use cherenkov_core::ray::{spawn_ray, Ray};
@@ -93,14 +93,10 @@ pub fn li(
             l += escaped(scene, ray.d, w, &pw, &prev, depth);
             break;
         };
-        if scene.is_boundary(&hit) {
-            crossings += 1;
-            if crossings > MAX_INTERFACE_CROSSINGS {
-                break;
-            }
-            medium = scene.medium_after(&hit, ray.d, medium);
-            ray = spawn_ray(hit.p, hit.ng, ray.d);
-            continue;
+        match scene.cross_boundary(&hit, &mut ray, &mut medium, &mut crossings) {
+            Crossing::Passed => continue,
+            Crossing::TooMany => break,
+            Crossing::Surface => {}
         }
         l += emitted(scene, &hit, -ray.d.normalize(), w, &pw, &prev, depth);
         if depth == max_depth {

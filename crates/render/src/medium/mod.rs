@@ -34,7 +34,7 @@ pub use build::build_media;
 pub use grid::GridMedium;
 pub use homogeneous::HomogeneousMedium;
 pub use phase::{PhaseFunction, PhaseSample};
-pub use scene_media::MediumInterface;
+pub use scene_media::{Crossing, MediumInterface};
 
 use crate::sampler::Sampler;
 use cherenkov_core::interaction::NONE;

@@ -7,12 +7,22 @@ use crate::sampler::Sampler;
 use crate::scene::{RenderScene, MAX_INTERFACE_CROSSINGS};
 use cherenkov_core::interaction::NONE;
 use cherenkov_core::math::Vec3;
-use cherenkov_core::ray::spawn_ray_to;
+use cherenkov_core::ray::{spawn_ray, spawn_ray_to, Ray};
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
 use cherenkov_core::SurfaceHit;
 use cherenkov_geometry::Geometry;
 use cherenkov_scene::Scene;
 
+/// What [`RenderScene::cross_boundary`] found at a hit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Crossing {
+    /// A boundary: the ray continues past it, in the medium beyond.
+    Passed,
+    /// A boundary, but the path has crossed too many: end it.
+    TooMany,
+    /// A real surface: scatter there.
+    Surface,
+}
 /// The media on the two sides of a surface: `inside` is behind the geometric normal, `outside` in
 /// front of it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -127,6 +137,30 @@ impl RenderScene {
     #[inline]
     pub fn is_boundary(&self, hit: &SurfaceHit) -> bool {
         hit.material == NONE || self.materials.is_interface(hit.material)
+    }
+
+    /// For a path that carries its medium: if `hit` (of `ray`) is only a boundary, moves `ray` past
+    /// it into the medium beyond and counts the crossing ([`Crossing::Passed`], or
+    /// [`Crossing::TooMany`] past [`MAX_INTERFACE_CROSSINGS`]); a real surface is
+    /// [`Crossing::Surface`] and changes nothing.
+    #[inline]
+    pub fn cross_boundary(
+        &self,
+        hit: &SurfaceHit,
+        ray: &mut Ray,
+        medium: &mut MediumId,
+        crossings: &mut u32,
+    ) -> Crossing {
+        if !self.is_boundary(hit) {
+            return Crossing::Surface;
+        }
+        *crossings += 1;
+        if *crossings > MAX_INTERFACE_CROSSINGS {
+            return Crossing::TooMany;
+        }
+        *medium = self.medium_after(hit, ray.d, *medium);
+        *ray = spawn_ray(hit.p, hit.ng, ray.d);
+        Crossing::Passed
     }
 
     /// Transmittance of the shadow ray from `p` (geometric normal `ng`, zero for a point in a

@@ -33,7 +33,8 @@ use super::{Iteration, CAMERA_STREAM, PHOTON_STREAM};
 use crate::light::sampling::{emitted_at_hit, BsdfRay, ShadingPoint};
 use crate::light::{Light, LightSampler};
 use crate::medium::{
-    sample_interaction, transmittance, Medium, MediumEvent, MediumId, PathWeights, ShadowWeights,
+    sample_interaction, transmittance, Crossing, Medium, MediumEvent, MediumId, PathWeights,
+    ShadowWeights,
 };
 use crate::sampler::Sampler;
 use crate::scene::{RenderScene, MAX_INTERFACE_CROSSINGS};
@@ -335,14 +336,10 @@ fn camera_path(
             }
             break;
         };
-        if scene.is_boundary(&hit) {
-            crossings += 1;
-            if crossings > MAX_INTERFACE_CROSSINGS {
-                break;
-            }
-            medium = scene.medium_after(&hit, ray.d, medium);
-            ray = spawn_ray(hit.p, hit.ng, ray.d);
-            continue;
+        match scene.cross_boundary(&hit, &mut ray, &mut medium, &mut crossings) {
+            Crossing::Passed => continue,
+            Crossing::TooMany => break,
+            Crossing::Surface => {}
         }
         let wo = -ray.d.normalize();
         if hit.light != NONE && specular {
@@ -667,14 +664,10 @@ fn trace_photons(
             }
             if next.is_none() {
                 let Some(hit) = hit else { break };
-                if scene.is_boundary(&hit) {
-                    crossings += 1;
-                    if crossings > MAX_INTERFACE_CROSSINGS {
-                        break;
-                    }
-                    medium = scene.medium_after(&hit, ray.d, medium);
-                    ray = spawn_ray(hit.p, hit.ng, ray.d);
-                    continue;
+                match scene.cross_boundary(&hit, &mut ray, &mut medium, &mut crossings) {
+                    Crossing::Passed => continue,
+                    Crossing::TooMany => break,
+                    Crossing::Surface => {}
                 }
                 vertices += 1;
                 let wi = -ray.d.normalize();
