@@ -71,6 +71,26 @@ impl Geometry {
         })
     }
 
+    /// Closest hit in `(0, ray.t_max)` among the listed world primitives only, tested one by one
+    /// (no BVH): for a few primitives, such as a scene's emitters, much cheaper than [`intersect`]
+    /// (Self::intersect), and with it an [`occluded`](Self::occluded) query up to the hit answers
+    /// "does this ray reach an emitter first" without a full closest-hit query.
+    pub fn intersect_among(&self, ray: &Ray, prims: &[u32]) -> Option<SurfaceHit> {
+        let r = TraversalRay::new(ray.o, ray.d);
+        if !r.is_valid() || !(ray.t_max > 0.0) {
+            return None;
+        }
+        let mut t_max = ray.t_max;
+        let mut rec = HitRec::default();
+        let mut hit = false;
+        for &prim in prims {
+            if let Some(&item) = self.prim_items.get(prim as usize) {
+                hit |= self.world.hit(item, &r, &mut t_max, &mut rec);
+            }
+        }
+        hit.then(|| self.surface_hit(&rec))
+    }
+
     /// Closest hit found by testing every primitive (no BVH): the reference the BVH is tested
     /// against. Slow; not for rendering.
     pub fn intersect_brute_force(&self, ray: &Ray) -> Option<SurfaceHit> {

@@ -170,7 +170,13 @@ impl PrimSet {
     /// Tests item `i` (leaf order) unless it is an instance; records a hit closer than `*t_max`.
     #[inline(always)]
     pub fn hit_item(&self, i: u32, r: &TraversalRay, t_max: &mut f32, rec: &mut HitRec) -> bool {
-        match self.items[i as usize] {
+        self.hit(self.items[i as usize], r, t_max, rec)
+    }
+
+    /// Tests one item unless it is an instance; records a hit closer than `*t_max`.
+    #[inline(always)]
+    pub fn hit(&self, item: Item, r: &TraversalRay, t_max: &mut f32, rec: &mut HitRec) -> bool {
+        match item {
             Item::Tri(k, v) => {
                 let [p0, p1, p2] = self.tri_p[k as usize];
                 match triangle::intersect(r, p0, p1, p2, *t_max) {

@@ -197,3 +197,38 @@ fn empty_scene() {
     assert!(g.intersect(&Ray::new(Vec3::ZERO, Vec3::X)).is_none());
     assert!(!g.occluded(&Ray::new(Vec3::ZERO, Vec3::X)));
 }
+
+#[test]
+fn intersect_among_finds_the_closest_listed_primitive() {
+    let sc = random_scene(5);
+    let g = Geometry::from_scene(&sc).unwrap();
+    // Every 7th world primitive (triangles and quadrics).
+    let listed: Vec<u32> = (0..g.primitive_count() as u32).step_by(7).collect();
+    let mut r = Pcg32::new(5, 3);
+    let (lo, hi) = g.bounds();
+    let (mut agreed, mut behind) = (0, 0);
+    for k in 0..4000 {
+        let o = lo + (hi - lo) * (rnd3(&mut r) * 1.4 - 0.2);
+        let d = sample_uniform_sphere(Vec2::new(r.next_f32(), r.next_f32()));
+        let ray = Ray::new(o, d);
+        let a = g.intersect_among(&ray, &listed);
+        let b = g.intersect(&ray);
+        if let Some(a) = a {
+            assert!(listed.contains(&a.prim), "ray {k}: {} not listed", a.prim);
+            let b = b.expect("a listed hit is a hit");
+            assert!(a.t >= b.t, "ray {k}");
+            if a.t > b.t {
+                behind += 1;
+            }
+        }
+        if let Some(b) = b {
+            if listed.contains(&b.prim) {
+                let a = a.expect("the closest hit is listed");
+                assert_eq!(a.t, b.t, "ray {k}");
+                agreed += 1;
+            }
+        }
+    }
+    assert!(agreed > 20 && behind > 10, "{agreed} {behind}");
+    assert!(g.intersect_among(&Ray::new(lo, hi - lo), &[]).is_none());
+}

@@ -29,6 +29,21 @@ use cherenkov_shading::texture::TexInput;
 use cherenkov_shading::{Materials, Spectrum, SpectrumUsage};
 use std::path::Path;
 
+/// Most area-light primitives [`RenderScene::reach_light`] tests one by one; scenes with more
+/// (emissive meshes) take the closest-hit query.
+const MAX_LISTED_EMITTERS: usize = 16;
+
+/// What a ray reaches first of the scene's light ([`RenderScene::reach_light`]).
+#[derive(Clone, Copy, Debug)]
+pub enum LightReached {
+    /// An area light's primitive, with nothing in the way.
+    Emitter(SurfaceHit),
+    /// Nothing in the way: the ray leaves the scene (towards its infinite lights).
+    Escapes,
+    /// Something that does not emit, or nothing at all in a scene without infinite lights.
+    Nothing,
+}
+
 /// Everything the integrators need, built once per render.
 pub struct RenderScene {
     /// Ray queries.
@@ -64,6 +79,10 @@ pub struct RenderScene {
     /// Alpha cut-outs: per world primitive, an index into `alpha_inputs` (or `NONE`); empty when no
     /// shape has alpha.
     prim_alpha: Vec<u32>,
+    /// The primitives of the area lights when they are few and the scene has neither cut-outs nor
+    /// interfaces: then a ray contributes emission only if it reaches one of them first, which
+    /// [`RenderScene::reach_light`] answers without a full closest-hit query.
+    few_emitters: Option<Box<[u32]>>,
     alpha_inputs: Vec<TexInput>,
     /// Some shape is only a boundary between media (`interface`, pbrt-v3's `Material ""`): rays pass
     /// through it, shadow rays included.
@@ -137,6 +156,35 @@ impl RenderScene {
             return self.geometry.occluded(ray);
         }
         self.intersect(ray).is_some()
+    }
+
+    /// What `ray` first reaches of the scene's light, if the scene's area lights are few: an emitter
+    /// with nothing before it, the sky (nothing in the way, and the scene has infinite lights), or
+    /// nothing that emits. `None` when the scene has too many emitters (or cut-outs, or
+    /// interfaces) for this shortcut: then ask [`intersect_surface`](Self::intersect_surface). The
+    /// emitters are tested one by one, and only when one is hit does an any-hit query check the way
+    /// to it, so a ray that can only contribute by reaching a light (the BSDF-sampled ray of
+    /// next-event estimation) costs no closest-hit query.
+    #[inline]
+    pub fn reach_light(&self, ray: &Ray) -> Option<LightReached> {
+        let emitters = self.few_emitters.as_deref()?;
+        Some(match self.geometry.intersect_among(ray, emitters) {
+            Some(hit) => {
+                let before = Ray {
+                    t_max: hit.t * (1.0 - 1e-4),
+                    ..*ray
+                };
+                if self.geometry.occluded(&before) {
+                    LightReached::Nothing
+                } else {
+                    LightReached::Emitter(hit)
+                }
+            }
+            None if !self.infinite_lights.is_empty() && !self.geometry.occluded(ray) => {
+                LightReached::Escapes
+            }
+            None => LightReached::Nothing,
+        })
     }
 
     /// Closest hit along `ray` that scatters: interfaces (surfaces that only bound media) are passed
@@ -409,6 +457,16 @@ impl RenderScene {
         let media = build_media(scene, &mut warnings)?;
         let prim_media = interface_table(scene, &geometry);
         let camera_medium = scene.camera_medium.unwrap_or(VACUUM);
+        let emitters: Box<[u32]> = lights
+            .iter()
+            .filter_map(|l| match l {
+                Light::Area(a) => Some(a.prim),
+                _ => None,
+            })
+            .collect();
+        let few_emitters =
+            (emitters.len() <= MAX_LISTED_EMITTERS && prim_alpha.is_empty() && !has_interfaces)
+                .then_some(emitters);
         let camera = Camera::from_scene(&scene.camera, &scene.film)?;
         let filter = Filter::from_desc(&scene.filter);
         let mut built = RenderScene {
@@ -427,6 +485,7 @@ impl RenderScene {
             scene_radius,
             warnings,
             prim_alpha,
+            few_emitters,
             alpha_inputs,
             has_interfaces,
             media,

@@ -14,7 +14,7 @@ use crate::cherenkov::Connector;
 use crate::distribution::Distribution1D;
 use crate::medium::PhaseFunction;
 use crate::sampler::Sampler;
-use crate::scene::RenderScene;
+use crate::scene::{LightReached, RenderScene};
 use cherenkov_core::interaction::NONE;
 use cherenkov_core::math::{Vec2, Vec3};
 use cherenkov_core::ray::{spawn_ray, spawn_ray_to};
@@ -722,7 +722,20 @@ pub fn estimate_direct(
         },
         specular: bs.flags.is_specular(),
     };
-    match scene.intersect_surface(&spawn_ray(sp.hit.p, sp.hit.ng, bs.wi)) {
+    // Only an emitter reached first or an escape contributes: with few emitters that is asked
+    // without a closest-hit query (RenderScene::reach_light).
+    let bsdf_ray = spawn_ray(sp.hit.p, sp.hit.ng, bs.wi);
+    let (hit, escapes) = match scene.reach_light(&bsdf_ray) {
+        Some(LightReached::Emitter(hit)) => (Some(hit), false),
+        Some(LightReached::Escapes) => (None, true),
+        Some(LightReached::Nothing) => (None, false),
+        None => {
+            let hit = scene.intersect_surface(&bsdf_ray);
+            let escapes = hit.is_none();
+            (hit, escapes)
+        }
+    };
+    match hit {
         Some(lh) => {
             if let Some((le, weight)) =
                 emitted_at_hit_from(scene, light_sampler, &lh, -bs.wi, w, &ray)
@@ -730,11 +743,12 @@ pub fn estimate_direct(
                 ld += f * le * weight;
             }
         }
-        None => {
+        None if escapes => {
             for (le, weight) in escaped_from(scene, light_sampler, bs.wi, w, &ray) {
                 ld += f * le * weight;
             }
         }
+        None => {}
     }
     ld
 }
