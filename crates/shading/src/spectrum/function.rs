@@ -4,7 +4,7 @@
 
 use super::cie::{CIE_LAMBDA_MAX, CIE_LAMBDA_MIN};
 use super::glass::{named_glass, Sellmeier};
-use super::illuminant::{d65, illuminant_a, luminance_of};
+use super::illuminant::{d65, d65_raw, d65_scale, illuminant_a, luminance_of};
 use super::metals_data::*;
 use super::rgb2spec::{fit_rgb_cached, SigmoidPolynomial};
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
@@ -238,15 +238,23 @@ impl Spectrum {
     }
 
     /// Values at the path's wavelengths.
+    /// One match, then the wavelengths in a loop the compiler can vectorise (the RGB kinds are
+    /// what every reflectance and light of a pbrt scene is, sampled at every hit).
+    #[inline]
     pub fn sample(&self, w: &SampledWavelengths) -> SampledSpectrum {
-        if let Spectrum::Constant(c) = self {
-            return SampledSpectrum::splat(*c);
-        }
-        let mut s = [0.0; N_WAVELENGTHS];
-        for (si, &l) in s.iter_mut().zip(&w.lambda) {
-            *si = self.eval(l);
-        }
-        SampledSpectrum(s)
+        let l = &w.lambda;
+        SampledSpectrum(match self {
+            Spectrum::Constant(c) => [*c; N_WAVELENGTHS],
+            Spectrum::RgbAlbedo(p) => std::array::from_fn(|i| p.eval(l[i])),
+            Spectrum::RgbUnbounded { poly, scale } => {
+                std::array::from_fn(|i| scale * poly.eval(l[i]))
+            }
+            Spectrum::RgbIlluminant { poly, scale } => {
+                let ds = d65_scale();
+                std::array::from_fn(|i| scale * poly.eval(l[i]) * (d65_raw(l[i]) * ds))
+            }
+            _ => std::array::from_fn(|i| self.eval(l[i])),
+        })
     }
 
     /// Mean value over 360-830 nm (1 nm steps).

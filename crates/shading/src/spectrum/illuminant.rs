@@ -36,7 +36,8 @@ pub fn luminance_of(f: impl Fn(f32) -> f32) -> f32 {
     (y / CIE_Y_INTEGRAL as f64) as f32
 }
 
-fn d65_scale() -> f32 {
+/// 1 / Y of the raw D65 table: [`d65`] is `d65_raw` times this.
+pub fn d65_scale() -> f32 {
     static S: OnceLock<f32> = OnceLock::new();
     *S.get_or_init(|| 1.0 / luminance_of(d65_raw))
 }

@@ -7,11 +7,13 @@ use crate::integrator::grid::VisiblePointGrid;
 use crate::light::sampling::{connect_cherenkov, estimate_direct, ShadingPoint};
 use crate::light::Light;
 use crate::sampler::Sampler;
+use crate::scene::RenderScene;
 use cherenkov_core::interaction::NONE;
 use cherenkov_core::math::{Vec2, Vec3};
 use cherenkov_core::ray::{spawn_ray, Ray};
 use cherenkov_core::rng::hash_key;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
+use cherenkov_core::SurfaceHit;
 use cherenkov_film::PixelBounds;
 use cherenkov_shading::{Bsdf, TransportMode};
 use rayon::prelude::*;
@@ -20,20 +22,71 @@ use rayon::prelude::*;
 /// few dozen pixels keep rayon's scheduling cost small. Any value gives the same image.
 const CAMERA_PIXELS_PER_TASK: usize = 64;
 
-/// A camera path's first non-specular vertex.
+/// A camera path's first non-specular vertex. Its BSDF is not stored (at 280 bytes it was most of the
+/// visible point, and most visible points are Lambertian, whose value the key holds): the hit and the
+/// material's random number are, and [`VisiblePoint::bsdf`] makes the same BSDF again where a photon
+/// needs the general evaluation.
 #[derive(Clone, Debug)]
 pub(super) struct VisiblePoint {
-    pub(super) p: Vec3,
+    /// The surface hit the BSDF was made at.
+    pub(super) hit: SurfaceHit,
     /// Geometric normal facing the camera side.
     pub(super) n_face: Vec3,
     pub(super) wo: Vec3,
-    pub(super) bsdf: Bsdf,
     pub(super) beta: SampledSpectrum,
+    /// What the key needs of the BSDF: its Lambertian value and shading normal, if it is one.
+    lambert: Option<(SampledSpectrum, Vec3)>,
+    /// The BSDF's geometric normal is not perpendicular to `wo`.
+    wo_off_plane: bool,
+    /// The BSDF transmits.
+    transmits: bool,
+    /// The random number the material was evaluated with.
+    u_mat: f32,
     /// Camera-path vertex index of this point (1 = first hit).
     pub(super) depth: u32,
     /// Travel time of the camera sub-path from the point to the camera, ns (transient renders;
     /// 0 otherwise).
     pub(super) time: f32,
+}
+
+impl VisiblePoint {
+    /// The visible point at `hit`, where the camera path arrived from `wo` with throughput `beta`
+    /// and the material made `bsdf` with random number `u_mat`.
+    pub(super) fn new(
+        hit: &SurfaceHit,
+        (bsdf, u_mat): (&Bsdf, f32),
+        wo: Vec3,
+        beta: SampledSpectrum,
+        depth: u32,
+        time: f32,
+    ) -> Self {
+        let n_face = if hit.ng.dot(wo) >= 0.0 {
+            hit.ng
+        } else {
+            -hit.ng
+        };
+        VisiblePoint {
+            hit: *hit,
+            n_face,
+            wo,
+            beta,
+            lambert: bsdf.lambertian(),
+            wo_off_plane: bsdf.geometric_normal().dot(wo) != 0.0,
+            transmits: bsdf.flags().is_transmissive(),
+            u_mat,
+            depth,
+            time,
+        }
+    }
+
+    /// The point's BSDF at the iteration's wavelengths `w`: the one the camera pass made (the
+    /// material is a pure function of the hit, the wavelengths and `u_mat`).
+    pub(super) fn bsdf(&self, scene: &RenderScene, w: &SampledWavelengths) -> Bsdf {
+        let mut wl = *w;
+        scene
+            .materials
+            .bsdf(self.hit.material, &self.hit, &mut wl, self.u_mat)
+    }
 }
 
 /// What a photon needs to know of a visible point before evaluating its BSDF: compact (64 bytes), so
@@ -122,20 +175,18 @@ const KEY_PIXELS_PER_TASK: usize = 1024;
 
 /// The key of visible point `v` with squared search radius `r2`.
 fn key_of(v: &VisiblePoint, r2: f32) -> VisiblePointKey {
-    let lambert = v.bsdf.lambertian();
-    let (f, ns) = lambert.unwrap_or((SampledSpectrum::zero(), Vec3::ZERO));
+    let (f, ns) = v.lambert.unwrap_or((SampledSpectrum::zero(), Vec3::ZERO));
     // Lambertian only if the shading normal's and the geometric normal's sides agree
     // for wo (otherwise the general path decides).
     let ns_face = if ns.dot(v.wo) >= 0.0 { ns } else { -ns };
-    let lambertian = lambert.is_some() && v.bsdf.geometric_normal().dot(v.wo) != 0.0;
     VisiblePointKey {
-        p: v.p,
+        p: v.hit.p,
         r2,
         n_face: v.n_face,
         depth: v.depth,
         ns_face,
-        lambertian,
-        transmits: v.bsdf.flags().is_transmissive(),
+        lambertian: v.lambert.is_some() && v.wo_off_plane,
+        transmits: v.transmits,
         f,
     }
 }
@@ -309,24 +360,9 @@ fn camera_path(
             }
         }
         if !sharp && bsdf.flags().has_non_specular() {
-            let n_face = if hit.ng.dot(wo) >= 0.0 {
-                hit.ng
-            } else {
-                -hit.ng
-            };
-            return (
-                ld,
-                rgb,
-                Some(VisiblePoint {
-                    p: hit.p,
-                    n_face,
-                    wo,
-                    bsdf,
-                    beta,
-                    depth,
-                    time: clock.map_or(0.0, |c| c.t as f32),
-                }),
-            );
+            let time = clock.map_or(0.0, |c| c.t as f32);
+            let vp = VisiblePoint::new(&hit, (&bsdf, u), wo, beta, depth, time);
+            return (ld, rgb, Some(vp));
         }
         let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
         let Some(bs) = bsdf.sample_f(wo, uc, u2, TransportMode::Radiance) else {

@@ -120,7 +120,7 @@ fn trace_photons(
             // specular surface (glass, a mirror) is not light arriving at any of them, even within
             // the radius of one (a water surface 2 mm above a floor counted its photons on the floor).
             if (hits >= first_deposit || near_first) && bsdf.flags().has_non_specular() {
-                deposit(settings.max_depth, vis, &hit, wi, hits, flux, deposits);
+                deposit(ctx, vis, &hit, wi, hits, flux, deposits);
                 if let Some(c) = &clock {
                     times.resize(deposits.len(), c.t as f32);
                 }
@@ -161,7 +161,7 @@ fn trace_photons(
 /// `hit` as its `hits`-th hit, at every visible point whose search sphere holds the hit.
 #[inline]
 pub(super) fn deposit(
-    max_depth: u32,
+    ctx: &Iteration,
     vis: &VisiblePoints,
     hit: &SurfaceHit,
     wi: Vec3,
@@ -170,6 +170,7 @@ pub(super) fn deposit(
     deposits: &mut Vec<(u32, SampledSpectrum)>,
 ) {
     let (vps, grid, keys, spheres) = (&vis.vps, &vis.grid, &vis.keys, &vis.spheres);
+    let max_depth = ctx.settings.max_depth;
     let n_face = if hit.ng.dot(wi) >= 0.0 {
         hit.ng
     } else {
@@ -195,7 +196,8 @@ pub(super) fn deposit(
             }
         } else {
             let Some(vp) = &vps[v as usize] else { continue };
-            vp.bsdf.f(vp.wo, wi, TransportMode::Radiance)
+            vp.bsdf(ctx.scene, ctx.w)
+                .f(vp.wo, wi, TransportMode::Radiance)
         };
         if !f.is_black() {
             deposits.push((v, flux * f));

@@ -366,23 +366,8 @@ fn camera_path(
             ld += beta * direct_light(scene, &sp, medium, w, &mut sampler);
         } else if bsdf.flags().has_non_specular() {
             ld += beta * direct_light(scene, &sp, medium, w, &mut sampler);
-            let n_face = if hit.ng.dot(wo) >= 0.0 {
-                hit.ng
-            } else {
-                -hit.ng
-            };
-            return (
-                ld,
-                Some(VisiblePoint {
-                    p: hit.p,
-                    n_face,
-                    wo,
-                    bsdf,
-                    beta,
-                    depth,
-                    time: 0.0,
-                }),
-            );
+            let vp = VisiblePoint::new(&hit, (&bsdf, u), wo, beta, depth, 0.0);
+            return (ld, Some(vp));
         }
         let (uc, u2) = (sampler.get_1d(), sampler.get_2d());
         let Some(bs) = bsdf.sample_f(wo, uc, u2, TransportMode::Radiance) else {
@@ -677,7 +662,7 @@ fn trace_photons(
                 let u = sampler.get_1d();
                 let bsdf = bsdf_at(scene, &hit, w, &mut single, &mut pw.beta, u);
                 if vertices >= first_deposit && bsdf.flags().has_non_specular() {
-                    deposit(settings.max_depth, vis, &hit, wi, vertices, phi, deposits);
+                    deposit(ctx, vis, &hit, wi, vertices, phi, deposits);
                 }
                 if vertices >= settings.max_depth {
                     break;
