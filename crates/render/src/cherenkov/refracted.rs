@@ -100,13 +100,19 @@ pub fn snell_point(x: DVec3, p: DVec3, q0: DVec3, nrm: DVec3, n1: f64, n2: f64) 
         return fx;
     }
     let e = dv / dist;
-    let g = |u: f64| {
-        n2 * u / (u * u + hx * hx).sqrt() - n1 * (dist - u) / ((dist - u).powi(2) + hp * hp).sqrt()
+    // g(u) (Snell's law's residual along the plane) and its derivative, sharing the two square
+    // roots: d/du of u / sqrt(u^2 + h^2) is h^2 / sqrt(u^2 + h^2)^3.
+    let g_dg = |u: f64| {
+        let (a, b) = (u * u + hx * hx, (dist - u).powi(2) + hp * hp);
+        let (sa, sb) = (a.sqrt(), b.sqrt());
+        let g = n2 * u / sa - n1 * (dist - u) / sb;
+        let dg = n2 * hx * hx / (a * sa) + n1 * hp * hp / (b * sb);
+        (g, dg)
     };
     let (mut lo, mut hi) = (0.0, dist);
     let mut u = dist * hx / (hx + hp);
     for _ in 0..100 {
-        let gu = g(u);
+        let (gu, dg) = g_dg(u);
         if gu < 0.0 {
             lo = u;
         } else {
@@ -115,8 +121,6 @@ pub fn snell_point(x: DVec3, p: DVec3, q0: DVec3, nrm: DVec3, n1: f64, n2: f64) 
         if gu == 0.0 || hi - lo <= 1e-15 * dist {
             break;
         }
-        let dg = n2 * hx * hx / (u * u + hx * hx).powf(1.5)
-            + n1 * hp * hp / ((dist - u).powi(2) + hp * hp).powf(1.5);
         let next = u - gu / dg;
         let next = if next > lo && next < hi {
             next
