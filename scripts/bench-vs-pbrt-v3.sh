@@ -16,6 +16,8 @@
 # script says so when a peer is absent and measures ours alone. Both are run one after the other, each
 # case R times, alternating, and the script prints the median wall time of each, the ratio, our
 # rays/s or photons/s as cherenkov reports them, and the peak resident memory (GNU time, when present).
+# Where a case has converged renders (tests/data/references/), the error of each renderer's last image
+# against its own is printed too (mean relative error of pixel luminance and of 16x16 block means).
 # Wall-clock figures swing from run to run on a shared machine: read the ratio, taken in the same run.
 set -euo pipefail
 
@@ -33,14 +35,16 @@ while [ $# -gt 0 ]; do
         --threads) threads="$2"; shift 2 ;;
         --repeat) repeat="$2"; shift 2 ;;
         --quick) quick=1; shift ;;
-        -h|--help) sed -n 2,19p "$0"; exit 0 ;;
+        -h|--help) sed -n 2,21p "$0"; exit 0 ;;
         *) cases+=("$1"); shift ;;
     esac
 done
 [ ${#cases[@]} -eq 0 ] && cases=(path512 sppm512 sppm256 fog256)
 
 ours="$root/target/release/cherenkov"
-(cd "$root" && cargo build --release -q -p cherenkov)
+(cd "$root" && cargo build --release -q -p cherenkov && cargo build --release -q -p cherenkov-film --example compare)
+compare="$root/target/release/examples/compare"
+refs="$root/tests/data/references"
 box="$root/crates/scene/tests/data/cornell-box"
 beam="$root/crates/render/benches/data/cornell-beam-2026-12-16.pbrt"
 if [ -n "$before" ] && [ ! -x "$before" ]; then echo "# --before $before: not an executable" >&2; exit 2; fi
@@ -66,6 +70,30 @@ scene_of() {
         beam) echo "$beam" ;;
         *) echo "unknown case $1" >&2; exit 2 ;;
     esac
+}
+
+# The converged image of a case by renderer $2 (ours or pbrt-v3), if the repository has one
+# (tests/data/references/README.md): each renderer's error is measured against its own converged
+# render, as a spectral renderer's image of an RGB scene differs from an RGB renderer's by the colour
+# conversion (about 2 % of luminance in 16x16 blocks here), which is not an error of either.
+reference_of() {
+    case "$2:$1" in
+        ours:sppm512 | ours:sppm256) echo "$refs/cherenkov-glass-sppm-256-1024.exr" ;;
+        ours:path512) echo "$refs/cherenkov-glass-path-256-1024.exr" ;;
+        pbrt-v3:path512) echo "$refs/cornell-glass-path-256-ref.exr" ;;
+        pbrt-v3:sppm512 | pbrt-v3:sppm256) echo "$refs/cornell-glass-sppm-256-ref.exr" ;;
+        pbrt-v3:fog256) echo "$refs/cornell-fog-128-ref.exr" ;;
+        *) echo "" ;;
+    esac
+}
+
+# "pixel% block%": the mean relative error of pixel luminance and of 16x16 block means of an image
+# against the reference (a larger image is averaged down to the reference's size first).
+error_of() {
+    local px blk
+    px=$("$compare" "$1" "$2" 1 | sed -n 's/.*luminance: mean rel. error \([0-9.]*\) %.*/\1/p')
+    blk=$("$compare" "$1" "$2" 16 | sed -n 's/.*luminance: mean rel. error \([0-9.]*\) %.*/\1/p')
+    echo "error vs its reference: pixels ${px}%, 16x16 blocks ${blk}%"
 }
 
 # A copy of the scene with a quarter of the samples / iterations (for --quick), beside the original so
@@ -128,6 +156,14 @@ for c in "${cases[@]}"; do
         done
     done
     ours_med=$(echo "${secs[ours]}" | tr ' ' '\n' | grep . | median)
+    declare -A errs=()
+    if [ "$quick" = 0 ]; then
+        for r in ours "${peers[@]}"; do
+            img="$tmp/$r.exr"
+            ref="$(reference_of "$c" "$r")"
+            [ -n "$ref" ] && [ -f "$ref" ] && [ -f "$img" ] && errs[$r]=$(error_of "$img" "$ref")
+        done
+    fi
     for r in "${renderers[@]}" "${peers[@]}"; do
         med=$(echo "${secs[$r]}" | tr ' ' '\n' | grep . | median)
         mem="${mems[$r]}"
@@ -144,12 +180,13 @@ for c in "${cases[@]}"; do
                 if [ "$c" = beam ]; then label="$r(sppm256)"; extra="ours on beam = $(printf "%.2f" "$(echo "$ours_med / $med" | bc -l)") x $r on sppm256"; fi
                 ;;
         esac
+        [ -n "${errs[$r]:-}" ] && extra="$extra${extra:+; }${errs[$r]}"
         printf "%-8s %-18s %10.2f %10s %8s  %s\n" "$c" "$label" "$med" "$mem" "$ratio" "$extra"
     done
     if [ "$quick" = 1 ]; then
         rm -f "$scene"
         [ "$peer_scene" != "$scene" ] && rm -f "$peer_scene"
     fi
-    unset secs mems
+    unset secs mems errs
 done
 echo "# ratio = other seconds / our seconds (above 1: we are faster; for ours-1thread: the thread speed-up)"

@@ -2,7 +2,8 @@
 //!
 //! `cargo run --release -p cherenkov-film --example compare -- ours.exr reference.exr [block] [X0 Y0]`
 //!
-//! With X0 Y0, the reference's region of A's size at that offset is compared (a crop render against a
+//! A test image k times the reference's width and height is averaged over k x k pixels first. With
+//! X0 Y0, the reference's region of A's size at that offset is compared (a crop render against a
 //! full-frame reference).
 
 use cherenkov_film::{compare, read_exr};
@@ -15,13 +16,35 @@ fn main() {
         std::process::exit(2);
     }
     let block: u32 = args.get(3).and_then(|b| b.parse().ok()).unwrap_or(16);
-    let (a, mut b) = match (read_exr(Path::new(&args[1])), read_exr(Path::new(&args[2]))) {
+    let (mut a, mut b) = match (read_exr(Path::new(&args[1])), read_exr(Path::new(&args[2]))) {
         (Ok(a), Ok(b)) => (a, b),
         (Err(e), _) | (_, Err(e)) => {
             eprintln!("{e}");
             std::process::exit(1);
         }
     };
+    // A test image an integer multiple of the reference's size is averaged down to it (a 512x512
+    // render against a 256x256 reference).
+    if a.width > b.width && a.width % b.width == 0 && a.height == a.width / b.width * b.height {
+        let k = a.width / b.width;
+        let mut small = cherenkov_film::Image::new(b.width, b.height);
+        for y in 0..b.height {
+            for x in 0..b.width {
+                let mut sum = [0.0f64; 3];
+                for dy in 0..k {
+                    for dx in 0..k {
+                        let p = a.pixels[((y * k + dy) * a.width + x * k + dx) as usize];
+                        for c in 0..3 {
+                            sum[c] += p[c] as f64;
+                        }
+                    }
+                }
+                let n = (k * k) as f64;
+                small.pixels[(y * b.width + x) as usize] = sum.map(|v| (v / n) as f32);
+            }
+        }
+        a = small;
+    }
     if let (Some(x0), Some(y0)) = (
         args.get(4).and_then(|v| v.parse::<u32>().ok()),
         args.get(5).and_then(|v| v.parse::<u32>().ok()),
