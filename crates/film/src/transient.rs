@@ -251,6 +251,25 @@ impl TransientFilm {
         true
     }
 
+    /// Adds `weight * rgb` to one pixel-bin sum, each product exact in f64 and rounded once to the
+    /// fixed point, as [`Film::add_sample`] weighs a sample; false (nothing added) if a value is
+    /// non-finite or too large.
+    #[inline]
+    pub fn add_weighted_into(sum: &mut [i128; 3], rgb: [f32; 3], weight: f32) -> bool {
+        let w = f64::from(weight);
+        let (Some(r), Some(g), Some(b)) = (
+            to_fixed(w * f64::from(rgb[0])),
+            to_fixed(w * f64::from(rgb[1])),
+            to_fixed(w * f64::from(rgb[2])),
+        ) else {
+            return false;
+        };
+        sum[0] = sum[0].wrapping_add(r);
+        sum[1] = sum[1].wrapping_add(g);
+        sum[2] = sum[2].wrapping_add(b);
+        true
+    }
+
     /// Counts `n` more rejected values.
     pub fn add_rejected(&mut self, n: u64) {
         self.rejected += n;

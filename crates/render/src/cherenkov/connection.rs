@@ -317,6 +317,21 @@ impl Connector {
         Some(self.indices.get(seg.medium as usize)?.n(lambda))
     }
 
+    /// The group index around segment `i` at `lambda` (the speed of its light,
+    /// `RefractiveIndex::group_index`; docs/transient.md).
+    #[inline]
+    pub fn group_index(&self, i: usize, lambda: f64) -> Option<f64> {
+        let seg = self.tree.segments().get(i)?;
+        Some(self.indices.get(seg.medium as usize)?.group_index(lambda))
+    }
+
+    /// The light's own index of segment `i` (tree order): the order of
+    /// `CherenkovLight::emitting_segments`, which `CherenkovLight::emission_time_ns` takes.
+    #[inline]
+    pub fn source(&self, i: usize) -> Option<usize> {
+        self.tree.source(i)
+    }
+
     /// cm per scene unit.
     pub fn cm_per_unit(&self) -> f64 {
         self.cm_per_unit

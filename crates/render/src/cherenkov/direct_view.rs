@@ -80,6 +80,12 @@ pub struct Splat {
     pub emit: Vec3,
     /// Through a refracting face.
     pub refracted: bool,
+    /// The particle's time at the emitting point, ns (`CherenkovLight::emission_time_ns`).
+    pub emitted_ns: f64,
+    /// The optical length of the legs to the camera at the group index (scene units): the
+    /// straight leg in the segment's medium, or the leg to the face in it plus the leg from the
+    /// face in vacuum (docs/transient.md).
+    pub optical_length: f64,
 }
 
 /// The random numbers of one view sample, drawn in this order.
@@ -539,6 +545,13 @@ pub fn sample_splats(
     if !(pmf_light > 0.0) {
         return;
     }
+    let light = match &scene.lights[lights[k]] {
+        crate::light::Light::Cherenkov(l) => Some(l),
+        _ => None,
+    };
+    let emitted = |i: usize, x: Vec3| {
+        light.map_or(0.0, |l| l.emission_time_ns(c.source(i).unwrap_or(0), x))
+    };
     let cam = scene.camera.position();
     // Straight legs: a segment by the tree's bound, among a leaf's in proportion to its irradiance
     // at the camera with this sample's deflection.
@@ -567,18 +580,21 @@ pub fn sample_splats(
                 };
                 let value = (pt.photons * per_sr as f64 * scale) as f32 * tr[slot];
                 if value > 0.0 && value.is_finite() {
+                    let ng = c.group_index(i, w.lambda[slot] as f64).unwrap_or(1.0);
                     emit(Splat {
                         raster,
                         slot,
                         value,
                         emit: x,
                         refracted: false,
+                        emitted_ns: emitted(i, x),
+                        optical_length: (cam - x).length() as f64 * ng,
                     });
                 }
             }
         }
     }
-    through_face(scene, c, w, u, pmf_light, sampler, stats, emit);
+    through_face(scene, (c, light), w, u, pmf_light, sampler, stats, emit);
 }
 
 /// The refracted half of a view sample: a segment chosen uniformly, connected through the flat
@@ -587,7 +603,7 @@ pub fn sample_splats(
 #[allow(clippy::too_many_arguments)]
 fn through_face(
     scene: &RenderScene,
-    c: &Connector,
+    (c, light): (&Connector, Option<&super::CherenkovLight>),
     w: &SampledWavelengths,
     u: &ViewNumbers,
     pmf_light: f32,
@@ -724,20 +740,25 @@ fn through_face(
             }
             let value = (pt.photons * per_sr as f64 * scale) as f32 * tr[slot];
             if value > 0.0 && value.is_finite() {
+                let ng = c.group_index(j, lambda).unwrap_or(1.0);
                 emit(Splat {
                     raster,
                     slot,
                     value,
                     emit: e,
                     refracted: true,
+                    emitted_ns: light
+                        .map_or(0.0, |l| l.emission_time_ns(c.source(j).unwrap_or(0), e)),
+                    optical_length: (e - y).length() as f64 * ng + (y - cam).length() as f64,
                 });
             }
         }
     }
 }
 
-/// The splats of one chunk of samples: (pixel index, linear sRGB), in sample order.
-type ChunkSplats = Vec<(usize, [f32; 3])>;
+/// The splats of one chunk of samples: (pixel index, linear sRGB, emission time ns, optical
+/// length of the legs to the camera), in sample order.
+type ChunkSplats = Vec<(usize, [f32; 3], f64, f64)>;
 
 /// Adds `samples` view samples of pass `pass` (an SPPM iteration, a path-traced sample index)
 /// under `seed` to `out`, the linear sRGB of the pixels of `bounds` in row-major order: each splat
@@ -750,6 +771,22 @@ pub fn add_view(
     samples: u64,
     bounds: PixelBounds,
     out: &mut [[f32; 3]],
+) -> ViewStats {
+    add_view_timed(scene, seed, pass, samples, bounds, out, None)
+}
+
+/// [`add_view`] that also pushes every splat with its time to `time` (a time-resolved render,
+/// docs/transient.md): the particle's time at the emitting point plus the legs to the camera at the
+/// group index, or unwarped the emission time alone (the camera sees the track itself, directly
+/// or through a face).
+pub fn add_view_timed(
+    scene: &RenderScene,
+    seed: u64,
+    pass: u64,
+    samples: u64,
+    bounds: PixelBounds,
+    out: &mut [[f32; 3]],
+    time: Option<(&crate::transient::TransientSetup, &mut Vec<crate::transient::ViewArrival>)>,
 ) -> ViewStats {
     let mut stats = ViewStats::default();
     if samples == 0 || !available(scene) {
@@ -774,7 +811,8 @@ pub fn add_view(
                     if let Some(i) = bounds.index_of(x as u32, y as u32) {
                         let mut l = SampledSpectrum::zero();
                         l[s.slot] = (s.value as f64 * inv) as f32;
-                        splats.push((i, crate::color::to_linear_srgb(l, &w)));
+                        let rgb = crate::color::to_linear_srgb(l, &w);
+                        splats.push((i, rgb, s.emitted_ns, s.optical_length));
                     }
                 });
             }
@@ -782,10 +820,23 @@ pub fn add_view(
             (splats, st)
         })
         .collect();
+    let mut time = time;
     for (splats, st) in parts {
-        for (i, rgb) in splats {
+        for (i, rgb, emitted, optical) in splats {
             for (o, v) in out[i].iter_mut().zip(rgb) {
                 *o += v;
+            }
+            if let Some((setup, list)) = time.as_mut() {
+                let t_ns = if setup.unwarped {
+                    emitted
+                } else {
+                    emitted + optical * setup.ns_per_unit()
+                };
+                list.push(crate::transient::ViewArrival {
+                    pixel: i as u32,
+                    rgb,
+                    t_ns,
+                });
             }
         }
         stats += st;

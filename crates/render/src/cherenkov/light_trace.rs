@@ -34,6 +34,7 @@ use crate::light::Light;
 use crate::medium::{sample_interaction, Crossing, MediumEvent, PathWeights, VACUUM};
 use crate::sampler::Sampler;
 use crate::scene::RenderScene;
+use crate::transient::{Clock, TransientSetup, ViewArrival};
 use cherenkov_core::math::Vec3;
 use cherenkov_core::ray::{spawn_ray, spawn_ray_to, Ray};
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
@@ -98,6 +99,25 @@ pub fn add_traced(
     max_depth: u32,
     out: &mut [[f32; 3]],
 ) {
+    add_traced_timed(scene, seed, pass, photons, bounds, max_depth, out, None)
+}
+
+/// [`add_traced`] that also pushes every splat with its time to `time` (a time-resolved render
+/// without participating media, docs/transient.md): the photon's emission time plus its legs at the
+/// group index of the medium it is in (toggled at each transmission through a dielectric, as the
+/// photons of SPPM are timed) up to the vertex seen by the pinhole, plus the leg from there to the
+/// pinhole; unwarped, the time at that vertex.
+#[allow(clippy::too_many_arguments)]
+pub fn add_traced_timed(
+    scene: &RenderScene,
+    seed: u64,
+    pass: u64,
+    photons: u64,
+    bounds: PixelBounds,
+    max_depth: u32,
+    out: &mut [[f32; 3]],
+    time: Option<(&TransientSetup, &mut Vec<ViewArrival>)>,
+) {
     let Some(src) = sources(scene) else {
         return;
     };
@@ -105,7 +125,8 @@ pub fn add_traced(
         return;
     }
     let chunks = photons.div_ceil(TRACE_CHUNK);
-    let per_chunk: Vec<Vec<(usize, [f32; 3])>> = (0..chunks)
+    let setup = time.as_ref().map(|(s, _)| *s);
+    let per_chunk: Vec<Vec<TracedSplat>> = (0..chunks)
         .into_par_iter()
         .map(|c| {
             let mut splats = Vec::new();
@@ -116,7 +137,7 @@ pub fn add_traced(
                     &src,
                     (seed, pass, j),
                     photons,
-                    max_depth,
+                    (max_depth, setup),
                     bounds,
                     &mut splats,
                 );
@@ -124,14 +145,25 @@ pub fn add_traced(
             splats
         })
         .collect();
+    let mut time = time;
     for splats in per_chunk {
-        for (i, rgb) in splats {
+        for (i, rgb, t_ns) in splats {
             for c in 0..3 {
                 out[i][c] += rgb[c];
+            }
+            if let Some((_, list)) = time.as_mut() {
+                list.push(ViewArrival {
+                    pixel: i as u32,
+                    rgb,
+                    t_ns,
+                });
             }
         }
     }
 }
+
+/// A traced splat: pixel index, linear sRGB, time (0 when not timed).
+type TracedSplat = (usize, [f32; 3], f64);
 
 /// Traces photon `j` of a pass of `photons` and pushes its camera connections (pixel index in
 /// `bounds`, linear sRGB). In scenes with media the photon starts in its segment's medium, flies
@@ -143,9 +175,9 @@ fn trace(
     src: &Sources,
     (seed, pass, j): (u64, u64, u64),
     photons: u64,
-    max_depth: u32,
+    (max_depth, setup): (u32, Option<&TransientSetup>),
     bounds: PixelBounds,
-    splats: &mut Vec<(usize, [f32; 3])>,
+    splats: &mut Vec<TracedSplat>,
 ) {
     let mut sampler = Sampler::for_key(&[seed, pass, j, TRACE_STREAM]);
     let w = SampledWavelengths::sample_visible(sampler.get_1d());
@@ -174,10 +206,19 @@ fn trace(
         pw.beta[i] = 0.0;
     }
     let flux = |pw: &PathWeights| pw.beta / pw.r_u[0];
+    // A timed photon's clock: its emission time, in its segment's medium (transient/mod.rs).
+    let mut clock = setup.map(|_| {
+        let t = light.emission_time_ns(segment, le.ray.o);
+        match light.emission_index(segment) {
+            Some(index) => Clock::inside(t, w.lambda[0], index),
+            None => Clock::new(t, w.lambda[0]),
+        }
+    });
     let at = Pinhole {
         p: scene.camera.position(),
         w: &w,
         bounds,
+        setup,
     };
     let mut medium = if scene.has_media() {
         scene
@@ -215,8 +256,8 @@ fn trace(
                 at.connect(
                     scene,
                     (p, Vec3::ZERO, medium),
-                    f,
-                    flux(&pw),
+                    (f, flux(&pw)),
+                    clock.as_ref(),
                     &mut sampler,
                     splats,
                 );
@@ -239,6 +280,9 @@ fn trace(
         let Some(hit) = hit else {
             return;
         };
+        if let (Some(c), Some(setup)) = (clock.as_mut(), setup) {
+            c.leg(setup, ray.o, hit.p);
+        }
         match scene.cross_boundary(&hit, &mut ray, &mut medium, &mut crossings) {
             Crossing::Passed => continue,
             Crossing::TooMany => return,
@@ -257,8 +301,8 @@ fn trace(
             at.connect(
                 scene,
                 (hit.p, hit.ng, leaving),
-                f,
-                flux(&pw),
+                (f, flux(&pw)),
+                clock.as_ref(),
                 &mut sampler,
                 splats,
             );
@@ -289,6 +333,9 @@ fn trace(
         if !roulette(&mut pw, before, &mut sampler) {
             return;
         }
+        if let (Some(c), Some(setup)) = (clock.as_mut(), setup) {
+            c.bounce(setup, &hit, wi, bs.wi);
+        }
         medium = scene.medium_after(&hit, bs.wi, medium);
         ray = spawn_ray(hit.p, hit.ng, bs.wi);
     }
@@ -315,20 +362,23 @@ struct Pinhole<'a> {
     p: Vec3,
     w: &'a SampledWavelengths,
     bounds: PixelBounds,
+    setup: Option<&'a TransientSetup>,
 }
 
 impl Pinhole<'_> {
     /// Connects a non-specular vertex (point, geometric normal (zero in a medium), the medium the
     /// leg to the camera leaves into) of photon flux `flux`, scattering `f` toward the camera, and
-    /// pushes the pixel value beta f / d^2 T dA_raster/d(omega) if the camera sees the point.
+    /// pushes the pixel value beta f / d^2 T dA_raster/d(omega) if the camera sees the point, at
+    /// the time of `clock` (the photon's, at the point) plus the leg to the camera (unwarped: the
+    /// time at the point).
     fn connect(
         &self,
         scene: &RenderScene,
         (p, ng, medium): (Vec3, Vec3, crate::medium::MediumId),
-        f: SampledSpectrum,
-        flux: SampledSpectrum,
+        (f, flux): (SampledSpectrum, SampledSpectrum),
+        clock: Option<&Clock>,
         sampler: &mut Sampler,
-        splats: &mut Vec<(usize, [f32; 3])>,
+        splats: &mut Vec<TracedSplat>,
     ) {
         let Some((raster, per_sr)) = scene.camera.pinhole_view(p) else {
             return;
@@ -354,6 +404,11 @@ impl Pinhole<'_> {
         if tr.is_black() {
             return;
         }
-        splats.push((i, crate::color::to_linear_srgb(value * tr, self.w)));
+        let t_ns = match (clock, self.setup) {
+            (Some(c), Some(s)) if s.unwarped => c.t,
+            (Some(c), Some(s)) => c.t + c.leg_ns(s, p, self.p),
+            _ => 0.0,
+        };
+        splats.push((i, crate::color::to_linear_srgb(value * tr, self.w), t_ns));
     }
 }

@@ -55,12 +55,16 @@ struct Bound {
     theta_lo: f32,
     theta_hi: f32,
     power: f32,
+    /// The segment's index in the input.
+    source: u32,
 }
 
 /// The tree: segments reordered so that every node's segments are contiguous.
 #[derive(Clone, Debug, Default)]
 pub struct SegmentTree {
     segments: Vec<EmittingSegment>,
+    /// Per segment (tree order), its index in the input.
+    sources: Vec<u32>,
     nodes: Vec<Node>,
 }
 
@@ -70,7 +74,8 @@ impl SegmentTree {
     pub fn build(segments: Vec<EmittingSegment>, n_range: &[(f64, f64)]) -> SegmentTree {
         let mut items: Vec<(EmittingSegment, Bound)> = segments
             .into_iter()
-            .filter_map(|s| {
+            .enumerate()
+            .filter_map(|(source, s)| {
                 let &(n_min, n_max) = n_range.get(s.medium as usize)?;
                 let b_max = s.beta_start.max(s.beta_end);
                 let b_min = s.beta_start.min(s.beta_end);
@@ -96,6 +101,7 @@ impl SegmentTree {
                         theta_lo,
                         theta_hi,
                         power,
+                        source: source as u32,
                     },
                 ))
             })
@@ -106,9 +112,15 @@ impl SegmentTree {
             build_node(&mut items, 0, len, &mut nodes);
         }
         SegmentTree {
+            sources: items.iter().map(|(_, b)| b.source).collect(),
             segments: items.into_iter().map(|(s, _)| s).collect(),
             nodes,
         }
+    }
+
+    /// The index in the input of segment `i` (tree order): the light's own segment index.
+    pub fn source(&self, i: usize) -> Option<usize> {
+        self.sources.get(i).map(|&s| s as usize)
     }
 
     /// The segments in tree order.

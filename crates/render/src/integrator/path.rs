@@ -5,12 +5,11 @@
 //! Russian roulette starts after the first bounce, as in pbrt-v4. Interfaces (`Material ""`) are passed
 //! through without counting a bounce. Non-finite estimates are discarded, never written.
 
-use crate::light::sampling::{
-    emitted_at_hit, escaped, sample_ld_refracting, BsdfRay, ShadingPoint,
-};
+use crate::light::sampling::{emitted_at_hit, escaped, sample_ld_timed, BsdfRay, ShadingPoint};
 use crate::light::LightContext;
 use crate::sampler::Sampler;
 use crate::scene::RenderScene;
+use crate::transient::PathTime;
 use cherenkov_core::interaction::NONE;
 use cherenkov_core::ray::{spawn_ray, Ray};
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
@@ -30,7 +29,7 @@ pub struct PathStats {
 /// volumetric path tracer (`super::volpath`).
 pub fn li(
     scene: &RenderScene,
-    mut ray: Ray,
+    ray: Ray,
     w: &mut SampledWavelengths,
     sampler: &mut Sampler,
     max_depth: u32,
@@ -39,6 +38,23 @@ pub fn li(
     if scene.has_media() {
         return super::volpath::li(scene, ray, w, sampler, max_depth, stats);
     }
+    li_timed(scene, ray, w, sampler, max_depth, stats, None)
+}
+
+/// [`li`] in a scene without participating media that also records each contribution and its time
+/// in `time` (a time-resolved render, docs/transient.md): the camera sub-path's clocks advance over
+/// every leg, the first vertex with a non-specular lobe is the visible point, and each emitter hit,
+/// escaped ray and light sample arrives at its light-side time (0 for emitters and environments,
+/// the connection's for Cherenkov cones). The radiance returned is [`li`]'s, bit for bit.
+pub fn li_timed(
+    scene: &RenderScene,
+    mut ray: Ray,
+    w: &mut SampledWavelengths,
+    sampler: &mut Sampler,
+    max_depth: u32,
+    stats: &mut PathStats,
+    mut time: Option<&mut PathTime>,
+) -> SampledSpectrum {
     let mut l = SampledSpectrum::zero();
     let mut beta = SampledSpectrum::one();
     let mut depth = 0u32;
@@ -62,10 +78,17 @@ pub fn li(
         stats.rays += 1;
         let Some(hit) = scene.intersect(&ray) else {
             for (le, weight) in escaped(scene, ray.d, w, &prev) {
-                l += beta * le * weight;
+                let c = beta * le * weight;
+                l += c;
+                if let Some(t) = time.as_deref_mut() {
+                    t.arrive_all(c, 0.0);
+                }
             }
             break;
         };
+        if let Some(t) = time.as_deref_mut() {
+            t.leg(ray.o, hit.p);
+        }
         let wo = -ray.d.normalize();
 
         if hit.material == NONE || scene.materials.is_interface(hit.material) {
@@ -78,7 +101,11 @@ pub fn li(
         }
 
         if let Some((le, weight)) = emitted_at_hit(scene, &hit, wo, w, &prev) {
-            l += beta * le * weight;
+            let c = beta * le * weight;
+            l += c;
+            if let Some(t) = time.as_deref_mut() {
+                t.arrive_all(c, 0.0);
+            }
         }
 
         if depth == max_depth {
@@ -93,12 +120,17 @@ pub fn li(
             wo,
             bsdf: &bsdf,
         };
+        if let Some(t) = time.as_deref_mut() {
+            if bsdf.flags().has_non_specular() {
+                t.mark_visible();
+            }
+        }
 
         // Next-event estimation (always draw the numbers so later dimensions stay aligned).
         let u_light = sampler.get_1d();
         let u_light2 = sampler.get_2d();
         let refract = !traced || (depth > 1 && first_specular);
-        if let Some(ld) = sample_ld_refracting(
+        if let Some(ld) = sample_ld_timed(
             scene,
             &sp,
             beta,
@@ -106,6 +138,7 @@ pub fn li(
             w,
             &mut stats.shadow_rays,
             refract,
+            time.as_deref_mut(),
         ) {
             l += ld;
         }
@@ -137,6 +170,9 @@ pub fn li(
         if bs.flags.is_transmissive() {
             eta_scale *= bs.eta * bs.eta;
         }
+        if let Some(t) = time.as_deref_mut() {
+            t.bounce(&hit, wo, bs.wi);
+        }
         ray = spawn_ray(hit.p, hit.ng, bs.wi);
 
         // Russian roulette on the throughput, with the radiance-scale of refraction removed.
@@ -151,6 +187,9 @@ pub fn li(
         }
     }
     if l.has_non_finite() {
+        if let Some(t) = time {
+            t.discard();
+        }
         SampledSpectrum::zero()
     } else {
         l

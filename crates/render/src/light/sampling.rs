@@ -10,11 +10,12 @@
 //! callers' sample sequences stay fixed. MIS uses the power heuristic.
 
 use super::{Light, LightContext};
-use crate::cherenkov::Connector;
+use crate::cherenkov::{CherenkovLight, Connector};
 use crate::distribution::Distribution1D;
 use crate::medium::PhaseFunction;
 use crate::sampler::Sampler;
 use crate::scene::RenderScene;
+use crate::transient::PathTime;
 use cherenkov_core::interaction::NONE;
 use cherenkov_core::math::{Vec2, Vec3};
 use cherenkov_core::ray::{spawn_ray, spawn_ray_to};
@@ -202,6 +203,25 @@ pub fn sample_ld_refracting(
     shadow_rays: &mut u64,
     refract: bool,
 ) -> Option<SampledSpectrum> {
+    sample_ld_timed(scene, sp, beta, u, w, shadow_rays, refract, None)
+}
+
+/// [`sample_ld_refracting`] that also tells `time` (a time-resolved path tracer's sample,
+/// docs/transient.md) what arrives when: a light at a finite position emits at t = 0 and its leg
+/// to the point runs in the medium the camera sub-path is in; distant and infinite lights arrive at
+/// t = 0; a Cherenkov cone's light leaves its emitting point at the particle's time there.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn sample_ld_timed(
+    scene: &RenderScene,
+    sp: &ShadingPoint,
+    beta: SampledSpectrum,
+    u: (f32, Vec2),
+    w: &SampledWavelengths,
+    shadow_rays: &mut u64,
+    refract: bool,
+    time: Option<&mut PathTime>,
+) -> Option<SampledSpectrum> {
     let nee = scene.nee_lights();
     sample_ld_from(
         scene,
@@ -212,6 +232,7 @@ pub fn sample_ld_refracting(
         u,
         w,
         shadow_rays,
+        time,
     )
 }
 
@@ -227,6 +248,7 @@ fn sample_ld_from(
     (u_light, u_light2): (f32, Vec2),
     w: &SampledWavelengths,
     shadow_rays: &mut u64,
+    time: Option<&mut PathTime>,
 ) -> Option<SampledSpectrum> {
     if !sp.bsdf.flags().has_non_specular() {
         return None;
@@ -236,7 +258,11 @@ fn sample_ld_from(
     if !light.reachable_by_nee() {
         let (nee, refract) = nee?;
         let connector = nee.connectors[idx].as_ref()?;
-        return connect(
+        let timed = match (light, time) {
+            (Light::Cherenkov(c), Some(t)) => Some((c, t)),
+            _ => None,
+        };
+        return connect_timed(
             scene,
             connector,
             &Receiver::Surface(sp),
@@ -247,6 +273,7 @@ fn sample_ld_from(
             w,
             shadow_rays,
             refract,
+            timed,
         );
     }
     let ls = light.sample_li(&scene.geometry, &sp.light_context(), u_light2, w)?;
@@ -264,7 +291,19 @@ fn sample_ld_from(
         let bsdf_pdf = sp.bsdf.pdf(sp.wo, ls.wi, TransportMode::Radiance);
         power_heuristic(pmf * ls.pdf, bsdf_pdf)
     };
-    Some(beta * f * ls.l * (weight / (pmf * ls.pdf)))
+    let ld = beta * f * ls.l * (weight / (pmf * ls.pdf));
+    if let Some(t) = time {
+        let finite = matches!(light, Light::Area(_) | Light::Point(_) | Light::Spot(_));
+        for k in 0..N_WAVELENGTHS {
+            let leg = if finite {
+                t.receiver_leg_ns(k, sp.hit.p, ls.p_light)
+            } else {
+                0.0
+            };
+            t.arrive(k, ld[k], leg);
+        }
+    }
+    Some(ld)
 }
 
 /// The direct light at `sp` from the Cherenkov lights that connect to their cones ([`NeeLights`]):
@@ -445,6 +484,41 @@ pub fn connect(
     shadow_rays: &mut u64,
     refract: bool,
 ) -> Option<SampledSpectrum> {
+    connect_timed(
+        scene,
+        connector,
+        rx,
+        legs,
+        beta,
+        pmf,
+        (u, near),
+        w,
+        shadow_rays,
+        refract,
+        None,
+    )
+}
+
+/// [`connect`] that also tells `time` (the light's own clock and a time-resolved path tracer's
+/// sample, docs/transient.md) each wavelength's contribution and when it arrives: the particle's
+/// time at the emitting point (`CherenkovLight::emission_time_ns`) plus the leg to the receiver at
+/// the group index of the segment's medium; through a face, the leg to the face in the segment's
+/// medium and the leg from the face in vacuum (the receiver in index 1, as the connection takes it).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn connect_timed(
+    scene: &RenderScene,
+    connector: &Connector,
+    rx: &Receiver,
+    legs: &mut dyn Legs,
+    beta: SampledSpectrum,
+    pmf: f32,
+    (u, near): (Vec2, f32),
+    w: &SampledWavelengths,
+    shadow_rays: &mut u64,
+    refract: bool,
+    mut time: Option<(&CherenkovLight, &mut PathTime)>,
+) -> Option<SampledSpectrum> {
     if !rx.can_scatter() {
         return None;
     }
@@ -452,7 +526,8 @@ pub fn connect(
     // Light through one flat dielectric face (zero where there is none: scenes without such
     // faces render as before, bit for bit).
     let refracted = if refract {
-        through_interface(scene, connector, rx, legs, (u, near), w, shadow_rays)
+        let timed = time.as_mut().map(|(c, t)| (*c, &mut **t, beta * (1.0 / pmf)));
+        through_interface(scene, connector, rx, legs, (u, near), w, shadow_rays, timed)
     } else {
         SampledSpectrum::zero()
     };
@@ -499,6 +574,19 @@ pub fn connect(
                 out[j] = f[j] * tr[j] * cs.irradiance[j];
             }
         }
+        if let Some((light, t)) = time.as_mut() {
+            let inv = 1.0 / (pmf * cs.pmf);
+            let seg = cs.segment as usize;
+            let source = connector.source(seg).unwrap_or(0);
+            let emitted = light.emission_time_ns(source, x);
+            let dist = (x - p).length() as f64 * t.ns_per_unit();
+            for j in 0..N_WAVELENGTHS {
+                if group[j] {
+                    let ng = connector.group_index(seg, w.lambda[j] as f64).unwrap_or(1.0);
+                    t.arrive(j, beta[j] * out[j] * inv, emitted + dist * ng);
+                }
+            }
+        }
     }
     with_refracted((!out.is_black()).then(|| beta * out * (1.0 / (pmf * cs.pmf))))
 }
@@ -512,6 +600,7 @@ pub fn connect(
 /// on both legs (the leg from `rx` must reach the face's plane at the crossing point), attenuated as
 /// `legs` says, and `f T E / (1 / segments)` is returned. Zero if there is no such face.
 #[inline(never)]
+#[allow(clippy::too_many_arguments)]
 fn through_interface(
     scene: &RenderScene,
     connector: &Connector,
@@ -520,6 +609,7 @@ fn through_interface(
     (u, near): (Vec2, f32),
     w: &SampledWavelengths,
     shadow_rays: &mut u64,
+    mut time: Option<(&CherenkovLight, &mut PathTime, SampledSpectrum)>,
 ) -> SampledSpectrum {
     use crate::cherenkov::refracted::Plane;
     use cherenkov_shading::BsdfFlags;
@@ -586,7 +676,15 @@ fn through_interface(
                 continue;
             }
             let tr = legs.through_face(scene, rx, (y, e), &at, (w, k));
-            out[k] += f * tr * pt.photons as f32 * count as f32;
+            let value = f * tr * pt.photons as f32 * count as f32;
+            out[k] += value;
+            if let Some((light, t, scale)) = time.as_mut() {
+                let source = connector.source(j).unwrap_or(0);
+                let ng = connector.group_index(j, w.lambda[k] as f64).unwrap_or(1.0);
+                let optical = (e - y).length() as f64 * ng + (y - p).length() as f64;
+                let at_ns = light.emission_time_ns(source, e) + optical * t.ns_per_unit();
+                t.arrive(k, scale[k] * value, at_ns);
+            }
         }
     }
     out
@@ -701,6 +799,7 @@ pub fn estimate_direct(
         (u_l, u_l2),
         w,
         &mut shadow_rays,
+        None,
     ) {
         ld += l;
     }
