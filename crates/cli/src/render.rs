@@ -17,7 +17,9 @@ use cherenkov_render::partial::{
     render_session, scene_hash, sppm_settings_text, IterationSet, Partial, PauseState, Pauses,
     RenderIdentity, SessionState, Shard, ShardMode,
 };
-use cherenkov_render::render::{render_path, PathSettings, Progress};
+use cherenkov_render::render::{
+    render_path_samples, render_path_transient, PathSettings, Progress,
+};
 use cherenkov_render::scene::RenderScene;
 use cherenkov_render::settings::{IntegratorSettings, Overrides, RenderSettings};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -108,7 +110,8 @@ pub struct Args {
     /// Continue from this checkpoint or partial file (same scene and settings).
     #[arg(long, value_name = "FILE")]
     pub resume: Option<PathBuf>,
-    /// Time-resolved rendering (SPPM; docs/transient.md): this many time bins over --time-range;
+    /// Time-resolved rendering (SPPM or the path tracer, scenes without participating media;
+    /// docs/transient.md): this many time bins over --time-range;
     /// each image output `DIR/t.EXT` then also gets one frame per bin (`t_0000.EXT`, ...), a streak
     /// image (`t_streak.EXT`) and, for PNG, an animation (`t_anim.png`).
     #[arg(long = "time-bins", value_name = "N", requires = "time_range")]
@@ -368,13 +371,6 @@ fn render(args: &Args) -> Result<(), String> {
             .map_err(|e| format!("{}: {e}", scene.film.loc))?,
     };
     let unwarped = args.time_unwarped || film_time.is_some_and(|t| t.unwarped);
-    if time.is_some() && integrator != "sppm" {
-        return Err(
-            "--time-bins (or the film's \"integer timebins\") needs the SPPM integrator \
-             (--integrator sppm): the path tracer does not render time yet"
-                .to_string(),
-        );
-    }
     let time = time.map(|b| (b, unwarped));
     let (image, metadata, summary, rejected) = match &settings.integrator {
         IntegratorSettings::Sppm(s) => {
@@ -393,7 +389,16 @@ fn render(args: &Args) -> Result<(), String> {
                 None => return Ok(()),
             }
         }
-        IntegratorSettings::Path(s) => render_path_cmd(args, s, &built, &scene_name),
+        IntegratorSettings::Path(s) => {
+            let job = PathJob {
+                desc: &scene,
+                time,
+                settings: s,
+                scene_name: &scene_name,
+                outputs: &outputs,
+            };
+            render_path_cmd(args, &built, &job)?
+        }
     };
     for o in outputs.iter().filter(|o| !is_partial_path(o)) {
         let meta: Vec<(&str, String)> = metadata.iter().map(|(k, v)| (*k, v.clone())).collect();
@@ -452,35 +457,112 @@ fn common_metadata(
     ]
 }
 
-fn render_path_cmd(
-    args: &Args,
-    settings: &PathSettings,
-    built: &RenderScene,
-    scene_name: &str,
-) -> Rendered {
+/// A path-traced render as the CLI runs it: the settings, the time bins and where the frames go.
+struct PathJob<'a> {
+    desc: &'a cherenkov_scene::Scene,
+    time: Option<(cherenkov_film::TimeBins, bool)>,
+    settings: &'a PathSettings,
+    scene_name: &'a str,
+    outputs: &'a [PathBuf],
+}
+
+fn render_path_cmd(args: &Args, built: &RenderScene, job: &PathJob) -> Result<Rendered, String> {
+    let PathJob {
+        desc,
+        time,
+        settings,
+        scene_name,
+        outputs,
+    } = *job;
     let bar = progress_bar(args.quiet, settings.spp as u64, "spp");
     let report = |p: Progress| {
         bar.set_position(p.spp_done as u64);
         let secs = p.elapsed.as_secs_f64().max(1e-9);
         bar.set_message(format!("{:.2} Mrays/s", p.rays as f64 / secs / 1e6));
     };
-    let out = render_path(built, settings, &report);
+    let mut film = Film::new(&built.film);
+    let mut transient = None;
+    let run = match time {
+        Some((bins, unwarped)) => {
+            let setup = TransientSetup::new(desc, built, bins, unwarped);
+            cherenkov_film::transient::check_transient_size(film.bounds().area(), bins.count)?;
+            let mut tf = TransientFilm::new(film.bounds(), bins);
+            let run = render_path_transient(
+                built,
+                settings,
+                &setup,
+                0..settings.spp,
+                (&mut film, &mut tf),
+                &report,
+                &|| false,
+            )?;
+            transient = Some((setup, tf));
+            run
+        }
+        None => render_path_samples(built, settings, 0..settings.spp, &mut film, &report, &|| {
+            false
+        }),
+    };
     bar.finish_and_clear();
-    let secs = out.elapsed.as_secs_f64();
-    let total_rays = out.rays + out.shadow_rays;
+    let secs = run.elapsed.as_secs_f64();
+    let total_rays = run.rays + run.shadow_rays;
     let mut metadata = common_metadata(scene_name, "path", settings.seed, settings.max_depth, secs);
-    metadata.push(("samples", out.spp_done.to_string()));
-    let summary = format!(
+    metadata.push(("samples", run.spp_done.to_string()));
+    let mut summary = format!(
         "{} spp, {secs:.2} s, {:.2} Mrays/s ({total_rays} rays)",
-        out.spp_done,
+        run.spp_done,
         total_rays as f64 / secs.max(1e-9) / 1e6
     );
-    (
-        out.film.image(0.0),
+    if let Some((setup, tf)) = &transient {
+        summary += &write_frames(args, outputs, (setup, tf), &film, &metadata)?;
+    }
+    Ok((
+        film.image(0.0),
         metadata,
         summary,
-        out.film.rejected_samples(),
-    )
+        film.rejected_samples(),
+    ))
+}
+
+/// Writes the frames, streak image and animation of a transient render beside every image output
+/// (docs/transient.md) and returns the summary's time part.
+fn write_frames(
+    args: &Args,
+    outputs: &[PathBuf],
+    (setup, tf): (&TransientSetup, &TransientFilm),
+    film: &Film,
+    metadata: &[(&'static str, String)],
+) -> Result<String, String> {
+    let b = setup.bins;
+    let row = args
+        .streak_row
+        .unwrap_or((film.bounds().y0 + film.bounds().y1) / 2);
+    let mut meta = metadata.to_vec();
+    meta.push((
+        "timeConvention",
+        if setup.unwarped { "unwarped" } else { "sensor" }.to_string(),
+    ));
+    let mut written = 0usize;
+    for o in outputs.iter().filter(|o| !is_partial_path(o)) {
+        let files = cherenkov_film::output::frames::write_transient(
+            o,
+            tf,
+            film,
+            row,
+            args.exposure,
+            &meta,
+            args.gamut,
+        )?;
+        written += files.paths.len();
+    }
+    Ok(format!(
+        ", {} time bins of {:.4} ns from {:.4} ns ({} frame files, {} MB of bins)",
+        b.count,
+        b.width_ns,
+        b.start_ns,
+        written,
+        (tf.sums().len() * TransientFilm::BYTES_PER_PIXEL_BIN) >> 20
+    ))
 }
 
 /// An SPPM render as the CLI runs it: the settings and where its parts go.
@@ -733,36 +815,7 @@ fn render_sppm_cmd(
     );
     let mut summary = summary;
     if let Some((setup, tf)) = &state.time {
-        let b = setup.bins;
-        let row = args
-            .streak_row
-            .unwrap_or((state.film.bounds().y0 + state.film.bounds().y1) / 2);
-        let mut meta = metadata.clone();
-        meta.push((
-            "timeConvention",
-            if setup.unwarped { "unwarped" } else { "sensor" }.to_string(),
-        ));
-        let mut written = 0usize;
-        for o in outputs.iter().filter(|o| !is_partial_path(o)) {
-            let files = cherenkov_film::output::frames::write_transient(
-                o,
-                tf,
-                &state.film,
-                row,
-                args.exposure,
-                &meta,
-                args.gamut,
-            )?;
-            written += files.paths.len();
-        }
-        summary += &format!(
-            ", {} time bins of {:.4} ns from {:.4} ns ({} frame files, {} MB of bins)",
-            b.count,
-            b.width_ns,
-            b.start_ns,
-            written,
-            (tf.sums().len() * TransientFilm::BYTES_PER_PIXEL_BIN) >> 20
-        );
+        summary += &write_frames(args, outputs, (setup, tf), &state.film, &metadata)?;
     }
     let rejected = state.film.rejected_samples();
     Ok(Some((state.film.image(0.0), metadata, summary, rejected)))

@@ -105,13 +105,16 @@ fn a_transient_render_writes_frames_a_streak_and_an_animation() {
         "{}",
         stderr(&out)
     );
-    // The path tracer renders no time yet: refused with a reason.
-    let mut pt = flags(&["-o", "p.exr"]);
+    // The path tracer renders in time too (docs/transient.md); its renders cannot be split yet.
+    let mut pt = flags(&["-o", "p.exr", "--spp", "1"]);
     pt.extend(["--integrator".to_string(), "path".to_string()]);
+    ok(&dir, &pt);
+    assert!(dir.join("p_0015.exr").exists() && dir.join("p_streak.exr").exists());
+    pt.extend(["--shard".to_string(), "1/2".to_string()]);
     let out = run(&dir, &pt);
     assert!(!out.status.success());
     assert!(
-        stderr(&out).contains("needs the SPPM integrator"),
+        stderr(&out).contains("need the SPPM integrator"),
         "{}",
         stderr(&out)
     );
