@@ -499,9 +499,14 @@ fn render_path_cmd(args: &Args, built: &RenderScene, job: &PathJob) -> Result<Re
             transient = Some((setup, tf));
             run
         }
-        None => render_path_samples(built, settings, 0..settings.spp, &mut film, &report, &|| {
-            false
-        }),
+        None => render_path_samples(
+            built,
+            settings,
+            0..settings.spp,
+            &mut film,
+            &report,
+            &|| false,
+        ),
     };
     bar.finish_and_clear();
     let secs = run.elapsed.as_secs_f64();
@@ -516,12 +521,7 @@ fn render_path_cmd(args: &Args, built: &RenderScene, job: &PathJob) -> Result<Re
     if let Some((setup, tf)) = &transient {
         summary += &write_frames(args, outputs, (setup, tf), &film, &metadata)?;
     }
-    Ok((
-        film.image(0.0),
-        metadata,
-        summary,
-        film.rejected_samples(),
-    ))
+    Ok((film.image(0.0), metadata, summary, film.rejected_samples()))
 }
 
 /// Writes the frames, streak image and animation of a transient render beside every image output

@@ -13,6 +13,6 @@ pub mod medium;
 pub mod partial;
 pub mod render;
 pub mod sampler;
-pub mod transient;
 pub mod scene;
 pub mod settings;
+pub mod transient;

@@ -8,12 +8,12 @@
 use crate::integrator::path::{li, li_timed, PathStats};
 use crate::sampler::Sampler;
 use crate::scene::RenderScene;
-use cherenkov_core::math::Vec2;
 use crate::transient::{PathTime, TransientSetup, ViewArrival, ViewTimes};
+use cherenkov_core::math::Vec2;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
 use cherenkov_film::{Film, TransientFilm};
-use std::ops::Range;
 use rayon::prelude::*;
+use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
@@ -271,7 +271,11 @@ fn render_samples(
         let nb = setup.map_or(0, |s| s.bins.count as usize);
         let band_len = (BAND_ROWS * bounds.width()) as usize * nb;
         let bins: Vec<Option<&mut [[i128; 3]]>> = match time.as_mut() {
-            Some((_, tf)) => tf.sums_mut().chunks_mut(band_len.max(1)).map(Some).collect(),
+            Some((_, tf)) => tf
+                .sums_mut()
+                .chunks_mut(band_len.max(1))
+                .map(Some)
+                .collect(),
             None => Vec::new(),
         };
         let bands: Vec<_> = film

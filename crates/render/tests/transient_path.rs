@@ -345,9 +345,14 @@ fn the_path_tracer_and_sppm_agree_on_the_time_profile() {
             / t
     };
     let (mp, ms) = (mean(&pt, tp), mean(&sppm, ts));
-    eprintln!("cumulative profiles differ by at most {worst:.4}; mean times {mp:.4} and {ms:.4} ns");
+    eprintln!(
+        "cumulative profiles differ by at most {worst:.4}; mean times {mp:.4} and {ms:.4} ns"
+    );
     assert!(worst < 0.05, "cumulative profiles differ by {worst}");
-    assert!((mp - ms).abs() < 0.25 * b.width_ns, "mean times {mp} vs {ms}");
+    assert!(
+        (mp - ms).abs() < 0.25 * b.width_ns,
+        "mean times {mp} vs {ms}"
+    );
     // Bin by bin, where there is light.
     let peak = pt.iter().cloned().fold(0.0, f64::max);
     for k in 0..b.count as usize {

@@ -549,9 +549,8 @@ pub fn sample_splats(
         crate::light::Light::Cherenkov(l) => Some(l),
         _ => None,
     };
-    let emitted = |i: usize, x: Vec3| {
-        light.map_or(0.0, |l| l.emission_time_ns(c.source(i).unwrap_or(0), x))
-    };
+    let emitted =
+        |i: usize, x: Vec3| light.map_or(0.0, |l| l.emission_time_ns(c.source(i).unwrap_or(0), x));
     let cam = scene.camera.position();
     // Straight legs: a segment by the tree's bound, among a leaf's in proportion to its irradiance
     // at the camera with this sample's deflection.
@@ -786,7 +785,10 @@ pub fn add_view_timed(
     samples: u64,
     bounds: PixelBounds,
     out: &mut [[f32; 3]],
-    time: Option<(&crate::transient::TransientSetup, &mut Vec<crate::transient::ViewArrival>)>,
+    time: Option<(
+        &crate::transient::TransientSetup,
+        &mut Vec<crate::transient::ViewArrival>,
+    )>,
 ) -> ViewStats {
     let mut stats = ViewStats::default();
     if samples == 0 || !available(scene) {

@@ -526,7 +526,9 @@ pub fn connect_timed(
     // Light through one flat dielectric face (zero where there is none: scenes without such
     // faces render as before, bit for bit).
     let refracted = if refract {
-        let timed = time.as_mut().map(|(c, t)| (*c, &mut **t, beta * (1.0 / pmf)));
+        let timed = time
+            .as_mut()
+            .map(|(c, t)| (*c, &mut **t, beta * (1.0 / pmf)));
         through_interface(scene, connector, rx, legs, (u, near), w, shadow_rays, timed)
     } else {
         SampledSpectrum::zero()
@@ -582,7 +584,9 @@ pub fn connect_timed(
             let dist = (x - p).length() as f64 * t.ns_per_unit();
             for j in 0..N_WAVELENGTHS {
                 if group[j] {
-                    let ng = connector.group_index(seg, w.lambda[j] as f64).unwrap_or(1.0);
+                    let ng = connector
+                        .group_index(seg, w.lambda[j] as f64)
+                        .unwrap_or(1.0);
                     t.arrive(j, beta[j] * out[j] * inv, emitted + dist * ng);
                 }
             }

@@ -10,9 +10,9 @@
 //! glass inside water counts as glass, the leg after it as vacuum).
 
 use super::camera::VisiblePoint;
+use crate::scene::RenderScene;
 pub(super) use crate::transient::Clock;
 pub use crate::transient::TransientSetup;
-use crate::scene::RenderScene;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
 use cherenkov_film::{TimeBins, TransientFilm};
 use rayon::prelude::*;
