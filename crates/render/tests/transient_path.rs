@@ -23,6 +23,16 @@ const D: f64 = 0.3;
 /// `eta`; a white strip x = D, |y| < 0.1, 0 < z < 1.2 faces it, seen by `camera` (inside the
 /// block). maxdepth 1: only the light straight from the track.
 fn scene_with(res: (u32, u32), eta: &str, camera: &str) -> (cherenkov_scene::Scene, RenderScene) {
+    scene_plus(res, eta, camera, "")
+}
+
+/// [`scene_with`] plus the scene text `extra` (shapes).
+fn scene_plus(
+    res: (u32, u32),
+    eta: &str,
+    camera: &str,
+    extra: &str,
+) -> (cherenkov_scene::Scene, RenderScene) {
     let text = format!(
         r#"
 Integrator "path" "integer maxdepth" [ 1 ]
@@ -43,6 +53,7 @@ AttributeBegin
     Material "dielectric" {eta}
     Shape "sphere" "float radius" [ 3 ]
 AttributeEnd
+{extra}
 "#,
         res.0, res.1
     );
@@ -453,4 +464,148 @@ AttributeEnd
     )
     .unwrap_err();
     assert!(err.contains("participating media"), "{err}");
+}
+
+#[test]
+fn the_direct_views_splats_arrive_at_the_tracks_time_plus_the_leg_to_the_pinhole() {
+    use cherenkov_render::cherenkov::direct_view::{add_view_timed, samples_per_pass};
+    // A pinhole in the water 0.6 m from the beam at z = 1.6: it sees the cone of the point
+    // z*(lambda) = 1.6 - rho cot(theta(lambda)) (about 0.83 m) at the distance rho / sin(theta).
+    let camera = r#"LookAt -0.6 0 1.6  0 0 0.83  0 1 0
+Camera "perspective" "float fov" [ 50 ]"#;
+    let (desc, scene) = scene_with((32, 32), "\"spectrum eta\" \"water\"", camera);
+    let water = RefractiveIndex::named("water").unwrap();
+    let c = SPEED_OF_LIGHT_CM_PER_NS / 100.0;
+    let rho = 0.6;
+    // The range over the band of the emission time and of the arrival at the pinhole, ns.
+    let (mut emit, mut arrive) = ((f64::MAX, f64::MIN), (f64::MAX, f64::MIN));
+    for i in 0..=470 {
+        let lambda = 360.0 + i as f64;
+        let cos = 1.0 / (BETA * water.n(lambda));
+        let sin = (1.0 - cos * cos).sqrt();
+        let te = (1.6 - rho * cos / sin) / (BETA * c);
+        let ta = te + rho / sin * water.group_index(lambda) / c;
+        emit = (emit.0.min(te), emit.1.max(te));
+        arrive = (arrive.0.min(ta), arrive.1.max(ta));
+    }
+    for (unwarped, (lo, hi)) in [(false, arrive), (true, emit)] {
+        let setup = TransientSetup::new(&desc, &scene, bins(), unwarped);
+        let bounds = Film::new(&scene.film).bounds();
+        let mut out = vec![[0.0f32; 3]; bounds.area()];
+        let mut list = Vec::new();
+        let stats = add_view_timed(
+            &scene,
+            1,
+            0,
+            4 * samples_per_pass(32, 32),
+            bounds,
+            &mut out,
+            Some((&setup, &mut list)),
+        );
+        assert!(list.len() > 100, "{} splats ({stats:?})", list.len());
+        let (mut first, mut last) = (f64::MAX, f64::MIN);
+        for a in &list {
+            first = first.min(a.t_ns);
+            last = last.max(a.t_ns);
+            assert!(
+                a.t_ns >= lo - 1e-4 && a.t_ns <= hi + 1e-4,
+                "unwarped {unwarped}: a splat at {} ns, expected {lo:.5} to {hi:.5}",
+                a.t_ns
+            );
+        }
+        eprintln!(
+            "unwarped {unwarped}: {} splats from {first:.5} to {last:.5} ns (closed form {lo:.5} to {hi:.5})",
+            list.len()
+        );
+        // The splats span most of the band's range (dispersion: each wavelength its own time).
+        assert!(last - first > 0.5 * (hi - lo));
+    }
+}
+
+/// [`profile`] of a path-traced (`spp` samples) and an SPPM (`iterations` x 100k photons, r = 2 cm)
+/// transient render of `scene` at `max_depth` (sensor time, no direct view): (path, sppm).
+fn both_profiles(
+    desc: &cherenkov_scene::Scene,
+    scene: &RenderScene,
+    (spp, iterations, max_depth): (u32, u32, u32),
+    b: TimeBins,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut ps = path_settings(spp, 11, false);
+    ps.max_depth = max_depth;
+    let (pt_film, pt_tf) = render_pt((desc, scene), &ps, 0..spp, (b, false));
+    let mut s = sppm_settings(iterations, 100_000, 0.02, max_depth, 5);
+    s.cherenkov_direct = false;
+    let setup = TransientSetup::new(desc, scene, b, false);
+    let mut film = Film::new(&scene.film);
+    let mut tf = TransientFilm::new(film.bounds(), setup.bins);
+    render_sppm_transient(
+        scene,
+        &s,
+        &setup,
+        0..iterations,
+        (&mut film, &mut tf),
+        &|_| {},
+        &|| false,
+    )
+    .unwrap();
+    (profile(&pt_tf, &pt_film), profile(&tf, &film))
+}
+
+#[test]
+fn the_light_tracers_light_off_a_mirror_arrives_when_sppms_does() {
+    // A mirror below the beam, y = -0.12: cone light reflected off it reaches the strip later than
+    // the straight light. The path tracer gets it from its light tracer (one specular bounce, then
+    // the strip seen by the pinhole), SPPM from its photons; maxdepth 2.
+    let camera = r#"LookAt -0.6 0 0.6  0.3 0 0.6  0 1 0
+Camera "perspective" "float fov" [ 12.7 ]"#;
+    let mirror = r#"AttributeBegin
+    Material "mirror"
+    Shape "trianglemesh" "integer indices" [ 0 1 2 0 2 3 ]
+    "point3 P" [ -0.3 -0.12 0   -0.3 -0.12 1.2   0.35 -0.12 1.2   0.35 -0.12 0 ]
+AttributeEnd"#;
+    let water = "\"spectrum eta\" \"water\"";
+    let b = TimeBins::new(5.0, 0.25, 40).unwrap();
+    let (desc, scene) = scene_plus((48, 8), water, camera, "");
+    let (plain, _) = both_profiles(&desc, &scene, (32, 1, 2), b);
+    let (desc, scene) = scene_plus((48, 8), water, camera, mirror);
+    let (pt, sppm) = both_profiles(&desc, &scene, (32, 16, 2), b);
+    let (tp, ts, t0): (f64, f64, f64) = (pt.iter().sum(), sppm.iter().sum(), plain.iter().sum());
+    eprintln!(
+        "with the mirror: path {tp:.4e}, sppm {ts:.4e} (ratio {:.4}); without: path {t0:.4e}",
+        tp / ts
+    );
+    // The mirror's light is there, in both, and counted once.
+    assert!(tp > 1.15 * t0, "the mirror adds {tp} to {t0}");
+    assert!((tp / ts - 1.0).abs() < 0.05, "totals {tp} vs {ts}");
+    let (mut cp, mut cs, mut worst) = (0.0, 0.0, 0.0f64);
+    for k in 0..b.count as usize {
+        cp += pt[k] / tp;
+        cs += sppm[k] / ts;
+        worst = worst.max((cp - cs).abs());
+        eprintln!(
+            "bin {k:2}: path {:.4} (without the mirror {:.4}), sppm {:.4}",
+            pt[k] / tp,
+            plain[k] / tp,
+            sppm[k] / ts
+        );
+    }
+    let mean = |v: &[f64], t: f64| {
+        v.iter()
+            .enumerate()
+            .map(|(k, x)| x * (b.bin_start(k as u32) + 0.5 * b.width_ns))
+            .sum::<f64>()
+            / t
+    };
+    let (mp, ms, m0) = (mean(&pt, tp), mean(&sppm, ts), mean(&plain, t0));
+    eprintln!(
+        "cumulative profiles differ by at most {worst:.4}; mean times: path {mp:.4}, sppm {ms:.4}, \
+         without the mirror {m0:.4} ns"
+    );
+    // The reflected light comes later, and at the same time in both.
+    assert!(mp > m0 + 0.05, "mean {mp} with the mirror, {m0} without");
+    assert!(worst < 0.05, "cumulative profiles differ by {worst}");
+    assert!(
+        (mp - ms).abs() < 0.25 * b.width_ns,
+        "mean times {mp} vs {ms}"
+    );
 }

@@ -321,6 +321,10 @@ fn render_iterations(
     let mut pixel_state = vec![PixelRadius::new(r0); npix];
     let mut lds = vec![SampledSpectrum::zero(); npix];
     let mut direct_rgb = vec![[0.0f32; 3]; npix];
+    // A transient render's direct light without the direct view, and the view's timed splats
+    // (docs/transient.md): the view goes into the bins of the tracks' times.
+    let mut camera_direct = vec![[0.0f32; 3]; if time.is_some() { npix } else { 0 }];
+    let mut view_times = crate::transient::ViewTimes::default();
     let mut vis = VisiblePoints::new(npix);
     let mut sums = PhotonSums::new(npix, per_pixel);
     let media = scene.has_media();
@@ -374,14 +378,23 @@ fn render_iterations(
                 direct_rgb.fill([0.0; 3]);
             }
             let (w, h) = film.full_resolution();
-            crate::cherenkov::direct_view::add_view(
+            let setup = time.as_ref().map(|(setup, _)| *setup);
+            if setup.is_some() {
+                camera_direct.copy_from_slice(&direct_rgb);
+            }
+            view_times.clear();
+            crate::cherenkov::direct_view::add_view_timed(
                 scene,
                 settings.seed,
                 it as u64,
                 crate::cherenkov::direct_view::samples_per_pass(w, h),
                 b,
                 &mut direct_rgb,
+                setup.map(|s| (s, &mut view_times.list)),
             );
+            view_times.index(npix);
+        } else if time.is_some() {
+            camera_direct.copy_from_slice(&direct_rgb);
         }
         stats.camera_time += t0.elapsed();
 
@@ -425,7 +438,7 @@ fn render_iterations(
             let scale = density_scale(photons_per, global_r2);
             add_global_estimate(film, &w, (&lds, &direct_rgb), &vis.vps, &sums, scale);
             if let (Some((setup, transient)), Some(ts)) = (time.as_mut(), time_sums.as_ref()) {
-                let direct = (&lds[..], &direct_rgb[..]);
+                let direct = (&lds[..], &camera_direct[..], &view_times);
                 time::add_transient_estimate(setup, transient, &w, direct, &vis.vps, ts, scale);
             }
         }

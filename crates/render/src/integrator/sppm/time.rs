@@ -13,6 +13,7 @@ use super::camera::VisiblePoint;
 use crate::scene::RenderScene;
 pub(super) use crate::transient::Clock;
 pub use crate::transient::TransientSetup;
+use crate::transient::ViewTimes;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
 use cherenkov_film::{TimeBins, TransientFilm};
 use rayon::prelude::*;
@@ -67,12 +68,13 @@ pub(super) fn reduce_wave(
 /// Adds the iteration's transient estimate to `film`: per pixel and bin, the bin's photon flux
 /// times the camera throughput and `scale` (as the steady estimate), converted to colour; the
 /// direct light (`lds` at the iteration's wavelengths plus `direct_rgb`) in the bin of the visible
-/// point's camera time (time 0 unwarped or without a visible point).
+/// point's camera time (time 0 unwarped or without a visible point), and the direct view's splats
+/// (`views`) in the bins of their own times.
 pub(super) fn add_transient_estimate(
     setup: &TransientSetup,
     film: &mut TransientFilm,
     w: &SampledWavelengths,
-    (lds, direct_rgb): (&[SampledSpectrum], &[[f32; 3]]),
+    (lds, direct_rgb, views): (&[SampledSpectrum], &[[f32; 3]], &ViewTimes),
     vps: &[Option<VisiblePoint>],
     sums: &TimeSums,
     scale: f32,
@@ -118,6 +120,13 @@ pub(super) fn add_transient_estimate(
                 }
                 if any && !TransientFilm::add_into(sum, rgb) {
                     rejected += 1;
+                }
+            }
+            for v in views.of(i) {
+                if let Some(k) = setup.bins.bin_of(v.t_ns) {
+                    if !TransientFilm::add_into(&mut pixel[k as usize], v.rgb) {
+                        rejected += 1;
+                    }
                 }
             }
             rejected
