@@ -51,6 +51,12 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    if scene.film.time.is_some() && built.has_media() {
+        println!(
+            "time bins: refused by render: time-resolved rendering does not support participating \
+             media yet"
+        );
+    }
     if has_cherenkov_lights(&scene) {
         print!(
             "{}",
@@ -191,6 +197,21 @@ pub fn summary(name: &str, s: &Scene, build_warnings: &[String], max_warnings: u
             .map(|n| format!(", output \"{n}\""))
             .unwrap_or_default()
     );
+    if let Some(t) = &f.time {
+        let _ = writeln!(
+            o,
+            "time bins: {} of {} ns from {} ns, time at the {} (rendered by SPPM and the path \
+             tracer; docs/transient.md)",
+            t.bins,
+            t.bin_ns,
+            t.start_ns,
+            if t.unwarped {
+                "visible point"
+            } else {
+                "sensor"
+            }
+        );
+    }
     let _ = writeln!(
         o,
         "sampler: {}, {} samples per pixel",

@@ -166,3 +166,35 @@ fn transient_shards_merge_and_resumes_equal_one_render() {
     assert!(stderr(&out).contains("timebins"), "{}", stderr(&out));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn info_reports_the_films_time_bins_and_a_path_traced_render_writes_its_frames() {
+    let dir = scratch("transient-info");
+    let out = run(&dir, &["info".to_string(), tank()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(
+        text.contains("time bins: 64 of 0.0625 ns from 10.5 ns, time at the sensor"),
+        "{text}"
+    );
+    // The film's own bins with the path tracer.
+    let args: Vec<String> = [
+        "render",
+        &tank(),
+        "--integrator",
+        "path",
+        "--resolution",
+        "24x16",
+        "--spp",
+        "1",
+        "-o",
+        "u.exr",
+        "-q",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    ok(&dir, &args);
+    assert!(dir.join("u_0063.exr").exists() && !dir.join("u_0064.exr").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
