@@ -426,4 +426,27 @@ mod tests {
         let other = TransientFilm::new(bounds, TimeBins::new(0.0, 2.0, 3).unwrap());
         assert!(ab.try_merge(&other).is_err());
     }
+
+    #[test]
+    fn a_weighted_bin_value_is_what_the_film_adds_for_a_weighted_sample() {
+        let desc = cherenkov_scene::description::FilmDesc {
+            x_resolution: 1,
+            y_resolution: 1,
+            crop_window: [0.0, 1.0, 0.0, 1.0],
+            filename: None,
+            time: None,
+            loc: Default::default(),
+        };
+        let mut film = Film::new(&desc);
+        let (rgb, w) = ([0.1f32, 3.0e-7, 12.5], 0.3f32);
+        film.add_sample(0, 0, rgb, w);
+        let mut sum = [0i128; 3];
+        assert!(TransientFilm::add_weighted_into(&mut sum, rgb, w));
+        assert_eq!(sum, film.sums()[0].rgb);
+        assert!(!TransientFilm::add_weighted_into(
+            &mut sum,
+            [f32::INFINITY, 0.0, 0.0],
+            1.0
+        ));
+    }
 }

@@ -184,3 +184,30 @@ impl ViewTimes {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn view_splats_are_indexed_by_pixel_in_the_order_they_were_made() {
+        let mut v = ViewTimes::default();
+        for (pixel, t) in [(2u32, 1.0), (0, 2.0), (2, 3.0), (5, 4.0)] {
+            v.list.push(ViewArrival {
+                pixel,
+                rgb: [1.0; 3],
+                t_ns: t,
+            });
+        }
+        v.index(4);
+        let times = |i: usize| v.of(i).iter().map(|a| a.t_ns).collect::<Vec<_>>();
+        assert_eq!(times(0), vec![2.0]);
+        assert!(times(1).is_empty());
+        assert_eq!(times(2), vec![1.0, 3.0]);
+        assert!(times(3).is_empty());
+        // A splat beyond the pixels is dropped, not misplaced.
+        assert!(times(4).is_empty() && times(5).is_empty());
+        v.clear();
+        assert!(v.of(0).is_empty());
+    }
+}
