@@ -105,13 +105,16 @@ fn a_transient_render_writes_frames_a_streak_and_an_animation() {
         "{}",
         stderr(&out)
     );
-    // The path tracer renders no time yet: refused with a reason.
-    let mut pt = flags(&["-o", "p.exr"]);
+    // The path tracer renders in time too (docs/transient.md); its renders cannot be split yet.
+    let mut pt = flags(&["-o", "p.exr", "--spp", "1"]);
     pt.extend(["--integrator".to_string(), "path".to_string()]);
+    ok(&dir, &pt);
+    assert!(dir.join("p_0015.exr").exists() && dir.join("p_streak.exr").exists());
+    pt.extend(["--shard".to_string(), "1/2".to_string()]);
     let out = run(&dir, &pt);
     assert!(!out.status.success());
     assert!(
-        stderr(&out).contains("needs the SPPM integrator"),
+        stderr(&out).contains("need the SPPM integrator"),
         "{}",
         stderr(&out)
     );
@@ -161,5 +164,37 @@ fn transient_shards_merge_and_resumes_equal_one_render() {
     let out = run(&dir, &other);
     assert!(!out.status.success());
     assert!(stderr(&out).contains("timebins"), "{}", stderr(&out));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn info_reports_the_films_time_bins_and_a_path_traced_render_writes_its_frames() {
+    let dir = scratch("transient-info");
+    let out = run(&dir, &["info".to_string(), tank()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(
+        text.contains("time bins: 64 of 0.0625 ns from 10.5 ns, time at the sensor"),
+        "{text}"
+    );
+    // The film's own bins with the path tracer.
+    let args: Vec<String> = [
+        "render",
+        &tank(),
+        "--integrator",
+        "path",
+        "--resolution",
+        "24x16",
+        "--spp",
+        "1",
+        "-o",
+        "u.exr",
+        "-q",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    ok(&dir, &args);
+    assert!(dir.join("u_0063.exr").exists() && !dir.join("u_0064.exr").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

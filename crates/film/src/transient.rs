@@ -251,6 +251,25 @@ impl TransientFilm {
         true
     }
 
+    /// Adds `weight * rgb` to one pixel-bin sum, each product exact in f64 and rounded once to the
+    /// fixed point, as [`Film::add_sample`] weighs a sample; false (nothing added) if a value is
+    /// non-finite or too large.
+    #[inline]
+    pub fn add_weighted_into(sum: &mut [i128; 3], rgb: [f32; 3], weight: f32) -> bool {
+        let w = f64::from(weight);
+        let (Some(r), Some(g), Some(b)) = (
+            to_fixed(w * f64::from(rgb[0])),
+            to_fixed(w * f64::from(rgb[1])),
+            to_fixed(w * f64::from(rgb[2])),
+        ) else {
+            return false;
+        };
+        sum[0] = sum[0].wrapping_add(r);
+        sum[1] = sum[1].wrapping_add(g);
+        sum[2] = sum[2].wrapping_add(b);
+        true
+    }
+
     /// Counts `n` more rejected values.
     pub fn add_rejected(&mut self, n: u64) {
         self.rejected += n;
@@ -406,5 +425,28 @@ mod tests {
         assert_eq!(ab.sums(), whole.sums());
         let other = TransientFilm::new(bounds, TimeBins::new(0.0, 2.0, 3).unwrap());
         assert!(ab.try_merge(&other).is_err());
+    }
+
+    #[test]
+    fn a_weighted_bin_value_is_what_the_film_adds_for_a_weighted_sample() {
+        let desc = cherenkov_scene::description::FilmDesc {
+            x_resolution: 1,
+            y_resolution: 1,
+            crop_window: [0.0, 1.0, 0.0, 1.0],
+            filename: None,
+            time: None,
+            loc: Default::default(),
+        };
+        let mut film = Film::new(&desc);
+        let (rgb, w) = ([0.1f32, 3.0e-7, 12.5], 0.3f32);
+        film.add_sample(0, 0, rgb, w);
+        let mut sum = [0i128; 3];
+        assert!(TransientFilm::add_weighted_into(&mut sum, rgb, w));
+        assert_eq!(sum, film.sums()[0].rgb);
+        assert!(!TransientFilm::add_weighted_into(
+            &mut sum,
+            [f32::INFINITY, 0.0, 0.0],
+            1.0
+        ));
     }
 }
