@@ -7,8 +7,8 @@
 
 use cherenkov_film::Image;
 use indicatif::{ProgressBar, ProgressStyle};
-use numpy::ndarray::Array3;
-use numpy::{IntoPyArray, PyArray3};
+use numpy::ndarray::{Array3, Array4};
+use numpy::{IntoPyArray, PyArray3, PyArray4};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -165,6 +165,20 @@ pub fn image_array<'py>(py: Python<'py>, image: &Image) -> PyResult<Bound<'py, P
             image.pixels.len()
         ))
     })?;
+    Ok(array.into_pyarray(py))
+}
+
+/// Frames of one size as a numpy float32 array of shape (frames, height, width, 3).
+pub fn frames_array<'py>(py: Python<'py>, frames: &[Image]) -> PyResult<Bound<'py, PyArray4<f32>>> {
+    let (w, h) = frames
+        .first()
+        .map_or((0, 0), |f| (f.width as usize, f.height as usize));
+    let flat: Vec<f32> = frames
+        .iter()
+        .flat_map(|f| f.pixels.iter().flatten().copied())
+        .collect();
+    let array = Array4::from_shape_vec((frames.len(), h, w, 3), flat)
+        .map_err(|e| PyRuntimeError::new_err(format!("{} frames of {w}x{h}: {e}", frames.len())))?;
     Ok(array.into_pyarray(py))
 }
 

@@ -7,7 +7,7 @@
 //! give the command's pixels to the bit. The metadata are the command's EXR header attributes.
 
 use crate::errors::{partial_error, scene_error, warn_all, TrackError};
-use crate::run::{image_array, metadata_dict, run_released, Progress, Ticker};
+use crate::run::{frames_array, image_array, metadata_dict, run_released, Progress, Ticker};
 use crate::tracks::{self, Columns};
 use cherenkov_film::Film;
 use cherenkov_render::integrator::sppm::RadiusUpdate;
@@ -17,9 +17,10 @@ use cherenkov_render::partial::{
 };
 use cherenkov_render::scene::RenderScene;
 use cherenkov_render::settings::{
-    render, IntegratorSettings, Overrides, RenderProgress, RenderSettings, RenderStats,
+    render, render_transient, IntegratorSettings, Overrides, RenderProgress, RenderSettings,
+    RenderStats,
 };
-use numpy::{PyArray3, PyReadonlyArray1};
+use numpy::{PyArray3, PyArray4, PyReadonlyArray1};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -58,6 +59,9 @@ struct Flags {
     resolution: Option<(u32, u32)>,
     strict: bool,
     progress: Progress,
+    /// The render is time-resolved (`render_transient`): a film's time bins are rendered, not
+    /// warned about.
+    time_resolved: bool,
 }
 
 /// A count in `1..=max`, named as the command's flag in errors.
@@ -112,6 +116,7 @@ impl Flags {
             resolution: None,
             strict: false,
             progress: Progress::Bar,
+            time_resolved: false,
         };
         let Some(kwargs) = kwargs else {
             return Ok(f);
@@ -190,6 +195,13 @@ impl Flags {
     }
 }
 
+/// What `render_transient` returns: (frames, steady image, metadata).
+type TransientResult<'py> = (
+    Bound<'py, PyArray4<f32>>,
+    Bound<'py, PyArray3<f32>>,
+    Bound<'py, PyDict>,
+);
+
 /// A scene ready to render: the description with the overrides applied, the settings, the built
 /// scene and what identifies it for partial files.
 struct Prepared {
@@ -250,13 +262,14 @@ impl Scene {
         }
         let settings = RenderSettings::from_scene(&scene, &flags.overrides).map_err(scene_error)?;
         warnings.extend(settings.warnings.iter().cloned());
-        if let Some(t) = &scene.film.time {
-            // Not silent: the module renders the steady image of a time-resolved film.
-            warnings.push(format!(
-                "the film has {} time bins (docs/transient.md), which the Python module does not \
-                 render yet: this is the steady image; `cherenkov render` writes the frames",
+        match &scene.film.time {
+            // Not silent: `render` gives the steady image of a time-resolved film.
+            Some(t) if !flags.time_resolved => warnings.push(format!(
+                "the film has {} time bins (docs/transient.md): `render` gives the steady image, \
+                 `render_transient` the frames",
                 t.bins
-            ));
+            )),
+            _ => {}
         }
         let integrator = settings.integrator.name();
         if partial_mode && integrator != "sppm" {
@@ -507,6 +520,76 @@ impl Scene {
             _ => self.common_metadata(settings.integrator.name(), 0, 0, secs),
         };
         finish(py, &film, &metadata)
+    }
+
+    /// Renders the whole image in time (docs/transient.md): (frames, steady image, metadata), the
+    /// frames a float32 array of shape (bins, height, width, 3) whose sum over the bins is the
+    /// steady image (to the film's rounding). The bins are `time_bins` over `time_range` (t0, t1)
+    /// in ns, else the film's ("integer timebins"); `time_unwarped` takes the time at the first
+    /// scene point the camera sees instead of at the sensor.
+    #[pyo3(signature = (time_bins = None, time_range = None, time_unwarped = false, **kwargs))]
+    fn render_transient<'py>(
+        &self,
+        py: Python<'py>,
+        time_bins: Option<u32>,
+        time_range: Option<(f64, f64)>,
+        time_unwarped: bool,
+        kwargs: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<TransientResult<'py>> {
+        let film_time = self.desc.film.time.as_ref();
+        let bins = match (time_bins, time_range) {
+            (Some(n), Some((t0, t1))) => cherenkov_film::TimeBins::over(t0, t1, n),
+            (None, None) => match film_time {
+                Some(t) => cherenkov_film::TimeBins::new(t.start_ns, t.bin_ns, t.bins),
+                None => Err(
+                    "no time bins: give time_bins and time_range (ns), or render a \
+                             film with \"integer timebins\" (docs/transient.md)"
+                        .to_string(),
+                ),
+            },
+            _ => Err("time_bins and time_range go together".to_string()),
+        }
+        .map_err(|e| PyValueError::new_err(format!("time bins: {e}")))?;
+        let unwarped = time_unwarped || film_time.is_some_and(|t| t.unwarped);
+        let mut flags = Flags::from_kwargs(kwargs)?;
+        flags.time_resolved = true;
+        let p = self.prepare(py, &flags, false)?;
+        let (total, unit) = steps_of(&p.settings);
+        let ticker = Ticker::new(&flags.progress, total, unit);
+        let start = Instant::now();
+        let (settings, built, desc) = (&p.settings, &p.built, &self.desc);
+        let out = run_released(py, &flags.progress, &ticker, || {
+            render_transient(
+                desc,
+                built,
+                settings,
+                (bins, unwarped),
+                &|pr| tick(&ticker, pr),
+                &|| ticker.should_stop(),
+            )
+        })?;
+        let secs = start.elapsed().as_secs_f64();
+        let r = out.map_err(scene_error)?;
+        let (seed, max_depth) = match &settings.integrator {
+            IntegratorSettings::Path(s) => (s.seed, s.max_depth),
+            IntegratorSettings::Sppm(s) => (s.seed, s.max_depth),
+        };
+        let mut m = self.common_metadata(settings.integrator.name(), seed, max_depth, secs);
+        m.push(("timeStart", bins.start_ns.to_string()));
+        m.push(("timeBinWidth", bins.width_ns.to_string()));
+        m.push(("timeBins", bins.count.to_string()));
+        let convention = if r.setup.unwarped {
+            "unwarped"
+        } else {
+            "sensor"
+        };
+        m.push(("timeConvention", convention.to_string()));
+        let frames: Vec<_> = (0..bins.count)
+            .map(|k| r.transient.frame(k, &r.film))
+            .collect();
+        let frames = frames_array(py, &frames)?;
+        let (steady, meta) = finish(py, &r.film, &m)?;
+        Ok((frames, steady, meta))
     }
 
     /// Renders shard `shard` ("K/N") of the SPPM iterations into the partial file `output`, as

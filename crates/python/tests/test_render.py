@@ -2,6 +2,7 @@
 options by the command's flag names; Ctrl-C stops cleanly; errors are exceptions with file:line:col."""
 
 import _thread
+import os
 import threading
 import numpy as np
 import pytest
@@ -167,6 +168,51 @@ def test_a_time_resolved_film_is_rendered_steady_with_a_warning(tmp_path):
     with pytest.warns(cherenkov.CherenkovWarning, match="time bins"):
         image, _ = cherenkov.render(scene, iterations=1, photons=500, progress=False)
     assert image.shape == (12, 16, 3)
+
+
+TANK = os.path.join(os.path.dirname(__file__), "..", "..", "..", "scenes", "transient-tank.pbrt")
+
+
+@pytest.mark.parametrize("integrator", ["sppm", "path"])
+def test_a_transient_render_gives_frames_that_sum_to_the_steady_image(integrator):
+    opts = dict(resolution=(40, 24), seed=2, progress=False, integrator=integrator)
+    opts.update(dict(iterations=2, photons=20_000) if integrator == "sppm" else dict(spp=2))
+    frames, image, meta = cherenkov.render_transient(TANK, **opts)
+    # The film's own bins (64 of 0.0625 ns from 10.5 ns).
+    assert frames.shape == (64, 24, 40, 3) and frames.dtype == np.float32
+    assert (meta["timeBins"], float(meta["timeStart"]), float(meta["timeBinWidth"])) == ("64", 10.5, 0.0625)
+    assert meta["timeConvention"] == "sensor" and meta["integrator"] == integrator
+    assert np.isfinite(frames).all()
+    # Luminance (Y, never negative; linear sRGB channels of the blue glow can be).
+    lum = lambda a: a.astype(np.float64) @ np.array([0.2126, 0.7152, 0.0722])
+    # Light arrives in some bins, not all: the front is in flight.
+    per_bin = lum(frames).sum(axis=(1, 2))
+    assert per_bin.max() > 0.0 and (np.abs(per_bin) < 1e-12).any()
+    # The bins hold the light of the steady render of the same seed that arrives within their span
+    # (light outside it is in no frame, so a pixel's sum may fall short of it, never exceed it).
+    y = lum(image)
+    assert np.all(lum(frames).sum(axis=0) <= y * (1 + 1e-5) + 1e-6 * y.max())
+    steady, _ = cherenkov.render(TANK, **opts)
+    assert np.array_equal(steady, image)
+    # Over a span that holds every arrival, the frames sum to the steady image.
+    wide, image2, meta2 = cherenkov.render_transient(TANK, time_bins=8, time_range=(0.0, 40.0), **opts)
+    assert wide.shape == (8, 24, 40, 3) and np.array_equal(image2, image)
+    lit = np.abs(image) > 1e-3 * np.abs(image).max()
+    np.testing.assert_allclose(wide.astype(np.float64).sum(axis=0)[lit], image[lit], rtol=1e-5)
+    # Unwarped: the light arrives earlier (the camera's own leg is not counted).
+    early, _, meta3 = cherenkov.render_transient(
+        TANK, time_bins=8, time_range=(0.0, 40.0), time_unwarped=True, **opts)
+    assert meta3["timeConvention"] == "unwarped"
+    t = (np.arange(8) + 0.5) * 5.0
+    mean_time = lambda f: (lum(f).sum(axis=(1, 2)) * t).sum() / lum(f).sum()
+    assert mean_time(early) < mean_time(wide)
+
+
+def test_a_transient_render_needs_bins():
+    with pytest.raises(ValueError, match="no time bins"):
+        cherenkov.render_transient(resolution=(8, 8), iterations=1, photons=100, progress=False)
+    with pytest.raises(ValueError, match="go together"):
+        cherenkov.render_transient(time_bins=4, resolution=(8, 8), iterations=1, photons=100, progress=False)
 
 
 def test_images_written_from_python_are_the_commands_files(tmp_path):

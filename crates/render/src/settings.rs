@@ -15,11 +15,13 @@
 //! ```
 
 use crate::integrator::sppm::{
-    render_sppm, CherenkovEstimator, RadiusUpdate, SppmProgress, SppmSettings, SppmStats,
+    render_sppm, render_sppm_transient, CherenkovEstimator, RadiusUpdate, SppmProgress,
+    SppmSettings, SppmStats,
 };
-use crate::render::{render_path_until, PathSettings, Progress};
+use crate::render::{render_path_transient, render_path_until, PathSettings, Progress};
 use crate::scene::RenderScene;
-use cherenkov_film::Film;
+use crate::transient::TransientSetup;
+use cherenkov_film::{Film, TimeBins, TransientFilm};
 use cherenkov_scene::Scene;
 use std::time::Duration;
 
@@ -276,6 +278,82 @@ fn sppm_from_scene(
         .filter(|&v| v > 0)
         .map(|v| v.min(u32::MAX as i64) as u32);
     Ok((settings, write_every))
+}
+
+/// A time-resolved render's result ([`render_transient`]): the steady film, the time bins' film and
+/// the setup they were made with.
+pub struct TransientRender {
+    /// The steady image (what [`render`] gives, bit for bit).
+    pub film: Film,
+    /// Per pixel and time bin, the light that arrived then.
+    pub transient: TransientFilm,
+    /// The bins and the time convention.
+    pub setup: TransientSetup,
+    /// The integrator's statistics.
+    pub stats: RenderStats,
+}
+
+/// Renders the whole image of `scene` (described by `desc`) in time (docs/transient.md): `bins` at
+/// the sensor, or at the first scene point the camera sees with `unwarped`, with either integrator.
+/// Refused (an error, before anything is allocated) for what the integrators cannot render in time
+/// and for more pixel-bins than the film accepts.
+pub fn render_transient(
+    desc: &Scene,
+    scene: &RenderScene,
+    settings: &RenderSettings,
+    (bins, unwarped): (TimeBins, bool),
+    progress: &(dyn Fn(RenderProgress) + Sync),
+    should_stop: &(dyn Fn() -> bool + Sync),
+) -> Result<TransientRender, String> {
+    let setup = TransientSetup::new(desc, scene, bins, unwarped);
+    let mut film = Film::new(&scene.film);
+    cherenkov_film::transient::check_transient_size(film.bounds().area(), bins.count)?;
+    let mut transient = TransientFilm::new(film.bounds(), bins);
+    let mut run = || -> Result<RenderStats, String> {
+        match &settings.integrator {
+            IntegratorSettings::Path(s) => {
+                let out = render_path_transient(
+                    scene,
+                    s,
+                    &setup,
+                    0..s.spp,
+                    (&mut film, &mut transient),
+                    &|p| progress(RenderProgress::Path(p)),
+                    should_stop,
+                )?;
+                Ok(RenderStats::Path {
+                    spp_done: out.spp_done,
+                    rays: out.rays,
+                    shadow_rays: out.shadow_rays,
+                    elapsed: out.elapsed,
+                })
+            }
+            IntegratorSettings::Sppm(s) => render_sppm_transient(
+                scene,
+                s,
+                &setup,
+                0..s.iterations,
+                (&mut film, &mut transient),
+                &|p| progress(RenderProgress::Sppm(p)),
+                should_stop,
+            )
+            .map(RenderStats::Sppm),
+        }
+    };
+    let stats = match settings.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .map_err(|e| format!("cannot set up {n} threads: {e}"))?
+            .install(run)?,
+        None => run()?,
+    };
+    Ok(TransientRender {
+        film,
+        transient,
+        setup,
+        stats,
+    })
 }
 
 /// Renders the whole image of `scene` with `settings` into a new film. `should_stop` is asked between

@@ -8,6 +8,7 @@ so a render from Python is the command's render of the same scene and seed, to t
     scene = cherenkov.Scene.load("scenes/water-shower.pbrt")
     scene.add_tracks(df)                                         # pandas / numpy track columns
     image, meta = scene.render(iterations=8, photons=100_000, seed=1)
+    frames, image, meta = cherenkov.render_transient("scenes/transient-tank.pbrt")  # in time
 
 ``image`` is a float32 array of shape (height, width, 3): linear RGB, the pixels of the EXR the
 command writes; ``meta`` holds the EXR header's attributes as strings. ``cherenkov.physics`` has the
@@ -40,6 +41,7 @@ from . import physics
 __all__ = [
     "Scene",
     "render",
+    "render_transient",
     "merge",
     "read_tracks",
     "read_exr",
@@ -262,6 +264,29 @@ class Scene:
         flags writes its EXR (pixels and header attributes). Options: see the module docstring."""
         return self._s.render(**_options(overrides))
 
+    def render_transient(
+        self,
+        time_bins: Optional[int] = None,
+        time_range: Optional[Tuple[float, float]] = None,
+        time_unwarped: bool = False,
+        **overrides: Any,
+    ) -> Tuple[np.ndarray, Image, Metadata]:
+        """Renders the whole image in time (docs/transient.md): ``(frames, image, metadata)``.
+
+        ``frames`` is a float32 array of shape (bins, height, width, 3), frame k the light that
+        arrived in time bin k; its sum over the bins is ``image``, the steady render of the same
+        seed (to the film's rounding). The bins are ``time_bins`` over ``time_range`` = (t0, t1) in
+        ns, as ``--time-bins N --time-range T0:T1``, else the film's own ("integer timebins");
+        ``time_unwarped`` times the light at the first scene point the camera sees instead of at
+        the sensor. Both integrators; the metadata adds timeStart, timeBinWidth (ns), timeBins and
+        timeConvention."""
+        return self._s.render_transient(
+            time_bins=time_bins,
+            time_range=None if time_range is None else (float(time_range[0]), float(time_range[1])),
+            time_unwarped=bool(time_unwarped),
+            **_options(overrides),
+        )
+
     def render_shard(
         self, output: PathLike, shard: str, shard_mode: str = "contiguous", **overrides: Any
     ) -> Dict[str, Any]:
@@ -306,6 +331,18 @@ def render(scene: Union[None, Scene, PathLike] = None, **overrides: Any) -> Tupl
     flags (see the module docstring), e.g. ``render("box.pbrt", spp=16, seed=3, resolution=(64, 64))``.
     """
     return _scene_of(scene).render(**overrides)
+
+
+def render_transient(
+    scene: Union[None, Scene, PathLike] = None,
+    time_bins: Optional[int] = None,
+    time_range: Optional[Tuple[float, float]] = None,
+    time_unwarped: bool = False,
+    **overrides: Any,
+) -> Tuple[np.ndarray, Image, Metadata]:
+    """Renders a scene in time: ``(frames, image, metadata)``, as :meth:`Scene.render_transient`;
+    ``scene`` as for :func:`render`."""
+    return _scene_of(scene).render_transient(time_bins, time_range, time_unwarped, **overrides)
 
 
 def merge(

@@ -71,6 +71,13 @@ class _Scene:
         strict: bool = False,
         progress: Progress = True,
     ) -> Tuple[Image, Dict[str, str]]: ...
+    def render_transient(
+        self,
+        time_bins: Optional[int] = None,
+        time_range: Optional[Tuple[float, float]] = None,
+        time_unwarped: bool = False,
+        **overrides: Any,
+    ) -> Tuple[npt.NDArray[np.float32], Image, Dict[str, str]]: ...
     def render_shard(
         self, output: str, shard: str, shard_mode: str = "contiguous", **overrides: Any
     ) -> Dict[str, Any]: ...
