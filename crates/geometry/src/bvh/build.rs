@@ -4,7 +4,8 @@
 
 use cherenkov_core::math::Vec3;
 
-use super::{Bvh, Node, MAX_DEPTH};
+use super::node::{Node, MAX_DEPTH};
+use super::{wide, Bvh};
 use crate::aabb::Aabb;
 
 /// Bins per axis.
@@ -39,6 +40,17 @@ impl BuildItem {
 /// Builds a BVH over `boxes`; returns it and the leaf order: `order[i]` is the caller's index of the
 /// item the BVH calls `i`.
 pub(crate) fn build(boxes: &[Aabb]) -> (Bvh, Vec<u32>) {
+    let (binary, order) = build_binary(boxes);
+    (
+        Bvh {
+            nodes: wide::collapse(&binary),
+        },
+        order,
+    )
+}
+
+/// The binary SAH tree over `boxes` in depth-first order, and the leaf order.
+pub(crate) fn build_binary(boxes: &[Aabb]) -> (Vec<Node>, Vec<u32>) {
     let mut items: Vec<BuildItem> = boxes
         .iter()
         .enumerate()
@@ -52,7 +64,7 @@ pub(crate) fn build(boxes: &[Aabb]) -> (Bvh, Vec<u32>) {
     if !items.is_empty() {
         build_node(&mut items, 0, 0, &mut nodes);
     }
-    (Bvh { nodes }, items.iter().map(|it| it.index).collect())
+    (nodes, items.iter().map(|it| it.index).collect())
 }
 
 /// A chosen split: items whose bin along `axis` is `<= bin` go left.
@@ -77,9 +89,9 @@ fn build_node(items: &mut [BuildItem], first: usize, depth: usize, nodes: &mut V
     let n = items.len();
     let leaf = |nodes: &mut Vec<Node>| {
         nodes[idx].offset = first as u32;
-        nodes[idx].count = n as u16;
+        nodes[idx].count = n as u32;
     };
-    if n <= MIN_LEAF || (depth + 1 >= MAX_DEPTH && n <= u16::MAX as usize) {
+    if n <= MIN_LEAF || depth + 1 >= MAX_DEPTH {
         leaf(nodes);
         return;
     }
@@ -91,7 +103,6 @@ fn build_node(items: &mut [BuildItem], first: usize, depth: usize, nodes: &mut V
     } else {
         2
     };
-    let mut split_axis = axis;
     let mid = if !(extent[axis] > 0.0) {
         // All centroids coincide: no split separates them, only keep leaves small.
         if n <= MAX_LEAF {
@@ -114,7 +125,6 @@ fn build_node(items: &mut [BuildItem], first: usize, depth: usize, nodes: &mut V
                 if mid == 0 || mid == n {
                     median_split(items, axis)
                 } else {
-                    split_axis = s.axis;
                     mid
                 }
             }
@@ -130,7 +140,6 @@ fn build_node(items: &mut [BuildItem], first: usize, depth: usize, nodes: &mut V
     let (left, right) = items.split_at_mut(mid);
     build_node(left, first, depth + 1, nodes);
     nodes[idx].offset = nodes.len() as u32;
-    nodes[idx].axis = split_axis as u8;
     build_node(right, first + mid, depth + 1, nodes);
 }
 
@@ -235,7 +244,7 @@ mod tests {
     use super::*;
     use cherenkov_core::rng::Pcg32;
 
-    fn check(bvh: &Bvh, order: &[u32], boxes: &[Aabb]) {
+    fn check(nodes: &[Node], order: &[u32], boxes: &[Aabb]) {
         // Every item appears once; every leaf box holds its items; children nest in parents.
         let mut seen = vec![false; boxes.len()];
         for &i in order {
@@ -243,25 +252,25 @@ mod tests {
             seen[i as usize] = true;
         }
         assert!(seen.iter().all(|&s| s));
-        fn walk(bvh: &Bvh, order: &[u32], boxes: &[Aabb], idx: usize, depth: usize) -> usize {
+        fn walk(nodes: &[Node], order: &[u32], boxes: &[Aabb], idx: usize, depth: usize) -> usize {
             assert!(depth < MAX_DEPTH);
-            let n = &bvh.nodes[idx];
+            let n = &nodes[idx];
             let b = n.bounds();
             if n.count > 0 {
-                for k in n.offset..n.offset + n.count as u32 {
+                for k in n.offset..n.offset + n.count {
                     let ib = boxes[order[k as usize] as usize];
                     assert!(b.union(&ib) == b);
                 }
                 n.count as usize
             } else {
                 for c in [idx + 1, n.offset as usize] {
-                    assert!(b.union(&bvh.nodes[c].bounds()) == b);
+                    assert!(b.union(&nodes[c].bounds()) == b);
                 }
-                walk(bvh, order, boxes, idx + 1, depth + 1)
-                    + walk(bvh, order, boxes, n.offset as usize, depth + 1)
+                walk(nodes, order, boxes, idx + 1, depth + 1)
+                    + walk(nodes, order, boxes, n.offset as usize, depth + 1)
             }
         }
-        assert_eq!(walk(bvh, order, boxes, 0, 0), boxes.len());
+        assert_eq!(walk(nodes, order, boxes, 0, 0), boxes.len());
     }
 
     #[test]
@@ -274,8 +283,8 @@ mod tests {
                 Aabb { min: p, max: p + s }
             })
             .collect();
-        let (bvh, order) = build(&boxes);
-        check(&bvh, &order, &boxes);
+        let (nodes, order) = build_binary(&boxes);
+        check(&nodes, &order, &boxes);
     }
 
     #[test]
@@ -288,8 +297,8 @@ mod tests {
             };
             1000
         ];
-        let (bvh, order) = build(&same);
-        check(&bvh, &order, &same);
+        let (nodes, order) = build_binary(&same);
+        check(&nodes, &order, &same);
         let expo: Vec<Aabb> = (0..120)
             .map(|i| {
                 let x = 1.3f32.powi(i);
@@ -299,9 +308,9 @@ mod tests {
                 }
             })
             .collect();
-        let (bvh, order) = build(&expo);
-        check(&bvh, &order, &expo);
-        let (empty, order) = build(&[]);
-        assert!(empty.nodes.is_empty() && order.is_empty());
+        let (nodes, order) = build_binary(&expo);
+        check(&nodes, &order, &expo);
+        let (empty, order) = build_binary(&[]);
+        assert!(empty.is_empty() && order.is_empty());
     }
 }

@@ -1,27 +1,22 @@
-//! The 32-byte flattened BVH node.
+//! The binary node the SAH build emits, before [`super::wide`] collapses the tree into 4-wide nodes.
 
 use crate::aabb::Aabb;
 
-/// Deepest tree the builder produces; the traversal stack holds this many entries.
+/// Deepest binary tree the builder produces.
 pub(crate) const MAX_DEPTH: usize = 64;
 
 /// Leaf: `count > 0` items starting at `offset`. Interior: `count == 0`, the first child is the next
-/// node, the second child is at `offset`, `axis` is the split axis (for near-child-first order).
+/// node, the second child is at `offset`.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
-#[repr(C, align(32))]
 pub(crate) struct Node {
     /// Lower corner of the box.
     pub min: [f32; 3],
-    /// First item (leaf) or second child (interior).
-    pub offset: u32,
     /// Upper corner of the box.
     pub max: [f32; 3],
+    /// First item (leaf) or second child (interior).
+    pub offset: u32,
     /// Number of items (0 for interior nodes).
-    pub count: u16,
-    /// Split axis of an interior node.
-    pub axis: u8,
-    /// Padding to 32 bytes.
-    pub pad: u8,
+    pub count: u32,
 }
 
 impl Node {
@@ -32,21 +27,15 @@ impl Node {
     }
 
     /// The node's box.
-    #[cfg(test)]
     pub fn bounds(&self) -> Aabb {
         Aabb {
             min: cherenkov_core::math::Vec3::from_array(self.min),
             max: cherenkov_core::math::Vec3::from_array(self.max),
         }
     }
-}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn node_is_32_bytes() {
-        assert_eq!(std::mem::size_of::<Node>(), 32);
+    /// The two children of an interior node at index `idx`.
+    pub fn children(&self, idx: usize) -> [usize; 2] {
+        [idx + 1, self.offset as usize]
     }
 }
