@@ -10,9 +10,10 @@ use crate::aabb::Aabb;
 
 /// Bins per axis.
 const BINS: usize = 16;
-/// Ranges this small always become leaves: fewer, fuller nodes cost fewer cache misses than the
-/// extra triangle tests they save.
-const MIN_LEAF: usize = 4;
+/// Ranges this small always become leaves; larger ones follow the SAH. With 4-wide nodes a level of
+/// the tree costs a quarter of the binary tree's visits, so small leaves pay: forcing leaves of up
+/// to 4 items made the Cornell box test three times as many triangles (docs/performance.md).
+const MIN_LEAF: usize = 2;
 /// Largest leaf the SAH may choose.
 const MAX_LEAF: usize = 8;
 /// Cost of visiting an interior node relative to intersecting one item.
