@@ -78,7 +78,7 @@ scene_of() {
 # conversion (about 2 % of luminance in 16x16 blocks here), which is not an error of either.
 reference_of() {
     case "$2:$1" in
-        ours:sppm512 | ours:sppm256) echo "$refs/cherenkov-glass-sppm-256-1024.exr" ;;
+        ours:sppm512 | ours:sppm256) echo "$refs/cherenkov-glass-sppm-256-4096.exr" ;;
         ours:path512) echo "$refs/cherenkov-glass-path-256-1024.exr" ;;
         pbrt-v3:path512) echo "$refs/cornell-glass-path-256-ref.exr" ;;
         pbrt-v3:sppm512 | pbrt-v3:sppm256) echo "$refs/cornell-glass-sppm-256-ref.exr" ;;
