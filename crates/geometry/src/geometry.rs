@@ -91,6 +91,23 @@ impl Geometry {
         hit.then(|| self.surface_hit(&rec))
     }
 
+    /// World-space bounds (min, max) of world primitive `prim`, `None` for an id that is not one.
+    pub fn primitive_bounds(&self, prim: u32) -> Option<(Vec3, Vec3)> {
+        let b = match *self.prim_items.get(prim as usize)? {
+            Item::Tri(k, _) => crate::aabb::Aabb::from_points(&self.world.tri_p[k as usize]),
+            Item::Quadric(k) => {
+                let q = &self.world.quadrics[k as usize];
+                let (lo, hi) = q.q.object_bounds();
+                let corners = crate::aabb::Aabb { min: lo, max: hi }
+                    .corners()
+                    .map(|c| q.xf.point(c));
+                crate::aabb::Aabb::from_points(&corners).padded()
+            }
+            Item::Instance(_) => return None,
+        };
+        Some((b.min, b.max))
+    }
+
     /// Closest hit found by testing every primitive (no BVH): the reference the BVH is tested
     /// against. Slow; not for rendering.
     pub fn intersect_brute_force(&self, ray: &Ray) -> Option<SurfaceHit> {
