@@ -18,6 +18,7 @@ pub use bxdf::{BsdfFlags, BsdfSample, TransportMode};
 pub use image::{load_image, RgbImage};
 pub use material::Materials;
 pub use spectrum::{
-    linear_srgb_to_xyz, luminance, sampled_to_xyz, xyz_to_linear_srgb, Spectrum, SpectrumUsage,
+    linear_srgb_to_xyz, luminance, sampled_to_xyz, xyz_to_linear_srgb, SampledToXyz, Spectrum,
+    SpectrumUsage,
 };
 pub use texture::{rgb_to_sampled, Textures};

@@ -45,19 +45,52 @@ pub fn cie_tables() -> (
 /// Monte Carlo estimate of XYZ from spectral values at the path's wavelengths: the mean over i of
 /// cmf(lambda_i) l_i / pdf_i, divided by [`CIE_Y_INTEGRAL`]. Terminated wavelengths (pdf 0) count as 0.
 pub fn sampled_to_xyz(l: SampledSpectrum, w: &SampledWavelengths) -> [f32; 3] {
-    let mut xyz = [0.0f32; 3];
-    for i in 0..N_WAVELENGTHS {
-        if w.pdf[i] == 0.0 {
-            continue;
-        }
-        let c = cie_xyz(w.lambda[i]);
-        let v = l.0[i] / w.pdf[i];
-        for k in 0..3 {
-            xyz[k] += c[k] * v;
+    SampledToXyz::new(w).xyz(l)
+}
+
+/// [`sampled_to_xyz`] at fixed wavelengths, with the colour-matching functions looked up once: SPPM
+/// converts every pixel of an iteration at the iteration's wavelengths. The same arithmetic, so the
+/// same bits.
+#[derive(Clone, Copy, Debug)]
+pub struct SampledToXyz {
+    /// x-bar, y-bar, z-bar at each wavelength.
+    cmf: [[f32; 3]; N_WAVELENGTHS],
+    /// The wavelengths' sampling densities (0 for a dropped wavelength).
+    pdf: [f32; N_WAVELENGTHS],
+}
+
+impl SampledToXyz {
+    /// The conversion at `w`.
+    pub fn new(w: &SampledWavelengths) -> Self {
+        SampledToXyz {
+            cmf: std::array::from_fn(|i| {
+                if w.pdf[i] == 0.0 {
+                    [0.0; 3]
+                } else {
+                    cie_xyz(w.lambda[i])
+                }
+            }),
+            pdf: w.pdf,
         }
     }
-    let s = 1.0 / (N_WAVELENGTHS as f32 * CIE_Y_INTEGRAL);
-    xyz.map(|v| v * s)
+
+    /// XYZ of `l` (sampled at the wavelengths this was made for).
+    #[inline]
+    pub fn xyz(&self, l: SampledSpectrum) -> [f32; 3] {
+        let mut xyz = [0.0f32; 3];
+        for i in 0..N_WAVELENGTHS {
+            if self.pdf[i] == 0.0 {
+                continue;
+            }
+            let c = self.cmf[i];
+            let v = l.0[i] / self.pdf[i];
+            for k in 0..3 {
+                xyz[k] += c[k] * v;
+            }
+        }
+        let s = 1.0 / (N_WAVELENGTHS as f32 * CIE_Y_INTEGRAL);
+        xyz.map(|v| v * s)
+    }
 }
 
 #[cfg(test)]

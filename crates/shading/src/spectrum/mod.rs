@@ -11,6 +11,6 @@ pub mod illuminant;
 mod metals_data;
 pub mod rgb2spec;
 
-pub use cie::{cie_xyz, sampled_to_xyz, CIE_Y_INTEGRAL};
+pub use cie::{cie_xyz, sampled_to_xyz, SampledToXyz, CIE_Y_INTEGRAL};
 pub use color::{linear_srgb_to_xyz, luminance, xyz_to_linear_srgb};
 pub use function::{Spectrum, SpectrumUsage};

@@ -76,6 +76,7 @@ pub(super) fn add_global_estimate(
 ) {
     let b = film.bounds();
     let width = (b.x1 - b.x0) as usize;
+    let to_xyz = cherenkov_shading::SampledToXyz::new(w);
     film.rows_mut(ESTIMATE_ROWS_PER_TASK)
         .into_par_iter()
         .for_each(|mut band| {
@@ -83,9 +84,8 @@ pub(super) fn add_global_estimate(
             for y in bb.y0..bb.y1 {
                 for x in bb.x0..bb.x1 {
                     let i = (y - b.y0) as usize * width + (x - b.x0) as usize;
-                    let c = crate::color::to_linear_srgb(
-                        lds[i] + indirect(vps, &sums.phi, i) * scale,
-                        w,
+                    let c = cherenkov_shading::xyz_to_linear_srgb(
+                        to_xyz.xyz(lds[i] + indirect(vps, &sums.phi, i) * scale),
                     );
                     band.add_sample(x, y, std::array::from_fn(|k| c[k] + direct_rgb[i][k]), 1.0);
                 }
