@@ -238,17 +238,8 @@ impl TransientFilm {
     /// value is non-finite or too large.
     #[inline]
     pub fn add_into(sum: &mut [i128; 3], rgb: [f32; 3]) -> bool {
-        let (Some(r), Some(g), Some(b)) = (
-            to_fixed(f64::from(rgb[0])),
-            to_fixed(f64::from(rgb[1])),
-            to_fixed(f64::from(rgb[2])),
-        ) else {
-            return false;
-        };
-        sum[0] = sum[0].wrapping_add(r);
-        sum[1] = sum[1].wrapping_add(g);
-        sum[2] = sum[2].wrapping_add(b);
-        true
+        // Weight 1 is exact in f64: the same bits as converting rgb alone.
+        Self::add_weighted_into(sum, rgb, 1.0)
     }
 
     /// Adds `weight * rgb` to one pixel-bin sum, each product exact in f64 and rounded once to the
