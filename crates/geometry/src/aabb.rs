@@ -43,6 +43,30 @@ impl Aabb {
         }
     }
 
+    /// Whether the ray may meet the box within `(0, t_max)`: the slab test of the BVH's nodes, as
+    /// conservative (the far distances padded for rounding; a slab whose distances are NaN, the ray
+    /// running in its plane, restricts nothing). Never true for an empty box.
+    #[inline]
+    pub fn may_meet(&self, r: &crate::traversal_ray::TraversalRay, t_max: f32) -> bool {
+        let (mut enter, mut exit) = (0.0f32, t_max);
+        for a in 0..3 {
+            let (near, far) = if r.neg[a] {
+                (self.max[a], self.min[a])
+            } else {
+                (self.min[a], self.max[a])
+            };
+            let t0 = (near - r.o[a]) * r.inv_d[a];
+            let t1 = (far - r.o[a]) * r.inv_d[a] * crate::bvh::FAR_PAD;
+            if t0 > enter {
+                enter = t0;
+            }
+            if t1 < exit {
+                exit = t1;
+            }
+        }
+        enter <= exit && !self.is_empty()
+    }
+
     /// True if the box holds no point.
     pub fn is_empty(&self) -> bool {
         !(self.min.x <= self.max.x && self.min.y <= self.max.y && self.min.z <= self.max.z)
@@ -103,5 +127,29 @@ mod tests {
         assert_eq!(Aabb::EMPTY.surface_area(), 0.0);
         let p = a.padded();
         assert!(p.min.cmplt(a.min).all() && p.max.cmpgt(a.max).all());
+    }
+
+    #[test]
+    fn may_meet_is_conservative_for_flat_boxes() {
+        use crate::traversal_ray::TraversalRay;
+        // A flat light-like quad's box: y = 1.98 exactly.
+        let b = Aabb {
+            min: Vec3::new(-0.24, 1.98, -0.22),
+            max: Vec3::new(0.23, 1.98, 0.16),
+        };
+        let up = |o: Vec3, d: Vec3| TraversalRay::new(o, d);
+        // Straight up from below, and obliquely through it.
+        assert!(b.may_meet(&up(Vec3::new(0.0, 0.0, 0.0), Vec3::Y), f32::INFINITY));
+        assert!(b.may_meet(
+            &up(Vec3::new(-0.5, 0.0, 0.0), Vec3::new(0.25, 1.0, 0.0)),
+            10.0
+        ));
+        // In its plane (the y slab is NaN or zero-width): not ruled out.
+        assert!(b.may_meet(&up(Vec3::new(-1.0, 1.98, 0.0), Vec3::X), f32::INFINITY));
+        // Beside it, away from it, or stopped short of it.
+        assert!(!b.may_meet(&up(Vec3::new(1.0, 0.0, 0.0), Vec3::Y), f32::INFINITY));
+        assert!(!b.may_meet(&up(Vec3::ZERO, -Vec3::Y), f32::INFINITY));
+        assert!(!b.may_meet(&up(Vec3::ZERO, Vec3::Y), 1.9));
+        assert!(!Aabb::EMPTY.may_meet(&up(Vec3::ZERO, Vec3::Y), f32::INFINITY));
     }
 }

@@ -7,8 +7,26 @@ use cherenkov_core::math::{face_forward, Vec3};
 use cherenkov_core::ray::Ray;
 use cherenkov_core::SurfaceHit;
 
+use crate::aabb::Aabb;
 use crate::primset::{HitRec, Instance, Item, PrimSet, ShapeRec};
 use crate::traversal_ray::TraversalRay;
+
+/// A few world primitives and the box around them ([`Geometry::primitive_list`]), tested one by
+/// one by [`Geometry::intersect_among`].
+#[derive(Clone, Debug)]
+pub struct PrimitiveList {
+    /// The primitives.
+    items: Vec<Item>,
+    /// The box around them (empty for none).
+    bounds: Aabb,
+}
+
+impl PrimitiveList {
+    /// Whether the list holds no primitive.
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+}
 
 /// Everything that answers ray queries for a scene: a two-level BVH over the world's primitives and
 /// the instances of object prototypes, each prototype with its own BVH built once.
@@ -71,41 +89,36 @@ impl Geometry {
         })
     }
 
-    /// Closest hit in `(0, ray.t_max)` among the listed world primitives only, tested one by one
-    /// (no BVH): for a few primitives, such as a scene's emitters, much cheaper than [`intersect`]
-    /// (Self::intersect), and with it an [`occluded`](Self::occluded) query up to the hit answers
-    /// "does this ray reach an emitter first" without a full closest-hit query.
-    pub fn intersect_among(&self, ray: &Ray, prims: &[u32]) -> Option<SurfaceHit> {
+    /// The world primitives `prims` (ids that are not world primitives are left out) with the box
+    /// around them, for [`intersect_among`](Self::intersect_among).
+    pub fn primitive_list(&self, prims: &[u32]) -> PrimitiveList {
+        let items: Vec<Item> = prims
+            .iter()
+            .filter_map(|&p| self.prim_items.get(p as usize).copied())
+            .collect();
+        let bounds = items
+            .iter()
+            .fold(Aabb::EMPTY, |b, &it| b.union(&self.world.item_box(it)));
+        PrimitiveList { items, bounds }
+    }
+
+    /// Closest hit in `(0, ray.t_max)` among the primitives of `list` only, tested one by one
+    /// after their box: for a few primitives, such as a scene's emitters, much cheaper than
+    /// [`intersect`](Self::intersect), and with it an [`occluded`](Self::occluded) query up to the
+    /// hit answers "does this ray reach an emitter first" without a closest-hit query over the
+    /// scene.
+    pub fn intersect_among(&self, ray: &Ray, list: &PrimitiveList) -> Option<SurfaceHit> {
         let r = TraversalRay::new(ray.o, ray.d);
-        if !r.is_valid() || !(ray.t_max > 0.0) {
+        if !r.is_valid() || !(ray.t_max > 0.0) || !list.bounds.may_meet(&r, ray.t_max) {
             return None;
         }
         let mut t_max = ray.t_max;
         let mut rec = HitRec::default();
         let mut hit = false;
-        for &prim in prims {
-            if let Some(&item) = self.prim_items.get(prim as usize) {
-                hit |= self.world.hit(item, &r, &mut t_max, &mut rec);
-            }
+        for &item in &list.items {
+            hit |= self.world.hit(item, &r, &mut t_max, &mut rec);
         }
         hit.then(|| self.surface_hit(&rec))
-    }
-
-    /// World-space bounds (min, max) of world primitive `prim`, `None` for an id that is not one.
-    pub fn primitive_bounds(&self, prim: u32) -> Option<(Vec3, Vec3)> {
-        let b = match *self.prim_items.get(prim as usize)? {
-            Item::Tri(k, _) => crate::aabb::Aabb::from_points(&self.world.tri_p[k as usize]),
-            Item::Quadric(k) => {
-                let q = &self.world.quadrics[k as usize];
-                let (lo, hi) = q.q.object_bounds();
-                let corners = crate::aabb::Aabb { min: lo, max: hi }
-                    .corners()
-                    .map(|c| q.xf.point(c));
-                crate::aabb::Aabb::from_points(&corners).padded()
-            }
-            Item::Instance(_) => return None,
-        };
-        Some((b.min, b.max))
     }
 
     /// Closest hit found by testing every primitive (no BVH): the reference the BVH is tested

@@ -35,5 +35,5 @@ mod shapes;
 mod traversal_ray;
 
 pub use error::GeometryError;
-pub use geometry::Geometry;
+pub use geometry::{Geometry, PrimitiveList};
 pub use sampling::{AreaSample, DirectionalSample};

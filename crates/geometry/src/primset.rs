@@ -167,6 +167,15 @@ impl PrimSet {
         [p[t.v[0] as usize], p[t.v[1] as usize], p[t.v[2] as usize]]
     }
 
+    /// The box of a triangle or quadric item (empty for an instance), as the BVH build boxes it.
+    pub fn item_box(&self, item: Item) -> Aabb {
+        match item {
+            Item::Tri(k, _) => Aabb::from_points(&self.tri_p[k as usize]),
+            Item::Quadric(k) => quadric_box(&self.quadrics[k as usize]),
+            Item::Instance(_) => Aabb::EMPTY,
+        }
+    }
+
     /// Tests item `i` (leaf order) unless it is an instance; records a hit closer than `*t_max`.
     #[inline(always)]
     pub fn hit_item(&self, i: u32, r: &TraversalRay, t_max: &mut f32, rec: &mut HitRec) -> bool {
@@ -329,10 +338,8 @@ impl SetBuilder {
             boxes.push(Aabb::from_points(&p));
         }
         for (i, q) in self.quadrics.iter().enumerate() {
-            let (lo, hi) = q.q.object_bounds();
-            let corners = Aabb { min: lo, max: hi }.corners().map(|c| q.xf.point(c));
             items.push(Item::Quadric(i as u32));
-            boxes.push(Aabb::from_points(&corners).padded());
+            boxes.push(quadric_box(q));
         }
         for &(k, b) in &self.instances {
             items.push(Item::Instance(k));
@@ -411,4 +418,11 @@ impl SetBuilder {
             bounds,
         }
     }
+}
+
+/// The box of a placed quadric: its object box's corners in set space, padded.
+fn quadric_box(q: &QuadricPrim) -> Aabb {
+    let (lo, hi) = q.q.object_bounds();
+    let corners = Aabb { min: lo, max: hi }.corners().map(|c| q.xf.point(c));
+    Aabb::from_points(&corners).padded()
 }

@@ -204,6 +204,7 @@ fn intersect_among_finds_the_closest_listed_primitive() {
     let g = Geometry::from_scene(&sc).unwrap();
     // Every 7th world primitive (triangles and quadrics).
     let listed: Vec<u32> = (0..g.primitive_count() as u32).step_by(7).collect();
+    let list = g.primitive_list(&listed);
     let mut r = Pcg32::new(5, 3);
     let (lo, hi) = g.bounds();
     let (mut agreed, mut behind) = (0, 0);
@@ -211,7 +212,7 @@ fn intersect_among_finds_the_closest_listed_primitive() {
         let o = lo + (hi - lo) * (rnd3(&mut r) * 1.4 - 0.2);
         let d = sample_uniform_sphere(Vec2::new(r.next_f32(), r.next_f32()));
         let ray = Ray::new(o, d);
-        let a = g.intersect_among(&ray, &listed);
+        let a = g.intersect_among(&ray, &list);
         let b = g.intersect(&ray);
         if let Some(a) = a {
             assert!(listed.contains(&a.prim), "ray {k}: {} not listed", a.prim);
@@ -230,5 +231,6 @@ fn intersect_among_finds_the_closest_listed_primitive() {
         }
     }
     assert!(agreed > 20 && behind > 10, "{agreed} {behind}");
-    assert!(g.intersect_among(&Ray::new(lo, hi - lo), &[]).is_none());
+    let empty = g.primitive_list(&[]);
+    assert!(empty.is_empty() && g.intersect_among(&Ray::new(lo, hi - lo), &empty).is_none());
 }

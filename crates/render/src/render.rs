@@ -240,7 +240,7 @@ fn render_samples(
             let (w, h) = film.full_resolution();
             let pass = (first + k as u32) as u64;
             if direct {
-                crate::cherenkov::direct_view::add_view_timed(
+                crate::cherenkov::direct_view::add_view(
                     scene,
                     settings.seed,
                     pass,
@@ -251,7 +251,7 @@ fn render_samples(
                 );
             }
             if traced {
-                crate::cherenkov::light_trace::add_traced_timed(
+                crate::cherenkov::light_trace::add_traced(
                     scene,
                     settings.seed,
                     pass,

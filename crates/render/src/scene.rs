@@ -20,7 +20,7 @@ use cherenkov_core::ray::{offset_origin, Ray};
 use cherenkov_core::rng::hash_key;
 use cherenkov_core::SurfaceHit;
 use cherenkov_film::{Camera, Filter};
-use cherenkov_geometry::Geometry;
+use cherenkov_geometry::{Geometry, PrimitiveList};
 use cherenkov_scene::{
     AreaLightDesc, CherenkovLightDesc, FloatTex, LightDesc, LightKind, Scene, ShapeDesc,
     SpectrumDesc, Transform,
@@ -32,48 +32,6 @@ use std::path::Path;
 /// Most area-light primitives [`RenderScene::reach_light`] tests one by one; scenes with more
 /// (emissive meshes) take the closest-hit query.
 const MAX_LISTED_EMITTERS: usize = 16;
-
-/// The box around primitives `prims`, enlarged by a small margin so that rounding never lets a ray
-/// that meets one of them miss it (empty, min > max, for none).
-fn emitters_box(geometry: &Geometry, prims: &[u32]) -> (Vec3, Vec3) {
-    let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-    for &p in prims {
-        if let Some((a, b)) = geometry.primitive_bounds(p) {
-            lo = lo.min(a);
-            hi = hi.max(b);
-        }
-    }
-    if lo.cmpgt(hi).any() {
-        return (lo, hi);
-    }
-    let margin = (hi - lo)
-        .max_element()
-        .max(lo.abs().max(hi.abs()).max_element())
-        * 1e-4
-        + 1e-6;
-    (lo - Vec3::splat(margin), hi + Vec3::splat(margin))
-}
-
-/// Whether `ray` may meet the box `(lo, hi)` within `(0, t_max)`: false only when the slab
-/// intervals certainly do not overlap (a NaN slab, from a ray parallel to it, restricts nothing).
-#[inline]
-fn ray_may_meet_box(ray: &Ray, (lo, hi): (Vec3, Vec3)) -> bool {
-    let (mut enter, mut exit) = (0.0f32, ray.t_max);
-    for a in 0..3 {
-        let inv = 1.0 / ray.d[a];
-        let (mut t0, mut t1) = ((lo[a] - ray.o[a]) * inv, (hi[a] - ray.o[a]) * inv);
-        if t0 > t1 {
-            std::mem::swap(&mut t0, &mut t1);
-        }
-        if t0 > enter {
-            enter = t0;
-        }
-        if t1 < exit {
-            exit = t1;
-        }
-    }
-    !(enter > exit)
-}
 
 /// What a ray reaches first of the scene's light ([`RenderScene::reach_light`]).
 #[derive(Clone, Copy, Debug)]
@@ -124,9 +82,7 @@ pub struct RenderScene {
     /// The primitives of the area lights when they are few and the scene has neither cut-outs nor
     /// interfaces: then a ray contributes emission only if it reaches one of them first, which
     /// [`RenderScene::reach_light`] answers without a full closest-hit query.
-    few_emitters: Option<Box<[u32]>>,
-    /// A box around those emitters (slightly enlarged), tested before them.
-    emitter_bounds: (Vec3, Vec3),
+    few_emitters: Option<PrimitiveList>,
     alpha_inputs: Vec<TexInput>,
     /// Some shape is only a boundary between media (`interface`, pbrt-v3's `Material ""`): rays pass
     /// through it, shadow rays included.
@@ -211,13 +167,8 @@ impl RenderScene {
     /// next-event estimation) costs no closest-hit query.
     #[inline]
     pub fn reach_light(&self, ray: &Ray) -> Option<LightReached> {
-        let emitters = self.few_emitters.as_deref()?;
-        let hit = if ray_may_meet_box(ray, self.emitter_bounds) {
-            self.geometry.intersect_among(ray, emitters)
-        } else {
-            None
-        };
-        Some(match hit {
+        let emitters = self.few_emitters.as_ref()?;
+        Some(match self.geometry.intersect_among(ray, emitters) {
             Some(hit) => {
                 let before = Ray {
                     t_max: hit.t * (1.0 - 1e-4),
@@ -506,7 +457,7 @@ impl RenderScene {
         let media = build_media(scene, &mut warnings)?;
         let prim_media = interface_table(scene, &geometry);
         let camera_medium = scene.camera_medium.unwrap_or(VACUUM);
-        let emitters: Box<[u32]> = lights
+        let emitters: Vec<u32> = lights
             .iter()
             .filter_map(|l| match l {
                 Light::Area(a) => Some(a.prim),
@@ -515,8 +466,7 @@ impl RenderScene {
             .collect();
         let few_emitters =
             (emitters.len() <= MAX_LISTED_EMITTERS && prim_alpha.is_empty() && !has_interfaces)
-                .then_some(emitters);
-        let emitter_bounds = emitters_box(&geometry, few_emitters.as_deref().unwrap_or(&[]));
+                .then(|| geometry.primitive_list(&emitters));
         let camera = Camera::from_scene(&scene.camera, &scene.film)?;
         let filter = Filter::from_desc(&scene.filter);
         let mut built = RenderScene {
@@ -536,7 +486,6 @@ impl RenderScene {
             warnings,
             prim_alpha,
             few_emitters,
-            emitter_bounds,
             alpha_inputs,
             has_interfaces,
             media,

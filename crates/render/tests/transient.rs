@@ -9,83 +9,17 @@ use cherenkov_physics::constants::SPEED_OF_LIGHT_CM_PER_NS;
 use cherenkov_physics::RefractiveIndex;
 use cherenkov_render::integrator::sppm::{render_sppm, render_sppm_transient, TransientSetup};
 use cherenkov_render::scene::RenderScene;
+use common::front::{analytic_first_arrival, bins, ORTHO, STEEP_ETA, WATER};
 use common::{sppm_settings, with_threads};
-use std::path::Path;
 
-/// beta of the test's particle.
-const BETA: f64 = 0.95;
-/// Distance of the screen plane (x = D) from the beam (the z axis), m.
-const D: f64 = 0.3;
-
-/// A pencil beam of beta 0.95 along +z from the origin (1.2 m of straight track) inside a block of
-/// water; a white strip x = D, |y| < 0.1, 0 < z < 1.2 faces it, seen by an orthographic camera in
-/// the water. maxdepth 1: only the light straight from the track.
+/// The front scene (common/front.rs) for SPPM, seen by the orthographic camera in the water.
 fn front_scene(res: (u32, u32)) -> (cherenkov_scene::Scene, RenderScene) {
-    front_scene_in(res, "\"spectrum eta\" \"water\"")
+    front_scene_in(res, WATER)
 }
-
-/// A strongly dispersive medium: n falls linearly from 1.7 at 360 nm to 1.4 at 830 nm, so its group
-/// index is 1.93 at every wavelength, far from its phase index (1.4 to 1.7).
-const STEEP_ETA: &str = "\"spectrum eta\" [ 360 1.7 830 1.4 ]";
 
 /// [`front_scene`] in the medium of `eta` (a dielectric parameter).
 fn front_scene_in(res: (u32, u32), eta: &str) -> (cherenkov_scene::Scene, RenderScene) {
-    let text = format!(
-        r#"
-Integrator "sppm" "integer maxdepth" [ 1 ]
-Sampler "independent" "integer pixelsamples" [ 1 ]
-PixelFilter "box"
-Film "rgb" "integer xresolution" [ {} ] "integer yresolution" [ {} ]
-LookAt -0.2 0 0.6  1 0 0.6  0 1 0
-Camera "orthographic" "float screenwindow" [ -0.6 0.6 -0.1 0.1 ]
-WorldBegin
-LightSource "cherenkov" "string particle" "electron" "float beta" [ {BETA} ]
-    "point3 from" [ 0 0 0 ] "point3 to" [ 0 0 1 ] "float maxlength" [ 1.2 ]
-    "integer particles" [ 4 ] "float rate" [ 1e15 ] "string transport" "straight"
-AttributeBegin
-    Material "diffuse" "rgb reflectance" [ 0.8 0.8 0.8 ]
-    Shape "trianglemesh" "integer indices" [ 0 1 2 0 2 3 ]
-    "point3 P" [ {D} -0.1 0   {D} 0.1 0   {D} 0.1 1.2   {D} -0.1 1.2 ]
-AttributeEnd
-AttributeBegin
-    Material "dielectric" {eta}
-    Shape "sphere" "float radius" [ 3 ]
-AttributeEnd
-"#,
-        res.0, res.1
-    );
-    let desc = cherenkov_scene::parse_str(&text, "front.pbrt", Path::new(".")).unwrap();
-    let scene = RenderScene::build(&desc).unwrap();
-    (desc, scene)
-}
-
-/// The first arrival at screen point p (x = D, y, z), ns: min over wavelengths of
-/// t*/(beta c) + r* n_g / c, with t* = s - rho cot(theta) the emitting point on the beam
-/// (connection.rs's closed form) and r* = rho / sin(theta) its distance; `None` where no point of
-/// the 1.2 m track emits toward p.
-fn analytic_first_arrival(medium: &RefractiveIndex, y: f64, z: f64, group: bool) -> Option<f64> {
-    let c = SPEED_OF_LIGHT_CM_PER_NS / 100.0;
-    let rho = D.hypot(y);
-    (0..=470)
-        .filter_map(|i| {
-            let lambda = 360.0 + i as f64;
-            let cos = 1.0 / (BETA * medium.n(lambda));
-            let sin = (1.0 - cos * cos).sqrt();
-            let t_star = z - rho * cos / sin;
-            (0.0..=1.2).contains(&t_star).then(|| {
-                let speed_index = if group {
-                    medium.group_index(lambda)
-                } else {
-                    medium.n(lambda)
-                };
-                t_star / (BETA * c) + rho / sin * speed_index / c
-            })
-        })
-        .reduce(f64::min)
-}
-
-fn bins() -> TimeBins {
-    TimeBins::new(0.0, 0.2, 40).unwrap()
+    common::front::front_scene("sppm", res, eta, ORTHO, "")
 }
 
 /// A transient render of iterations `range`, unwarped or not.

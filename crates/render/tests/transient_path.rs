@@ -11,17 +11,11 @@ use cherenkov_physics::RefractiveIndex;
 use cherenkov_render::integrator::sppm::{render_sppm_transient, TransientSetup};
 use cherenkov_render::render::{render_path_samples, render_path_transient, PathSettings};
 use cherenkov_render::scene::RenderScene;
+use common::front::{analytic_first_arrival, bins, BETA, ORTHO, STEEP_ETA, WATER};
 use common::{lum, sppm_settings, with_threads};
 use std::path::Path;
 
-/// beta of the test's particle.
-const BETA: f64 = 0.95;
-/// Distance of the screen plane (x = D) from the beam (the z axis), m.
-const D: f64 = 0.3;
-
-/// A pencil beam of beta 0.95 along +z from the origin (1.2 m of straight track) inside a block of
-/// `eta`; a white strip x = D, |y| < 0.1, 0 < z < 1.2 faces it, seen by `camera` (inside the
-/// block). maxdepth 1: only the light straight from the track.
+/// The front scene (common/front.rs) for the path tracer, seen by `camera` (inside the block).
 fn scene_with(res: (u32, u32), eta: &str, camera: &str) -> (cherenkov_scene::Scene, RenderScene) {
     scene_plus(res, eta, camera, "")
 }
@@ -33,76 +27,34 @@ fn scene_plus(
     camera: &str,
     extra: &str,
 ) -> (cherenkov_scene::Scene, RenderScene) {
-    let text = format!(
-        r#"
-Integrator "path" "integer maxdepth" [ 1 ]
-Sampler "independent" "integer pixelsamples" [ 1 ]
-PixelFilter "box"
-Film "rgb" "integer xresolution" [ {} ] "integer yresolution" [ {} ]
-{camera}
-WorldBegin
-LightSource "cherenkov" "string particle" "electron" "float beta" [ {BETA} ]
-    "point3 from" [ 0 0 0 ] "point3 to" [ 0 0 1 ] "float maxlength" [ 1.2 ]
-    "integer particles" [ 4 ] "float rate" [ 1e15 ] "string transport" "straight"
-AttributeBegin
-    Material "diffuse" "rgb reflectance" [ 0.8 0.8 0.8 ]
-    Shape "trianglemesh" "integer indices" [ 0 1 2 0 2 3 ]
-    "point3 P" [ {D} -0.1 0   {D} 0.1 0   {D} 0.1 1.2   {D} -0.1 1.2 ]
-AttributeEnd
-AttributeBegin
-    Material "dielectric" {eta}
-    Shape "sphere" "float radius" [ 3 ]
-AttributeEnd
-{extra}
-"#,
-        res.0, res.1
-    );
-    let desc = cherenkov_scene::parse_str(&text, "front.pbrt", Path::new(".")).unwrap();
-    let scene = RenderScene::build(&desc).unwrap();
-    (desc, scene)
+    common::front::front_scene("path", res, eta, camera, extra)
 }
-
-/// The orthographic camera of the SPPM test (crates/render/tests/transient.rs), 0.5 m from the
-/// screen in the water.
-const ORTHO: &str = r#"LookAt -0.2 0 0.6  1 0 0.6  0 1 0
-Camera "orthographic" "float screenwindow" [ -0.6 0.6 -0.1 0.1 ]"#;
 
 /// The front scene in water with the orthographic camera.
 fn front_scene(res: (u32, u32)) -> (cherenkov_scene::Scene, RenderScene) {
-    scene_with(res, "\"spectrum eta\" \"water\"", ORTHO)
+    scene_with(res, WATER, ORTHO)
 }
 
-/// A strongly dispersive medium: n falls linearly from 1.7 at 360 nm to 1.4 at 830 nm, so its group
-/// index is 1.93 at every wavelength, far from its phase index (1.4 to 1.7).
-const STEEP_ETA: &str = "\"spectrum eta\" [ 360 1.7 830 1.4 ]";
-
-/// The first arrival at screen point p (x = D, y, z), ns: min over wavelengths of
-/// t*/(beta c) + r* n_g / c, with t* = s - rho cot(theta) the emitting point on the beam and
-/// r* = rho / sin(theta) its distance (the closed form of the SPPM test); `None` where no point of
-/// the 1.2 m track emits toward p.
-fn analytic_first_arrival(medium: &RefractiveIndex, y: f64, z: f64, group: bool) -> Option<f64> {
-    let c = SPEED_OF_LIGHT_CM_PER_NS / 100.0;
-    let rho = D.hypot(y);
-    (0..=470)
-        .filter_map(|i| {
-            let lambda = 360.0 + i as f64;
-            let cos = 1.0 / (BETA * medium.n(lambda));
-            let sin = (1.0 - cos * cos).sqrt();
-            let t_star = z - rho * cos / sin;
-            (0.0..=1.2).contains(&t_star).then(|| {
-                let speed_index = if group {
-                    medium.group_index(lambda)
-                } else {
-                    medium.n(lambda)
-                };
-                t_star / (BETA * c) + rho / sin * speed_index / c
-            })
-        })
-        .reduce(f64::min)
+/// The largest difference between the cumulative fractions of two time profiles (light per bin).
+fn cumulative_difference(a: &[f64], b: &[f64]) -> f64 {
+    let (ta, tb): (f64, f64) = (a.iter().sum(), b.iter().sum());
+    let (mut ca, mut cb, mut worst) = (0.0, 0.0, 0.0f64);
+    for (x, y) in a.iter().zip(b) {
+        ca += x / ta;
+        cb += y / tb;
+        worst = worst.max((ca - cb).abs());
+    }
+    worst
 }
 
-fn bins() -> TimeBins {
-    TimeBins::new(0.0, 0.2, 40).unwrap()
+/// The mean arrival time of a time profile over `bins` (each bin at its middle), ns.
+fn mean_time(v: &[f64], bins: TimeBins) -> f64 {
+    let total: f64 = v.iter().sum();
+    v.iter()
+        .enumerate()
+        .map(|(k, x)| x * (bins.bin_start(k as u32) + 0.5 * bins.width_ns))
+        .sum::<f64>()
+        / total
 }
 
 fn path_settings(spp: u32, seed: u64, direct: bool) -> PathSettings {
@@ -336,11 +288,7 @@ fn the_path_tracer_and_sppm_agree_on_the_time_profile() {
     // The same light in all (absolute: neither is normalised).
     assert!((tp / ts - 1.0).abs() < 0.05, "totals {tp} vs {ts}");
     // The same time profile: the cumulative fractions agree, and so does the mean time.
-    let (mut cp, mut cs, mut worst) = (0.0, 0.0, 0.0f64);
     for k in 0..b.count as usize {
-        cp += pt[k] / tp;
-        cs += sppm[k] / ts;
-        worst = worst.max((cp - cs).abs());
         eprintln!(
             "bin {k:2} ({:.1} ns): path {:.4}, sppm {:.4}",
             b.bin_start(k as u32),
@@ -348,14 +296,8 @@ fn the_path_tracer_and_sppm_agree_on_the_time_profile() {
             sppm[k] / ts
         );
     }
-    let mean = |v: &[f64], t: f64| {
-        v.iter()
-            .enumerate()
-            .map(|(k, x)| x * (b.bin_start(k as u32) + 0.5 * b.width_ns))
-            .sum::<f64>()
-            / t
-    };
-    let (mp, ms) = (mean(&pt, tp), mean(&sppm, ts));
+    let worst = cumulative_difference(&pt, &sppm);
+    let (mp, ms) = (mean_time(&pt, b), mean_time(&sppm, b));
     eprintln!(
         "cumulative profiles differ by at most {worst:.4}; mean times {mp:.4} and {ms:.4} ns"
     );
@@ -468,7 +410,7 @@ AttributeEnd
 
 #[test]
 fn the_direct_views_splats_arrive_at_the_tracks_time_plus_the_leg_to_the_pinhole() {
-    use cherenkov_render::cherenkov::direct_view::{add_view_timed, samples_per_pass};
+    use cherenkov_render::cherenkov::direct_view::{add_view, samples_per_pass};
     // A pinhole in the water 0.6 m from the beam at z = 1.6: it sees the cone of the point
     // z*(lambda) = 1.6 - rho cot(theta(lambda)) (about 0.83 m) at the distance rho / sin(theta).
     let camera = r#"LookAt -0.6 0 1.6  0 0 0.83  0 1 0
@@ -493,7 +435,7 @@ Camera "perspective" "float fov" [ 50 ]"#;
         let bounds = Film::new(&scene.film).bounds();
         let mut out = vec![[0.0f32; 3]; bounds.area()];
         let mut list = Vec::new();
-        let stats = add_view_timed(
+        let stats = add_view(
             &scene,
             1,
             0,
@@ -577,11 +519,7 @@ AttributeEnd"#;
     // The mirror's light is there, in both, and counted once.
     assert!(tp > 1.15 * t0, "the mirror adds {tp} to {t0}");
     assert!((tp / ts - 1.0).abs() < 0.05, "totals {tp} vs {ts}");
-    let (mut cp, mut cs, mut worst) = (0.0, 0.0, 0.0f64);
     for k in 0..b.count as usize {
-        cp += pt[k] / tp;
-        cs += sppm[k] / ts;
-        worst = worst.max((cp - cs).abs());
         eprintln!(
             "bin {k:2}: path {:.4} (without the mirror {:.4}), sppm {:.4}",
             pt[k] / tp,
@@ -589,14 +527,8 @@ AttributeEnd"#;
             sppm[k] / ts
         );
     }
-    let mean = |v: &[f64], t: f64| {
-        v.iter()
-            .enumerate()
-            .map(|(k, x)| x * (b.bin_start(k as u32) + 0.5 * b.width_ns))
-            .sum::<f64>()
-            / t
-    };
-    let (mp, ms, m0) = (mean(&pt, tp), mean(&sppm, ts), mean(&plain, t0));
+    let worst = cumulative_difference(&pt, &sppm);
+    let (mp, ms, m0) = (mean_time(&pt, b), mean_time(&sppm, b), mean_time(&plain, b));
     eprintln!(
         "cumulative profiles differ by at most {worst:.4}; mean times: path {mp:.4}, sppm {ms:.4}, \
          without the mirror {m0:.4} ns"

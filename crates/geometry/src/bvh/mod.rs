@@ -13,6 +13,7 @@ mod traverse;
 mod wide;
 
 pub(crate) use build::build;
+pub(crate) use traverse::FAR_PAD;
 
 /// A flattened 4-wide BVH. Node 0 is the root; nodes are in depth-first order.
 #[derive(Clone, Debug, Default)]

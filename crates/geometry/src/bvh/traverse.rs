@@ -9,7 +9,7 @@ use crate::traversal_ray::TraversalRay;
 
 /// Rounding allowance on the far slab distance (pbrt-v4: `1 + 2 gamma(3)`), so that boxes of flat
 /// primitives are never missed by the rounding of the slab test.
-const FAR_PAD: f32 = 1.0 + 2.0 * crate::shapes::triangle::gamma(3);
+pub(crate) const FAR_PAD: f32 = 1.0 + 2.0 * crate::shapes::triangle::gamma(3);
 
 /// `max` that ignores a NaN first argument (maps to `maxss`/`maxps`).
 #[inline(always)]

@@ -762,23 +762,11 @@ type ChunkSplats = Vec<(usize, [f32; 3], f64, f64)>;
 /// Adds `samples` view samples of pass `pass` (an SPPM iteration, a path-traced sample index)
 /// under `seed` to `out`, the linear sRGB of the pixels of `bounds` in row-major order: each splat
 /// divided by `samples`, converted with its sample's wavelengths. Deterministic for any thread
-/// count.
-pub fn add_view(
-    scene: &RenderScene,
-    seed: u64,
-    pass: u64,
-    samples: u64,
-    bounds: PixelBounds,
-    out: &mut [[f32; 3]],
-) -> ViewStats {
-    add_view_timed(scene, seed, pass, samples, bounds, out, None)
-}
-
-/// [`add_view`] that also pushes every splat with its time to `time` (a time-resolved render,
-/// docs/transient.md): the particle's time at the emitting point plus the legs to the camera at the
+/// count. With `time` (a time-resolved render, docs/transient.md) it also pushes every splat with its
+/// time: the particle's time at the emitting point plus the legs to the camera at the
 /// group index, or unwarped the emission time alone (the camera sees the track itself, directly
 /// or through a face).
-pub fn add_view_timed(
+pub fn add_view(
     scene: &RenderScene,
     seed: u64,
     pass: u64,
@@ -856,6 +844,6 @@ pub fn view_image(
     bounds: PixelBounds,
 ) -> (Vec<[f32; 3]>, ViewStats) {
     let mut out = vec![[0.0f32; 3]; bounds.area()];
-    let stats = add_view(scene, seed, pass, samples, bounds, &mut out);
+    let stats = add_view(scene, seed, pass, samples, bounds, &mut out, None);
     (out, stats)
 }

@@ -89,26 +89,13 @@ pub fn available(scene: &RenderScene) -> bool {
 /// Adds pass `pass`'s light-traced image (`photons` photons over the full film, each pixel's value
 /// the mean over the photons, so it adds to one sample of every pixel) to `out`, the pixels of
 /// `bounds` in row order. Paths longer than `max_depth` scattering events are left out, as the path
-/// tracer leaves them.
-pub fn add_traced(
-    scene: &RenderScene,
-    seed: u64,
-    pass: u64,
-    photons: u64,
-    bounds: PixelBounds,
-    max_depth: u32,
-    out: &mut [[f32; 3]],
-) {
-    add_traced_timed(scene, seed, pass, photons, bounds, max_depth, out, None)
-}
-
-/// [`add_traced`] that also pushes every splat with its time to `time` (a time-resolved render
+/// tracer leaves them. With `time`, it also pushes every splat with its time (a time-resolved render
 /// without participating media, docs/transient.md): the photon's emission time plus its legs at the
 /// group index of the medium it is in (toggled at each transmission through a dielectric, as the
 /// photons of SPPM are timed) up to the vertex seen by the pinhole, plus the leg from there to the
 /// pinhole; unwarped, the time at that vertex.
 #[allow(clippy::too_many_arguments)]
-pub fn add_traced_timed(
+pub fn add_traced(
     scene: &RenderScene,
     seed: u64,
     pass: u64,

@@ -344,6 +344,7 @@ fn sample_ld(
             w,
             &mut shadow_rays,
             refract,
+            None,
         );
         stats.shadow_rays += shadow_rays;
         return l.map_or(zero, |l| l / mis_mean(pw.r_u, w));

@@ -262,7 +262,7 @@ fn sample_ld_from(
             (Light::Cherenkov(c), Some(t)) => Some((c, t)),
             _ => None,
         };
-        return connect_timed(
+        return connect(
             scene,
             connector,
             &Receiver::Surface(sp),
@@ -348,6 +348,7 @@ pub fn connect_cherenkov(
         w,
         &mut shadow_rays,
         false,
+        None,
     )
     .unwrap_or_default()
 }
@@ -470,43 +471,15 @@ impl Legs for Unattenuated {
 /// shadow ray per distinct point; the segment is chosen with `u`, and points nearer than `near` are
 /// left out. With `refract` (the path tracer) it adds the light through one flat dielectric face
 /// ([`through_interface`]).
-#[inline]
-#[allow(clippy::too_many_arguments)]
-pub fn connect(
-    scene: &RenderScene,
-    connector: &Connector,
-    rx: &Receiver,
-    legs: &mut dyn Legs,
-    beta: SampledSpectrum,
-    pmf: f32,
-    (u, near): (Vec2, f32),
-    w: &SampledWavelengths,
-    shadow_rays: &mut u64,
-    refract: bool,
-) -> Option<SampledSpectrum> {
-    connect_timed(
-        scene,
-        connector,
-        rx,
-        legs,
-        beta,
-        pmf,
-        (u, near),
-        w,
-        shadow_rays,
-        refract,
-        None,
-    )
-}
-
-/// [`connect`] that also tells `time` (the light's own clock and a time-resolved path tracer's
-/// sample, docs/transient.md) each wavelength's contribution and when it arrives: the particle's
+///
+/// With `time` (the light's own clock and a time-resolved path tracer's sample, docs/transient.md)
+/// it also tells it each wavelength's contribution and when it arrives: the particle's
 /// time at the emitting point (`CherenkovLight::emission_time_ns`) plus the leg to the receiver at
 /// the group index of the segment's medium; through a face, the leg to the face in the segment's
 /// medium and the leg from the face in vacuum (the receiver in index 1, as the connection takes it).
 #[inline]
 #[allow(clippy::too_many_arguments)]
-pub fn connect_timed(
+pub fn connect(
     scene: &RenderScene,
     connector: &Connector,
     rx: &Receiver,

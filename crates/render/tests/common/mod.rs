@@ -1,6 +1,8 @@
 //! Helpers shared by the render crate's end-to-end tests.
 #![allow(dead_code)]
 
+pub mod front;
+
 use cherenkov_film::Image;
 use cherenkov_render::integrator::sppm::{render_sppm, RadiusUpdate, SppmSettings};
 use cherenkov_render::render::{render_path, PathSettings};

@@ -383,7 +383,7 @@ fn render_iterations(
                 camera_direct.copy_from_slice(&direct_rgb);
             }
             view_times.clear();
-            crate::cherenkov::direct_view::add_view_timed(
+            crate::cherenkov::direct_view::add_view(
                 scene,
                 settings.seed,
                 it as u64,
