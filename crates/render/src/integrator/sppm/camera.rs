@@ -2,7 +2,7 @@
 //! whose BSDF has a non-specular part), and the compact keys and grid the photon pass searches.
 
 use super::wavelengths::bsdf_at;
-use super::{Iteration, CAMERA_STREAM};
+use super::Iteration;
 use crate::integrator::grid::VisiblePointGrid;
 use crate::light::sampling::{connect_cherenkov, estimate_direct, ShadingPoint};
 use crate::light::Light;
@@ -292,12 +292,7 @@ fn camera_path(
         index: iteration,
         ..
     } = *ctx;
-    let mut sampler = Sampler::for_key(&[
-        settings.seed,
-        iteration as u64,
-        ((y as u64) << 32) | x as u64,
-        CAMERA_STREAM,
-    ]);
+    let mut sampler = super::camera_sampler(settings.seed, iteration, x, y);
     let fs = scene.filter.sample(sampler.get_2d());
     let p_raster = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + fs.offset;
     let mut ray: Ray = scene.camera.generate_ray(p_raster, sampler.get_2d());

@@ -49,9 +49,11 @@ pub use volume::VOLUME_RADIUS_FACTOR;
 pub use wavelengths::{iteration_wavelengths, photon_hero_slot};
 
 use super::radius::radius_squared;
+use crate::sampler::{Sampler, SOBOL_MAX_DIMS};
 use crate::scene::RenderScene;
 use camera::{camera_pass, VisiblePoints};
 use cherenkov_core::math::Vec2;
+use cherenkov_core::spectrum::N_WAVELENGTHS;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
 use cherenkov_film::{Film, PixelBounds, TransientFilm};
 use estimate::{
@@ -213,6 +215,38 @@ pub fn auto_radius(scene: &RenderScene) -> f32 {
 const CAMERA_STREAM: u64 = 1;
 /// Last word of the random-number key of a photon, (seed, iteration, photon index, this).
 const PHOTON_STREAM: u64 = 2;
+
+/// The sampler of photon `j` of iteration `iteration`: point j / 4 of the Sobol set of the
+/// iteration and the photon's hero slot (j mod 4), every dimension of its path (docs/sppm.md,
+/// "Low-discrepancy samples"). The photons of one slot carry the same wavelengths, so each slot's
+/// photons are stratified among themselves; one set over all photons would confine a slot's first
+/// dimension to a quarter of [0, 1).
+#[inline]
+pub(crate) fn photon_sampler(seed: u64, iteration: u32, j: u64) -> Sampler {
+    let n = N_WAVELENGTHS as u64;
+    Sampler::sobol(
+        &[seed, iteration as u64, j % n, PHOTON_STREAM],
+        j / n,
+        (0, SOBOL_MAX_DIMS),
+        &[seed, iteration as u64, j, PHOTON_STREAM],
+    )
+}
+
+/// The sampler of pixel (x, y) in the camera pass of iteration `iteration`: point `iteration` of
+/// the pixel's Sobol set, so a pixel's samples are stratified over the iterations (its film
+/// positions, and its choices at the surfaces it sees through), as a sampler stratifies a path
+/// tracer's samples of one pixel. The set starts at its dimension 1: dimension 0, the radical
+/// inverse of the iteration, is what the iteration's wavelengths are stratified by.
+#[inline]
+pub(crate) fn camera_sampler(seed: u64, iteration: u32, x: u32, y: u32) -> Sampler {
+    let pixel = ((y as u64) << 32) | x as u64;
+    Sampler::sobol(
+        &[seed, pixel, CAMERA_STREAM],
+        iteration as u64,
+        (1, SOBOL_MAX_DIMS),
+        &[seed, iteration as u64, pixel, CAMERA_STREAM],
+    )
+}
 
 /// [`auto_radius`] looks at a grid of at most this many pixels along the film's longer side.
 const AUTO_RADIUS_SAMPLES: u32 = 32;

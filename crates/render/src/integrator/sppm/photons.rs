@@ -3,9 +3,8 @@
 
 use super::camera::VisiblePoints;
 use super::wavelengths::{bsdf_at, keep_hero_wavelength, photon_hero_slot};
-use super::{CherenkovEstimator, Iteration, PHOTON_STREAM};
+use super::{CherenkovEstimator, Iteration};
 use crate::light::LightSampler;
-use crate::sampler::Sampler;
 use cherenkov_core::math::Vec3;
 use cherenkov_core::ray::spawn_ray;
 use cherenkov_core::spectrum::{SampledSpectrum, N_WAVELENGTHS};
@@ -40,7 +39,8 @@ fn trace_photons(
         ..
     } = *ctx;
     for j in photons {
-        let mut sampler = Sampler::for_key(&[settings.seed, iteration as u64, j, PHOTON_STREAM]);
+        let hero = photon_hero_slot(j);
+        let mut sampler = super::photon_sampler(settings.seed, iteration, j);
         let Some((li, pmf)) = light_sampler.sample(sampler.get_1d()) else {
             return;
         };
@@ -55,7 +55,6 @@ fn trace_photons(
         }
         // The photon carries the iteration's wavelengths rotated to its hero slot; its throughput is
         // rotated back (`unrotated`) where it meets a visible point.
-        let hero = photon_hero_slot(j);
         let wr = w.rotated(hero);
         let w = &wr;
         let (u1, u2) = (sampler.get_2d(), sampler.get_2d());

@@ -29,7 +29,7 @@ use super::beam_grid::PhotonGrid;
 use super::camera::{VisiblePoint, VisiblePoints, SHARP_GLOSSY_ALPHA};
 use super::photons::{deposit, PhotonSums, CHUNKS_PER_WAVE, PHOTON_CHUNK};
 use super::wavelengths::{bsdf_at, keep_hero_wavelength, photon_hero_slot};
-use super::{Iteration, CAMERA_STREAM, PHOTON_STREAM};
+use super::Iteration;
 use crate::light::sampling::{emitted_at_hit, BsdfRay, ShadingPoint};
 use crate::light::{Light, LightSampler};
 use crate::medium::{
@@ -294,12 +294,7 @@ fn camera_path(
         index: iteration,
         ..
     } = *ctx;
-    let mut sampler = Sampler::for_key(&[
-        settings.seed,
-        iteration as u64,
-        ((y as u64) << 32) | x as u64,
-        CAMERA_STREAM,
-    ]);
+    let mut sampler = super::camera_sampler(settings.seed, iteration, x, y);
     let fs = scene.filter.sample(sampler.get_2d());
     let p_raster = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + fs.offset;
     let mut ray: Ray = scene.camera.generate_ray(p_raster, sampler.get_2d());
@@ -566,7 +561,7 @@ fn trace_photons(
         ..
     } = *ctx;
     for j in photons {
-        let mut sampler = Sampler::for_key(&[settings.seed, iteration as u64, j, PHOTON_STREAM]);
+        let mut sampler = super::photon_sampler(settings.seed, iteration, j);
         let Some((li, pmf)) = light_sampler.sample(sampler.get_1d()) else {
             return;
         };
