@@ -110,10 +110,17 @@ fn mean(img: &Image) -> f64 {
 #[test]
 fn the_connection_and_photons_count_the_direct_light_once() {
     let scene = build(&scene_from_str(ROOM, std::path::Path::new(".")));
+    // The connection's estimate near the track varies by +-10 % from seed to seed at this size, so
+    // the estimators are compared over four seeds.
     let render = |e: CherenkovEstimator| {
-        let mut s = sppm_settings(16, 30_000, 0.1, 4, 2);
-        s.cherenkov = e;
-        mean(&sppm(&scene, &s))
+        let total: f64 = (2..6u64)
+            .map(|seed| {
+                let mut s = sppm_settings(16, 30_000, 0.1, 4, seed);
+                s.cherenkov = e;
+                mean(&sppm(&scene, &s))
+            })
+            .sum();
+        total / 4.0
     };
     let photons = render(CherenkovEstimator::Photons);
     let both = render(CherenkovEstimator::Both);

@@ -110,7 +110,13 @@ pub fn snell_point(x: DVec3, p: DVec3, q0: DVec3, nrm: DVec3, n1: f64, n2: f64) 
         (g, dg)
     };
     let (mut lo, mut hi) = (0.0, dist);
-    let mut u = dist * hx / (hx + hp);
+    // The paraxial solution (sines taken for tangents: n2 u / hx = n1 (dist - u) / hp), exact for
+    // rays near the normal and a close start elsewhere; the straight line's crossing ignores the
+    // indices and costs Newton steps.
+    let mut u = dist * n1 * hx / (n1 * hx + n2 * hp);
+    if !(u > 0.0 && u < dist) {
+        u = dist * hx / (hx + hp);
+    }
     for _ in 0..100 {
         let (gu, dg) = g_dg(u);
         if gu < 0.0 {
