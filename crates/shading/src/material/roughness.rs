@@ -60,6 +60,9 @@ pub struct RoughnessParam {
     v: TexInput,
     remap: bool,
     convention: RoughnessConvention,
+    /// The distribution when both roughnesses are constants (most scenes), evaluated once instead
+    /// of at every hit.
+    fixed: Option<TrowbridgeReitz>,
 }
 
 impl RoughnessParam {
@@ -78,26 +81,43 @@ impl RoughnessParam {
                 }
             }
         }
+        RoughnessParam::with_fixed(u, v, r.remap, convention)
+    }
+
+    /// The parameter, with its distribution evaluated now if both inputs are constants.
+    fn with_fixed(
+        u: TexInput,
+        v: TexInput,
+        remap: bool,
+        convention: RoughnessConvention,
+    ) -> RoughnessParam {
+        let fixed = match (u.as_const_float(), v.as_const_float()) {
+            (Some(a), Some(b)) => Some(TrowbridgeReitz::new(
+                convention.alpha(a, remap),
+                convention.alpha(b, remap),
+            )),
+            _ => None,
+        };
         RoughnessParam {
             u,
             v,
-            remap: r.remap,
+            remap,
             convention,
+            fixed,
         }
     }
 
     /// An isotropic roughness.
     pub fn isotropic(r: TexInput, remap: bool, convention: RoughnessConvention) -> RoughnessParam {
-        RoughnessParam {
-            u: r.clone(),
-            v: r,
-            remap,
-            convention,
-        }
+        RoughnessParam::with_fixed(r.clone(), r, remap, convention)
     }
 
     /// The distribution at `uv`.
+    #[inline]
     pub fn distribution(&self, tex: &Textures, uv: Vec2) -> TrowbridgeReitz {
+        if let Some(d) = self.fixed {
+            return d;
+        }
         let au = self
             .convention
             .alpha(tex.eval_float(&self.u, uv), self.remap);
@@ -105,5 +125,35 @@ impl RoughnessParam {
             .convention
             .alpha(tex.eval_float(&self.v, uv), self.remap);
         TrowbridgeReitz::new(au, av)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::texture::ConstSpectrum;
+
+    #[test]
+    fn constant_roughness_is_evaluated_once_to_the_same_distribution() {
+        let tex = Textures::default();
+        let uv = Vec2::new(0.3, 0.7);
+        for convention in [RoughnessConvention::V3, RoughnessConvention::V4] {
+            for remap in [false, true] {
+                for (a, b) in [(0.0, 0.0), (0.05, 0.3), (0.5, 0.5), (-1.0, f32::NAN)] {
+                    let c = |x: f32| TexInput::Const(ConstSpectrum::from_float(x));
+                    let p = RoughnessParam::with_fixed(c(a), c(b), remap, convention);
+                    assert!(p.fixed.is_some());
+                    // The same parameter evaluated at the hit, as a textured one is.
+                    let evaluated = RoughnessParam {
+                        fixed: None,
+                        ..p.clone()
+                    };
+                    assert_eq!(p.distribution(&tex, uv), evaluated.distribution(&tex, uv));
+                }
+            }
+        }
+        // A textured roughness is evaluated at every hit.
+        let p = RoughnessParam::isotropic(TexInput::Tex(0), true, RoughnessConvention::V4);
+        assert!(p.fixed.is_none());
     }
 }
