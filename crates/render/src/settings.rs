@@ -157,6 +157,10 @@ impl RenderSettings {
                     seed,
                     time_limit: o.time_limit,
                     cherenkov_direct,
+                    low_discrepancy: !matches!(
+                        scene.sampler.name.as_str(),
+                        "independent" | "random"
+                    ),
                 };
                 (IntegratorSettings::Path(s), None)
             }
