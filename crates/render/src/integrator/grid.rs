@@ -1,6 +1,9 @@
 //! Uniform hashed grid of SPPM visible points, rebuilt each iteration by a counting sort into flat
 //! arrays (no per-cell allocation). A cell is as wide as the search diameter and every visible point is
 //! entered into each cell its search sphere overlaps, so a photon looks up exactly one cell.
+//! Each entry carries its point's sphere (position and squared radius) beside the index, as a structure
+//! of arrays: a photon scans its cell's spheres in order, four at a time, without reading anything
+//! per point until one holds it ([`VisiblePointGrid::for_each_holding`]).
 //!
 //! The build is parallel where it costs: blocks of points find their cells and buckets (each point
 //! once per bucket, even where two of its cells share one) into reused per-block lists, in parallel;
@@ -13,6 +16,17 @@ use rayon::prelude::*;
 /// Points per parallel block of the build: fixed, so the grid never depends on the thread count.
 const GRID_POINTS_PER_BLOCK: usize = 4096;
 
+/// Spheres a cell's scan tests at once ([`VisiblePointGrid::for_each_holding`]).
+const LANES: usize = 4;
+
+/// The `LANES` values of `a` from `b` on.
+#[inline(always)]
+fn lanes(a: &[f32], b: usize) -> [f32; LANES] {
+    let mut v = [0.0; LANES];
+    v.copy_from_slice(&a[b..b + LANES]);
+    v
+}
+
 /// Visible-point indices bucketed by hashed grid cell.
 #[derive(Debug, Default)]
 pub struct VisiblePointGrid {
@@ -22,9 +36,15 @@ pub struct VisiblePointGrid {
     res: [i32; 3],
     /// The table has `1 << (32 - shift)` buckets (a power of two: Fibonacci hashing, no division).
     shift: u32,
-    /// `starts[h]..starts[h + 1]` indexes `entries` for bucket h.
+    /// `starts[h]..starts[h + 1]` indexes `entries` (and the spheres) for bucket h.
     starts: Vec<u32>,
+    /// Per entry, the point's index.
     entries: Vec<u32>,
+    /// Per entry, the point's sphere: its position's coordinates and its squared radius.
+    xs: Vec<f32>,
+    ys: Vec<f32>,
+    zs: Vec<f32>,
+    r2s: Vec<f32>,
     /// Scratch cursor per bucket for the counting sort (kept to reuse its allocation).
     fill: Vec<u32>,
     /// Scratch per block of points: its (bucket, point) pairs, in point order (reused).
@@ -48,17 +68,21 @@ fn usable(r: f32) -> bool {
 }
 
 impl VisiblePointGrid {
-    /// Builds the grid over points `p` with per-point search radius `radius`.
+    /// Builds the grid over points `p` with per-point squared search radius `r2`.
     /// Points whose radius is zero or not finite are left out.
-    pub fn build(points: &[Vec3], radius: &[f32]) -> VisiblePointGrid {
+    pub fn build(points: &[Vec3], r2: &[f32]) -> VisiblePointGrid {
         let mut g = VisiblePointGrid::default();
-        g.rebuild(points.len(), |i| (points[i], radius[i]));
+        g.rebuild(points.len(), |i| (points[i], r2[i]));
         g
     }
 
-    /// As [`build`](Self::build) over `n` points given by `point(i) = (position, radius)`, reusing this
-    /// grid's allocations.
-    pub fn rebuild(&mut self, n: usize, point: impl Fn(usize) -> (Vec3, f32) + Sync) {
+    /// As [`build`](Self::build) over `n` points given by `sphere(i) = (position, squared radius)`,
+    /// reusing this grid's allocations.
+    pub fn rebuild(&mut self, n: usize, sphere: impl Fn(usize) -> (Vec3, f32) + Sync) {
+        let point = |i: usize| {
+            let (p, r2) = sphere(i);
+            (p, r2.sqrt())
+        };
         let empty = (
             Vec3::splat(f32::INFINITY),
             Vec3::splat(f32::NEG_INFINITY),
@@ -85,6 +109,10 @@ impl VisiblePointGrid {
             )
             .reduce(|| empty, |a, b| (a.0.min(b.0), a.1.max(b.1), a.2.max(b.2)));
         self.entries.clear();
+        self.xs.clear();
+        self.ys.clear();
+        self.zs.clear();
+        self.r2s.clear();
         self.starts.clear();
         if !(max_r > 0.0) {
             self.starts.extend([0, 0]);
@@ -140,10 +168,17 @@ impl VisiblePointGrid {
         fill.extend_from_slice(&starts[..buckets]);
         let entries = &mut self.entries;
         entries.resize(total, 0);
+        let (xs, ys, zs, r2s) = (&mut self.xs, &mut self.ys, &mut self.zs, &mut self.r2s);
+        for a in [&mut *xs, &mut *ys, &mut *zs, &mut *r2s] {
+            a.resize(total, 0.0);
+        }
         for list in &blocks[..nblocks] {
             for &(h, i) in list {
                 let f = &mut fill[h as usize];
-                entries[*f as usize] = i;
+                let e = *f as usize;
+                let (p, r2) = sphere(i as usize);
+                entries[e] = i;
+                (xs[e], ys[e], zs[e], r2s[e]) = (p.x, p.y, p.z, r2);
                 *f += 1;
             }
         }
@@ -187,18 +222,65 @@ impl VisiblePointGrid {
         ]
     }
 
+    /// The entries of the bucket of `p`'s cell (empty outside the grid).
+    #[inline]
+    fn bucket(&self, p: Vec3) -> std::ops::Range<usize> {
+        if self.entries.is_empty() || !(p.cmpge(self.lo).all() && p.cmple(self.hi).all()) {
+            return 0..0;
+        }
+        let h = hash_cell(self.cell_of(p), self.shift);
+        self.starts[h] as usize..self.starts[h + 1] as usize
+    }
+
     /// The visible points that may lie within their radius of `p` (a superset: check the distance).
     /// Each point is listed at most once.
     #[inline]
     pub fn candidates(&self, p: Vec3) -> &[u32] {
-        if self.entries.is_empty() || !(p.cmpge(self.lo).all() && p.cmple(self.hi).all()) {
-            return &[];
-        }
-        let h = hash_cell(self.cell_of(p), self.shift);
-        &self.entries[self.starts[h] as usize..self.starts[h + 1] as usize]
+        &self.entries[self.bucket(p)]
     }
 
-    /// Number of (cell, point) entries: memory used is 4 bytes each plus one start per bucket.
+    /// Calls `f(i)` for every point i whose sphere holds `p`: its squared distance to `p`,
+    /// `(position - p).length_squared()`, is not greater than its squared radius. The points come in
+    /// the order of [`candidates`](Self::candidates), each at most once.
+    #[inline]
+    pub fn for_each_holding(&self, p: Vec3, mut f: impl FnMut(u32)) {
+        let range = self.bucket(p);
+        let ids = &self.entries[range.clone()];
+        let xs = &self.xs[range.clone()];
+        let ys = &self.ys[range.clone()];
+        let zs = &self.zs[range.clone()];
+        let r2s = &self.r2s[range];
+        let n = ids.len();
+        for b in (0..n).step_by(LANES) {
+            // A block of four spheres; the last one of a cell padded with spheres that hold
+            // nothing (radius^2 -1 at p: distance^2 0).
+            let (x, y, z, r2) = if b + LANES <= n {
+                (lanes(xs, b), lanes(ys, b), lanes(zs, b), lanes(r2s, b))
+            } else {
+                let (mut x, mut y, mut z, mut r2) =
+                    ([p.x; LANES], [p.y; LANES], [p.z; LANES], [-1.0; LANES]);
+                x[..n - b].copy_from_slice(&xs[b..]);
+                y[..n - b].copy_from_slice(&ys[b..]);
+                z[..n - b].copy_from_slice(&zs[b..]);
+                r2[..n - b].copy_from_slice(&r2s[b..]);
+                (x, y, z, r2)
+            };
+            // The test Vec3::length_squared makes, lane by lane: ((dx dx + dy dy) + dz dz),
+            // the sphere holding p unless that is greater than r^2 (NaN holds, as before).
+            let mut mask = 0u32;
+            for l in 0..LANES {
+                let (dx, dy, dz) = (x[l] - p.x, y[l] - p.y, z[l] - p.z);
+                mask |= (!(dx * dx + dy * dy + dz * dz > r2[l]) as u32) << l;
+            }
+            while mask != 0 {
+                f(ids[b + mask.trailing_zeros() as usize]);
+                mask &= mask - 1;
+            }
+        }
+    }
+
+    /// Number of (cell, point) entries: memory used is 20 bytes each (index and sphere) plus one
+    /// start per bucket.
     pub fn entry_count(&self) -> usize {
         self.entries.len()
     }
@@ -219,7 +301,8 @@ mod tests {
         let radius: Vec<f32> = (0..n)
             .map(|i| if i % 97 == 0 { 0.0 } else { 0.03 })
             .collect();
-        let grid = VisiblePointGrid::build(&pts, &radius);
+        let r2: Vec<f32> = radius.iter().map(|r| r * r).collect();
+        let grid = VisiblePointGrid::build(&pts, &r2);
         for _ in 0..2000 {
             let q = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32() * 0.2);
             let brute: Vec<u32> = (0..n as u32)
@@ -243,7 +326,7 @@ mod tests {
             let pts: Vec<Vec3> = (0..n)
                 .map(|_| Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()))
                 .collect();
-            let grid = VisiblePointGrid::build(&pts, &vec![0.05; n]);
+            let grid = VisiblePointGrid::build(&pts, &vec![0.05 * 0.05; n]);
             for p in &pts {
                 let mut c = grid.candidates(*p).to_vec();
                 let len = c.len();
@@ -251,6 +334,56 @@ mod tests {
                 c.dedup();
                 assert_eq!(c.len(), len, "a point listed twice among {n}");
             }
+        }
+    }
+
+    #[test]
+    fn scan_finds_exactly_the_spheres_holding_the_point() {
+        // Radii of several sizes (and some points left out), so cells hold from none to hundreds of
+        // spheres: the scan's four-wide blocks and its tail both matter. It must give the points
+        // whose sphere holds the query by the brute-force test, bit for bit the same distance
+        // test, in the order of the cell's candidates.
+        let mut rng = Pcg32::new(11, 3);
+        for n in [1usize, 3, 5, 17, 300, 3000] {
+            let pts: Vec<Vec3> = (0..n)
+                .map(|_| Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32() * 0.3))
+                .collect();
+            let r2: Vec<f32> = (0..n)
+                .map(|i| match i % 5 {
+                    0 => 0.0,
+                    1 => 0.01,
+                    _ => (0.02 + 0.1 * rng.next_f32()).powi(2),
+                })
+                .collect();
+            let grid = VisiblePointGrid::build(&pts, &r2);
+            let mut found = Vec::new();
+            let mut total = 0;
+            for q in 0..3000 {
+                // Some queries exactly at a point: distance 0 must count.
+                let q = if q % 10 == 0 {
+                    pts[q % n]
+                } else {
+                    Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32() * 0.3)
+                };
+                found.clear();
+                grid.for_each_holding(q, |i| found.push(i));
+                let expected: Vec<u32> = grid
+                    .candidates(q)
+                    .iter()
+                    .copied()
+                    .filter(|&i| (pts[i as usize] - q).length_squared() <= r2[i as usize])
+                    .collect();
+                assert_eq!(found, expected, "scan of {n} points at {q}");
+                let brute = (0..n)
+                    .filter(|&i| r2[i] > 0.0 && (pts[i] - q).length_squared() <= r2[i])
+                    .count();
+                assert_eq!(found.len(), brute, "a point missed or extra among {n}");
+                total += found.len();
+            }
+            assert!(
+                n < 300 || total > 3000,
+                "too few hits ({total}) to test the scan"
+            );
         }
     }
 
