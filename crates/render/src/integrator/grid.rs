@@ -10,7 +10,7 @@
 //! the counting sort over those lists is serial, in block order, a few instructions per entry. The
 //! grid is a function of the points only, the same for every thread count.
 
-use cherenkov_core::math::Vec3;
+use cherenkov_core::math::{Vec3, Vec4};
 use rayon::prelude::*;
 
 /// Points per parallel block of the build: fixed, so the grid never depends on the thread count.
@@ -19,13 +19,8 @@ const GRID_POINTS_PER_BLOCK: usize = 4096;
 /// Spheres a cell's scan tests at once ([`VisiblePointGrid::for_each_holding`]).
 const LANES: usize = 4;
 
-/// The `LANES` values of `a` from `b` on.
-#[inline(always)]
-fn lanes(a: &[f32], b: usize) -> [f32; LANES] {
-    let mut v = [0.0; LANES];
-    v.copy_from_slice(&a[b..b + LANES]);
-    v
-}
+/// The bits of a mask of [`LANES`] lanes.
+const LANE_MASK: u32 = (1 << LANES) - 1;
 
 /// Visible-point indices bucketed by hashed grid cell.
 #[derive(Debug, Default)]
@@ -251,31 +246,34 @@ impl VisiblePointGrid {
         let zs = &self.zs[range.clone()];
         let r2s = &self.r2s[range];
         let n = ids.len();
-        for b in (0..n).step_by(LANES) {
+        let (px, py, pz) = (Vec4::splat(p.x), Vec4::splat(p.y), Vec4::splat(p.z));
+        let mut b = 0;
+        while b < n {
             // A block of four spheres; the last one of a cell padded with spheres that hold
             // nothing (radius^2 -1 at p: distance^2 0).
             let (x, y, z, r2) = if b + LANES <= n {
-                (lanes(xs, b), lanes(ys, b), lanes(zs, b), lanes(r2s, b))
+                (
+                    Vec4::from_slice(&xs[b..]),
+                    Vec4::from_slice(&ys[b..]),
+                    Vec4::from_slice(&zs[b..]),
+                    Vec4::from_slice(&r2s[b..]),
+                )
             } else {
-                let (mut x, mut y, mut z, mut r2) =
-                    ([p.x; LANES], [p.y; LANES], [p.z; LANES], [-1.0; LANES]);
-                x[..n - b].copy_from_slice(&xs[b..]);
-                y[..n - b].copy_from_slice(&ys[b..]);
-                z[..n - b].copy_from_slice(&zs[b..]);
-                r2[..n - b].copy_from_slice(&r2s[b..]);
+                let (mut x, mut y, mut z, mut r2) = (px, py, pz, Vec4::splat(-1.0));
+                for l in 0..n - b {
+                    (x[l], y[l], z[l], r2[l]) = (xs[b + l], ys[b + l], zs[b + l], r2s[b + l]);
+                }
                 (x, y, z, r2)
             };
-            // The test Vec3::length_squared makes, lane by lane: ((dx dx + dy dy) + dz dz),
-            // the sphere holding p unless that is greater than r^2 (NaN holds, as before).
-            let mut mask = 0u32;
-            for l in 0..LANES {
-                let (dx, dy, dz) = (x[l] - p.x, y[l] - p.y, z[l] - p.z);
-                mask |= (!(dx * dx + dy * dy + dz * dz > r2[l]) as u32) << l;
-            }
+            // The test Vec3::length_squared makes, lane by lane: ((dx dx + dy dy) + dz dz), the
+            // sphere holding p unless that is greater than r^2 (a NaN distance holds, as before).
+            let (dx, dy, dz) = (x - px, y - py, z - pz);
+            let mut mask = !(dx * dx + dy * dy + dz * dz).cmpgt(r2).bitmask() & LANE_MASK;
             while mask != 0 {
                 f(ids[b + mask.trailing_zeros() as usize]);
                 mask &= mask - 1;
             }
+            b += LANES;
         }
     }
 
