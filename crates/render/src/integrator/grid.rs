@@ -7,8 +7,9 @@
 //!
 //! The build is parallel where it costs: blocks of points find their cells and buckets (each point
 //! once per bucket, even where two of its cells share one) into reused per-block lists, in parallel;
-//! the counting sort over those lists is serial, in block order, a few instructions per entry. The
-//! grid is a function of the points only, the same for every thread count.
+//! the counting sort over those lists is serial, in block order, a few instructions per entry; the
+//! entries' spheres are gathered in parallel after it. The grid is a function of the points only,
+//! the same for every thread count.
 
 use cherenkov_core::math::{Vec3, Vec4};
 use rayon::prelude::*;
@@ -163,20 +164,28 @@ impl VisiblePointGrid {
         fill.extend_from_slice(&starts[..buckets]);
         let entries = &mut self.entries;
         entries.resize(total, 0);
+        for list in &blocks[..nblocks] {
+            for &(h, i) in list {
+                let f = &mut fill[h as usize];
+                entries[*f as usize] = i;
+                *f += 1;
+            }
+        }
+        // Parallel: each entry's sphere (a gather; the same for any split).
         let (xs, ys, zs, r2s) = (&mut self.xs, &mut self.ys, &mut self.zs, &mut self.r2s);
         for a in [&mut *xs, &mut *ys, &mut *zs, &mut *r2s] {
             a.resize(total, 0.0);
         }
-        for list in &blocks[..nblocks] {
-            for &(h, i) in list {
-                let f = &mut fill[h as usize];
-                let e = *f as usize;
-                let (p, r2) = sphere(i as usize);
-                entries[e] = i;
-                (xs[e], ys[e], zs[e], r2s[e]) = (p.x, p.y, p.z, r2);
-                *f += 1;
-            }
-        }
+        xs.par_iter_mut()
+            .zip(ys.par_iter_mut())
+            .zip(zs.par_iter_mut())
+            .zip(r2s.par_iter_mut())
+            .zip(entries.par_iter())
+            .with_min_len(GRID_POINTS_PER_BLOCK)
+            .for_each(|((((x, y), z), r2), &i)| {
+                let (p, s) = sphere(i as usize);
+                (*x, *y, *z, *r2) = (p.x, p.y, p.z, s);
+            });
         self.blocks = blocks;
     }
 
