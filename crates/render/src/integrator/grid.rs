@@ -249,12 +249,13 @@ impl VisiblePointGrid {
     #[inline]
     pub fn for_each_holding(&self, p: Vec3, mut f: impl FnMut(u32)) {
         let range = self.bucket(p);
-        let ids = &self.entries[range.clone()];
-        let xs = &self.xs[range.clone()];
-        let ys = &self.ys[range.clone()];
-        let zs = &self.zs[range.clone()];
-        let r2s = &self.r2s[range];
-        let n = ids.len();
+        let n = range.len();
+        // Each sliced to n, so that the compiler knows their lengths are the same.
+        let ids = &self.entries[range.clone()][..n];
+        let xs = &self.xs[range.clone()][..n];
+        let ys = &self.ys[range.clone()][..n];
+        let zs = &self.zs[range.clone()][..n];
+        let r2s = &self.r2s[range][..n];
         let (px, py, pz) = (Vec4::splat(p.x), Vec4::splat(p.y), Vec4::splat(p.z));
         let mut b = 0;
         while b < n {
