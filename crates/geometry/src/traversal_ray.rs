@@ -59,6 +59,31 @@ impl TraversalRay {
 
     /// True if the direction is usable (finite and not zero).
     pub fn is_valid(&self) -> bool {
-        self.o.is_finite() && self.d.is_finite() && self.d != Vec3::ZERO
+        // `x - x` is 0 for a finite `x` and NaN for an infinite or NaN one: one vector compare
+        // checks all six coordinates (the three `is_finite` pairs cost three times as much).
+        let f = (self.o - self.o) + (self.d - self.d);
+        f.cmpeq(Vec3::ZERO).all() && self.d.cmpne(Vec3::ZERO).any()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn valid_only_for_finite_origin_and_nonzero_finite_direction() {
+        let ok = TraversalRay::new(Vec3::new(1.0, -2.0, 3.0), Vec3::new(0.0, 0.0, -1e-30));
+        assert!(ok.is_valid());
+        assert!(TraversalRay::new(Vec3::MAX, Vec3::MIN).is_valid());
+        assert!(!TraversalRay::new(Vec3::ONE, Vec3::ZERO).is_valid());
+        assert!(!TraversalRay::new(Vec3::ONE, -Vec3::ZERO).is_valid());
+        for bad in [f32::INFINITY, f32::NEG_INFINITY, f32::NAN] {
+            for axis in 0..3 {
+                let mut v = Vec3::new(0.5, 0.25, 1.0);
+                v[axis] = bad;
+                assert!(!TraversalRay::new(v, Vec3::X).is_valid(), "o {v}");
+                assert!(!TraversalRay::new(Vec3::ZERO, v).is_valid(), "d {v}");
+            }
+        }
     }
 }

@@ -18,6 +18,18 @@ pub(crate) const fn gamma(n: i32) -> f32 {
     (n as f32 * e) / (1.0 - n as f32 * e)
 }
 
+/// `max(max(a, b), c)` by compare and select (`maxss`), equal to `f32::max` for numbers that are
+/// not NaN.
+#[inline(always)]
+fn max3(a: f32, b: f32, c: f32) -> f32 {
+    let m = if a > b { a } else { b };
+    if m > c {
+        m
+    } else {
+        c
+    }
+}
+
 /// A ray-triangle hit: parameter and barycentrics of `p0`, `p1`, `p2`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct TriangleHit {
@@ -79,16 +91,18 @@ pub(crate) fn intersect(
     let t = t_scaled * inv_det;
 
     // Reject t within its own rounding error of zero (so a ray leaving a surface does not re-hit it).
-    let max_z = az.abs().max(bz.abs()).max(cz.abs());
+    // `max3` is `f32::max` at half the instructions unless a value is NaN; then `t` or `dt` is NaN
+    // and the candidate is rejected.
+    let max_z = max3(az.abs(), bz.abs(), cz.abs());
     let dz = gamma(3) * max_z;
-    let max_x = ax.abs().max(bx.abs()).max(cx.abs());
-    let max_y = ay.abs().max(by.abs()).max(cy.abs());
+    let max_x = max3(ax.abs(), bx.abs(), cx.abs());
+    let max_y = max3(ay.abs(), by.abs(), cy.abs());
     let dx = gamma(5) * (max_x + max_z);
     let dy = gamma(5) * (max_y + max_z);
     let de = 2.0 * (gamma(2) * max_x * max_y + dy * max_x + dx * max_y);
-    let max_e = u.abs().max(v.abs()).max(w.abs());
+    let max_e = max3(u.abs(), v.abs(), w.abs());
     let dt = 3.0 * (gamma(3) * max_e * max_z + de * max_z + dz * max_e) * inv_det.abs();
-    if t <= dt {
+    if !(t > dt) {
         return None;
     }
     Some(TriangleHit {
