@@ -177,29 +177,21 @@ impl Geometry {
 
     /// Turns the recorded closest hit into the full surface record, in world space.
     fn surface_hit(&self, rec: &HitRec) -> SurfaceHit {
-        let (s, light) = if rec.inst == NONE {
-            let s = self.world.local_surface(rec, &self.shapes);
-            let light = self.lights.get(s.prim as usize).copied().unwrap_or(NONE);
-            (s, light)
+        // Built in place: the set's record is the result, with `t` and `light` filled in here.
+        if rec.inst == NONE {
+            let mut s = self.world.local_surface(rec, &self.shapes);
+            s.t = rec.t;
+            s.light = self.lights.get(s.prim as usize).copied().unwrap_or(NONE);
+            s
         } else {
             let inst = &self.instances[rec.inst as usize];
             let mut s = self.protos[inst.proto as usize].local_surface(rec, &self.shapes);
+            s.t = rec.t;
             s.p = inst.xf.point(s.p);
             s.ng = inst.xf.normal(s.ng).normalize_or_zero();
             s.ns = face_forward(inst.xf.normal(s.ns).normalize_or_zero(), s.ng);
             s.dpdu = inst.xf.vector(s.dpdu);
-            (s, NONE)
-        };
-        SurfaceHit {
-            t: rec.t,
-            p: s.p,
-            ng: s.ng,
-            ns: s.ns,
-            uv: s.uv,
-            dpdu: s.dpdu,
-            prim: s.prim,
-            material: s.material,
-            light,
+            s
         }
     }
 

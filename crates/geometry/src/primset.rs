@@ -7,6 +7,7 @@
 
 use cherenkov_core::interaction::NONE;
 use cherenkov_core::math::{face_forward, Vec2, Vec3};
+use cherenkov_core::SurfaceHit;
 
 use crate::aabb::Aabb;
 use crate::affine::Affine;
@@ -108,24 +109,10 @@ impl Default for HitRec {
     }
 }
 
-/// Surface quantities of a hit or a sampled point in set space.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct LocalSurface {
-    /// Position.
-    pub p: Vec3,
-    /// Oriented unit geometric normal.
-    pub ng: Vec3,
-    /// Unit shading normal in ng's hemisphere.
-    pub ns: Vec3,
-    /// Surface (u, v).
-    pub uv: Vec2,
-    /// dp/du.
-    pub dpdu: Vec3,
-    /// Global primitive id.
-    pub prim: u32,
-    /// Material index.
-    pub material: u32,
-}
+/// Surface quantities of a hit or a sampled point in set space: the world's record itself, so that
+/// the surface at a hit is written once, straight into the query's result. Its `t` is 0 and its
+/// `light` is `NONE`; the query fills both in.
+pub(crate) type LocalSurface = SurfaceHit;
 
 /// Primitives, their storage and their BVH.
 #[derive(Clone, Debug, Default)]
@@ -249,6 +236,7 @@ impl PrimSet {
             }
         }
         LocalSurface {
+            t: 0.0,
             p: pos,
             ng,
             ns,
@@ -256,6 +244,7 @@ impl PrimSet {
             dpdu,
             prim: t.prim,
             material: s.material,
+            light: NONE,
         }
     }
 
@@ -266,6 +255,7 @@ impl PrimSet {
         let n_obj = if q.flip { -s.n } else { s.n };
         let ng = q.xf.normal(n_obj).normalize_or_zero();
         LocalSurface {
+            t: 0.0,
             p: q.xf.point(p_obj),
             ng,
             ns: ng,
@@ -273,6 +263,7 @@ impl PrimSet {
             dpdu: q.xf.vector(s.dpdu),
             prim: q.prim,
             material: shapes[q.shape as usize].material,
+            light: NONE,
         }
     }
 
@@ -290,6 +281,7 @@ impl PrimSet {
 /// should one arrive, a zero record is returned rather than a panic.
 fn unreachable_surface() -> LocalSurface {
     LocalSurface {
+        t: 0.0,
         p: Vec3::ZERO,
         ng: Vec3::Z,
         ns: Vec3::Z,
@@ -297,6 +289,7 @@ fn unreachable_surface() -> LocalSurface {
         dpdu: Vec3::X,
         prim: NONE,
         material: NONE,
+        light: NONE,
     }
 }
 

@@ -14,9 +14,10 @@ pub(crate) struct TraversalRay {
     pub inv_d: Vec3,
     /// Sign of each direction component (true: negative).
     pub neg: [bool; 3],
-    /// Axes permuted so that `kz` is the dominant direction axis and the winding is kept.
-    pub k: [usize; 3],
-    /// Shear constants: `(-d[kx]/d[kz], -d[ky]/d[kz], 1/d[kz])`, stored as multipliers.
+    /// The dominant direction axis; the triangle test's other two axes follow it cyclically
+    /// (`kx = kz + 1`, `ky = kz + 2`, mod 3).
+    pub kz: usize,
+    /// Shear constants: `(d[kx]/d[kz], d[ky]/d[kz], 1/d[kz])`, stored as multipliers.
     pub shear: Vec3,
 }
 
@@ -37,12 +38,11 @@ impl TraversalRay {
         } else {
             2
         };
-        let mut kx = if kz == 2 { 0 } else { kz + 1 };
-        let mut ky = if kx == 2 { 0 } else { kx + 1 };
-        if d[kz] < 0.0 {
-            std::mem::swap(&mut kx, &mut ky);
-        }
+        let kx = if kz == 2 { 0 } else { kz + 1 };
+        let ky = if kx == 2 { 0 } else { kx + 1 };
         let dz = d[kz];
+        // `1 / dz` is `inv_d[kz]` bit for bit: one division fewer.
+        let inv_dz = inv_d[kz];
         TraversalRay {
             o,
             d,
@@ -52,16 +52,16 @@ impl TraversalRay {
                 inv_d.y.is_sign_negative(),
                 inv_d.z.is_sign_negative(),
             ],
-            k: [kx, ky, kz],
-            shear: Vec3::new(d[kx] / dz, d[ky] / dz, 1.0 / dz),
+            kz,
+            shear: Vec3::new(d[kx] / dz, d[ky] / dz, inv_dz),
         }
     }
 
     /// True if the direction is usable (finite and not zero).
     pub fn is_valid(&self) -> bool {
-        // `x - x` is 0 for a finite `x` and NaN for an infinite or NaN one: one vector compare
+        // `0 x` is 0 for a finite `x` and NaN for an infinite or NaN one: one vector compare
         // checks all six coordinates (the three `is_finite` pairs cost three times as much).
-        let f = (self.o - self.o) + (self.d - self.d);
+        let f = self.o * 0.0 + self.d * 0.0;
         f.cmpeq(Vec3::ZERO).all() && self.d.cmpne(Vec3::ZERO).any()
     }
 }

@@ -40,6 +40,9 @@ pub(crate) struct TriangleHit {
 }
 
 /// Watertight intersection of `ray` with triangle `(p0, p1, p2)` in `(0, t_max)`.
+///
+/// One copy of the test per dominant axis of the direction, so that the axis permutation is fixed
+/// at compile time (coordinates stay in registers instead of being indexed through memory).
 #[inline(always)]
 pub(crate) fn intersect(
     ray: &TraversalRay,
@@ -48,7 +51,27 @@ pub(crate) fn intersect(
     p2: Vec3,
     t_max: f32,
 ) -> Option<TriangleHit> {
-    let [kx, ky, kz] = ray.k;
+    match ray.kz {
+        0 => intersect_axes::<1, 2, 0>(ray, p0, p1, p2, t_max),
+        1 => intersect_axes::<2, 0, 1>(ray, p0, p1, p2, t_max),
+        _ => intersect_axes::<0, 1, 2>(ray, p0, p1, p2, t_max),
+    }
+}
+
+/// The watertight test with the ray's dominant axis `KZ` and the other two `KX`, `KY` (cyclic).
+///
+/// Unlike Woop et al., `KX` and `KY` are not swapped when the direction along `KZ` is negative:
+/// the swap only negates `u`, `v`, `w`, `det` and the scaled `t` exactly, and the test accepts both
+/// signs; the error bound below is symmetric in x and y, so the result is the same bit for bit.
+#[inline(always)]
+fn intersect_axes<const KX: usize, const KY: usize, const KZ: usize>(
+    ray: &TraversalRay,
+    p0: Vec3,
+    p1: Vec3,
+    p2: Vec3,
+    t_max: f32,
+) -> Option<TriangleHit> {
+    let (kx, ky, kz) = (KX, KY, KZ);
     let a = (p0 - ray.o).to_array();
     let b = (p1 - ray.o).to_array();
     let c = (p2 - ray.o).to_array();
@@ -99,7 +122,8 @@ pub(crate) fn intersect(
     let max_y = max3(ay.abs(), by.abs(), cy.abs());
     let dx = gamma(5) * (max_x + max_z);
     let dy = gamma(5) * (max_y + max_z);
-    let de = 2.0 * (gamma(2) * max_x * max_y + dy * max_x + dx * max_y);
+    // Grouped so that swapping x and y gives the same bits (see `intersect_axes`).
+    let de = 2.0 * (gamma(2) * (max_x * max_y) + (dy * max_x + dx * max_y));
     let max_e = max3(u.abs(), v.abs(), w.abs());
     let dt = 3.0 * (gamma(3) * max_e * max_z + de * max_z + dz * max_e) * inv_det.abs();
     if !(t > dt) {
@@ -177,6 +201,109 @@ mod tests {
         assert!(intersect(&behind, p0, p1, p2, f32::INFINITY).is_none());
         let parallel = TraversalRay::new(Vec3::new(-1.0, 0.25, 0.0), Vec3::X);
         assert!(intersect(&parallel, p0, p1, p2, f32::INFINITY).is_none());
+    }
+
+    #[test]
+    fn rotated_and_mirrored_axes_give_the_same_hits_bit_for_bit() {
+        // Rotating x -> y -> z -> x moves the dominant axis to each of the three copies of the
+        // test; mirroring z flips the direction's sign along it (where Woop et al. swap two axes).
+        // Either way the test computes the same numbers, so t and the barycentrics are identical.
+        let rot = |v: Vec3| Vec3::new(v.z, v.x, v.y);
+        let mirror = |v: Vec3| Vec3::new(v.x, v.y, -v.z);
+        let mut r = cherenkov_core::rng::Pcg32::new(21, 2);
+        let mut rnd = || Vec3::new(r.next_f32(), r.next_f32(), r.next_f32()) - 0.5;
+        let mut hits = 0;
+        for _ in 0..4000 {
+            let (p0, p1, p2) = (rnd(), rnd(), rnd());
+            // Aimed near the centroid: about half hit, some close to an edge or vertex.
+            let o = rnd() * 3.0;
+            let d = (p0 + p1 + p2) / 3.0 + rnd() * 0.6 - o;
+            let want = intersect(&TraversalRay::new(o, d), p0, p1, p2, f32::INFINITY);
+            hits += want.is_some() as usize;
+            let bits = |h: Option<TriangleHit>| h.map(|h| (h.t.to_bits(), h.b.map(f32::to_bits)));
+            for f in [
+                &rot as &dyn Fn(Vec3) -> Vec3,
+                &|v| rot(rot(v)),
+                &mirror,
+                &|v| rot(mirror(v)),
+            ] {
+                let got = intersect(
+                    &TraversalRay::new(f(o), f(d)),
+                    f(p0),
+                    f(p1),
+                    f(p2),
+                    f32::INFINITY,
+                );
+                assert_eq!(bits(got), bits(want), "{o} {d}");
+            }
+        }
+        assert!(hits > 500, "{hits}");
+    }
+
+    #[test]
+    fn max3_is_f32_max_for_numbers() {
+        let special = [
+            0.0,
+            f32::MIN_POSITIVE,
+            1e-40,
+            1.0,
+            3.5,
+            f32::MAX,
+            f32::INFINITY,
+        ];
+        let mut r = cherenkov_core::rng::Pcg32::new(9, 9);
+        let mut vals: Vec<f32> = special.to_vec();
+        vals.extend(
+            (0..60).map(|_| (r.next_f32() - 0.5) * 10f32.powi((r.next_f32() * 20.0) as i32 - 10)),
+        );
+        for &a in &vals {
+            for &b in &vals {
+                for &c in &vals {
+                    assert_eq!(
+                        max3(a, b, c).to_bits(),
+                        a.max(b).max(c).to_bits(),
+                        "{a} {b} {c}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_ray_leaving_its_hit_point_does_not_hit_the_triangle_again() {
+        // Hit points of oblique rays on a tilted triangle far from the origin, then rays from them
+        // away from the triangle on either side: the conservative t bound rejects the self-hit.
+        let (p0, p1, p2) = (
+            Vec3::new(10.0, -3.0, 7.0),
+            Vec3::new(14.0, -2.0, 8.5),
+            Vec3::new(11.0, 1.0, 6.0),
+        );
+        let mut r = cherenkov_core::rng::Pcg32::new(4, 4);
+        let mut hits = 0;
+        for _ in 0..2000 {
+            let (u, v) = (r.next_f32(), r.next_f32());
+            let (u, v) = if u + v > 1.0 {
+                (1.0 - u, 1.0 - v)
+            } else {
+                (u, v)
+            };
+            let target = p0 + (p1 - p0) * u + (p2 - p0) * v;
+            let o = Vec3::new(r.next_f32(), r.next_f32(), r.next_f32()) * 4.0 - 2.0;
+            let ray = TraversalRay::new(o, target - o);
+            let Some(h) = intersect(&ray, p0, p1, p2, f32::INFINITY) else {
+                continue;
+            };
+            hits += 1;
+            let at = o + (target - o) * h.t;
+            for d in [o - target, target - o] {
+                let again = TraversalRay::new(at, d);
+                assert!(
+                    intersect(&again, p0, p1, p2, f32::INFINITY).is_none(),
+                    "{at} {d}"
+                );
+            }
+        }
+        assert!(hits > 1900, "{hits}");
     }
 
     #[test]
