@@ -126,19 +126,44 @@ impl Bvh {
             if cur.count == INTERIOR {
                 let n = &nodes[cur.child as usize];
                 let (t0, mut mask) = ray.hit_children(n, *t_max);
-                let mut e = [Entry::default(); WIDTH];
-                let mut m = 0;
-                while mask != 0 {
-                    let k = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    e[m] = Entry {
+                let entry = |k: u32| {
+                    let k = k as usize;
+                    Entry {
                         child: n.child[k],
                         count: n.count[k],
                         t: t0[k],
-                    };
-                    m += 1;
-                }
-                if m > 0 {
+                    }
+                };
+                if mask != 0 {
+                    // One or two children met (the common cases) without the general sort; the
+                    // order is the insertion sort's, so the walk is the same.
+                    let first = entry(mask.trailing_zeros());
+                    mask &= mask - 1;
+                    if mask == 0 {
+                        cur = first;
+                        continue;
+                    }
+                    let second = entry(mask.trailing_zeros());
+                    mask &= mask - 1;
+                    if mask == 0 {
+                        let (near, far) = if !any_hit && first.t > second.t {
+                            (second, first)
+                        } else {
+                            (first, second)
+                        };
+                        stack.push(far);
+                        cur = near;
+                        continue;
+                    }
+                    let mut e = [Entry::default(); WIDTH];
+                    e[0] = first;
+                    e[1] = second;
+                    let mut m = 2;
+                    while mask != 0 {
+                        e[m] = entry(mask.trailing_zeros());
+                        mask &= mask - 1;
+                        m += 1;
+                    }
                     if !any_hit {
                         sort_by_t(&mut e[..m]);
                     }
