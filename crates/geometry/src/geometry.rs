@@ -158,6 +158,9 @@ impl Geometry {
         rec: &mut HitRec,
         any_hit: bool,
     ) -> bool {
+        if self.world.tris_only {
+            return self.world.hit_tri(i, r, t_max, rec);
+        }
         match self.world.items[i as usize] {
             Item::Instance(k) => {
                 let inst = &self.instances[k as usize];

@@ -76,9 +76,8 @@ pub(crate) struct Instance {
 /// What a BVH item of a set is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Item {
-    /// Index into the set's triangles, and the triangle's vertex indices (kept here so that the
-    /// hot loop reads them from the item it already holds).
-    Tri(u32, [u32; 3]),
+    /// Index into the set's triangles.
+    Tri(u32),
     /// Index into the set's quadrics.
     Quadric(u32),
     /// Index into the geometry's instances (world set only).
@@ -137,6 +136,8 @@ pub(crate) struct PrimSet {
     pub tri_pre: Vec<TriPre>,
     /// Analytic shapes in leaf order.
     pub quadrics: Vec<QuadricPrim>,
+    /// Every item is a triangle, so item `i` (leaf order) is triangle `i`.
+    pub tris_only: bool,
     /// Bounds of everything in the set.
     pub bounds: Aabb,
 }
@@ -157,38 +158,46 @@ impl PrimSet {
     /// The box of a triangle or quadric item (empty for an instance), as the BVH build boxes it.
     pub fn item_box(&self, item: Item) -> Aabb {
         match item {
-            Item::Tri(k, _) => Aabb::from_points(&self.tri_p[k as usize]),
+            Item::Tri(k) => Aabb::from_points(&self.tri_p[k as usize]),
             Item::Quadric(k) => quadric_box(&self.quadrics[k as usize]),
             Item::Instance(_) => Aabb::EMPTY,
         }
     }
 
     /// Tests item `i` (leaf order) unless it is an instance; records a hit closer than `*t_max`.
+    /// In a set of triangles only, item `i` is triangle `i`, tested without reading the item.
     #[inline(always)]
     pub fn hit_item(&self, i: u32, r: &TraversalRay, t_max: &mut f32, rec: &mut HitRec) -> bool {
+        if self.tris_only {
+            return self.hit_tri(i, r, t_max, rec);
+        }
         self.hit(self.items[i as usize], r, t_max, rec)
+    }
+
+    /// Tests triangle `k`; records a hit closer than `*t_max`.
+    #[inline(always)]
+    pub fn hit_tri(&self, k: u32, r: &TraversalRay, t_max: &mut f32, rec: &mut HitRec) -> bool {
+        let [p0, p1, p2] = self.tri_p[k as usize];
+        match triangle::intersect(r, p0, p1, p2, *t_max) {
+            Some(h) => {
+                *t_max = h.t;
+                *rec = HitRec {
+                    t: h.t,
+                    item: Item::Tri(k),
+                    inst: NONE,
+                    data: Vec3::from_array(h.b),
+                };
+                true
+            }
+            None => false,
+        }
     }
 
     /// Tests one item unless it is an instance; records a hit closer than `*t_max`.
     #[inline(always)]
     pub fn hit(&self, item: Item, r: &TraversalRay, t_max: &mut f32, rec: &mut HitRec) -> bool {
         match item {
-            Item::Tri(k, v) => {
-                let [p0, p1, p2] = self.tri_p[k as usize];
-                match triangle::intersect(r, p0, p1, p2, *t_max) {
-                    Some(h) => {
-                        *t_max = h.t;
-                        *rec = HitRec {
-                            t: h.t,
-                            item: Item::Tri(k, v),
-                            inst: NONE,
-                            data: Vec3::from_array(h.b),
-                        };
-                        true
-                    }
-                    None => false,
-                }
-            }
+            Item::Tri(k) => self.hit_tri(k, r, t_max, rec),
             Item::Quadric(k) => {
                 let q = &self.quadrics[k as usize];
                 let o = q.xf.inv_point(r.o);
@@ -270,7 +279,7 @@ impl PrimSet {
     /// Surface of the recorded hit, in set space.
     pub fn local_surface(&self, rec: &HitRec, shapes: &[ShapeRec]) -> LocalSurface {
         match rec.item {
-            Item::Tri(k, _) => self.tri_surface(k, rec.data, shapes),
+            Item::Tri(k) => self.tri_surface(k, rec.data, shapes),
             Item::Quadric(k) => self.quadric_surface(k, rec.data, shapes),
             Item::Instance(_) => unreachable_surface(),
         }
@@ -327,7 +336,7 @@ impl SetBuilder {
         let mut boxes = Vec::with_capacity(items.capacity());
         for (i, t) in self.tris.iter().enumerate() {
             let p = t.v.map(|v| self.positions[v as usize]);
-            items.push(Item::Tri(i as u32, t.v));
+            items.push(Item::Tri(i as u32));
             boxes.push(Aabb::from_points(&p));
         }
         for (i, q) in self.quadrics.iter().enumerate() {
@@ -350,7 +359,7 @@ impl SetBuilder {
         let mut uvs = Vec::new();
         for &o in &order {
             match items[o as usize] {
-                Item::Tri(i, _) => {
+                Item::Tri(i) => {
                     let mut t = self.tris[i as usize];
                     for v in t.v.iter_mut() {
                         let old = *v as usize;
@@ -366,7 +375,7 @@ impl SetBuilder {
                         }
                         *v = remap[old];
                     }
-                    leaf_items.push(Item::Tri(tris.len() as u32, t.v));
+                    leaf_items.push(Item::Tri(tris.len() as u32));
                     tris.push(t);
                 }
                 Item::Quadric(i) => {
@@ -407,6 +416,7 @@ impl SetBuilder {
             tris,
             tri_p,
             tri_pre,
+            tris_only: quadrics.is_empty() && self.instances.is_empty(),
             quadrics,
             bounds,
         }
@@ -418,4 +428,92 @@ fn quadric_box(q: &QuadricPrim) -> Aabb {
     let (lo, hi) = q.q.object_bounds();
     let corners = Aabb { min: lo, max: hi }.corners().map(|c| q.xf.point(c));
     Aabb::from_points(&corners).padded()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cherenkov_core::rng::Pcg32;
+
+    /// A builder with `n` random triangles (one shape record).
+    fn triangles(n: u32) -> SetBuilder {
+        let mut r = Pcg32::new(6, 1);
+        let mut b = SetBuilder::default();
+        for i in 0..n {
+            for _ in 0..3 {
+                b.positions
+                    .push(Vec3::new(r.next_f32(), r.next_f32(), r.next_f32()) * 4.0);
+            }
+            b.tris.push(Tri {
+                v: [3 * i, 3 * i + 1, 3 * i + 2],
+                prim: i,
+                shape: 0,
+            });
+        }
+        b
+    }
+
+    const SHAPES: [ShapeRec; 1] = [ShapeRec {
+        material: 0,
+        flip: false,
+        normals: false,
+        uvs: false,
+    }];
+
+    #[test]
+    fn a_set_of_triangles_only_numbers_items_as_triangles() {
+        let set = triangles(300).finish(&SHAPES);
+        assert!(set.tris_only);
+        for (i, item) in set.items.iter().enumerate() {
+            assert_eq!(*item, Item::Tri(i as u32));
+        }
+        // The item's test and the triangle's test agree (the fast path skips the item).
+        let mut r = Pcg32::new(2, 2);
+        let mut hits = 0;
+        for _ in 0..2000 {
+            let o = Vec3::new(r.next_f32(), r.next_f32(), r.next_f32()) * 4.0;
+            let d = Vec3::new(r.next_f32(), r.next_f32(), r.next_f32()) - 0.5;
+            let ray = TraversalRay::new(o, d);
+            for i in 0..set.items.len() as u32 {
+                let (mut ta, mut tb) = (f32::INFINITY, f32::INFINITY);
+                let (mut ra, mut rb) = (HitRec::default(), HitRec::default());
+                let a = set.hit(set.items[i as usize], &ray, &mut ta, &mut ra);
+                let b = set.hit_item(i, &ray, &mut tb, &mut rb);
+                assert_eq!((a, ta, ra), (b, tb, rb));
+                hits += a as usize;
+            }
+        }
+        assert!(hits > 1000, "{hits}");
+    }
+
+    #[test]
+    fn a_set_with_a_quadric_or_an_instance_is_not_triangles_only() {
+        let mut with_sphere = triangles(5);
+        with_sphere.quadrics.push(QuadricPrim {
+            q: Quadric::sphere(1.0, -1.0, 1.0, 360.0),
+            xf: Affine::from_transform(&cherenkov_scene::Transform::IDENTITY).unwrap(),
+            flip: false,
+            prim: 5,
+            shape: 0,
+        });
+        let set = with_sphere.finish(&SHAPES);
+        assert!(!set.tris_only);
+        assert_eq!(
+            set.items
+                .iter()
+                .filter(|i| matches!(i, Item::Quadric(_)))
+                .count(),
+            1
+        );
+        let mut with_instance = triangles(5);
+        with_instance.instances.push((
+            0,
+            Aabb {
+                min: Vec3::ZERO,
+                max: Vec3::ONE,
+            },
+        ));
+        assert!(!with_instance.finish(&SHAPES).tris_only);
+        assert!(triangles(0).finish(&SHAPES).tris_only);
+    }
 }

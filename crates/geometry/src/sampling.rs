@@ -90,7 +90,7 @@ impl Geometry {
     /// transforms: uniform by object area, with the exact world density).
     pub fn sample_area(&self, prim: u32, u: Vec2) -> AreaSample {
         match self.prim_items.get(prim as usize) {
-            Some(&Item::Tri(k, _)) => {
+            Some(&Item::Tri(k)) => {
                 let area = self.areas[prim as usize];
                 if !(area > 0.0) {
                     return AreaSample::default();

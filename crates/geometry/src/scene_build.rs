@@ -76,7 +76,7 @@ impl Geometry {
         let mut prim_items = vec![Item::Quadric(0); world_prims as usize];
         let mut areas = vec![0.0f32; world_prims as usize];
         for (k, t) in world.tris.iter().enumerate() {
-            prim_items[t.prim as usize] = Item::Tri(k as u32, t.v);
+            prim_items[t.prim as usize] = Item::Tri(k as u32);
             let [p0, p1, p2] = world.tri_positions(t);
             areas[t.prim as usize] = triangle::area(p0, p1, p2);
         }
