@@ -1,27 +1,17 @@
 //! Uniform hashed grid of SPPM visible points, rebuilt each iteration by a counting sort into flat
 //! arrays (no per-cell allocation). A cell is as wide as the search diameter and every visible point is
 //! entered into each cell its search sphere overlaps, so a photon looks up exactly one cell.
-//! Each entry carries its point's sphere (position and squared radius) beside the index, as a structure
-//! of arrays: a photon scans its cell's spheres in order, four at a time, without reading anything
-//! per point until one holds it ([`VisiblePointGrid::for_each_holding`]).
 //!
 //! The build is parallel where it costs: blocks of points find their cells and buckets (each point
 //! once per bucket, even where two of its cells share one) into reused per-block lists, in parallel;
-//! the counting sort over those lists is serial, in block order, a few instructions per entry; the
-//! entries' spheres are gathered in parallel after it. The grid is a function of the points only,
-//! the same for every thread count.
+//! the counting sort over those lists is serial, in block order, a few instructions per entry. The
+//! grid is a function of the points only, the same for every thread count.
 
-use cherenkov_core::math::{Vec3, Vec4};
+use cherenkov_core::math::Vec3;
 use rayon::prelude::*;
 
 /// Points per parallel block of the build: fixed, so the grid never depends on the thread count.
 const GRID_POINTS_PER_BLOCK: usize = 4096;
-
-/// Spheres a cell's scan tests at once ([`VisiblePointGrid::for_each_holding`]).
-const LANES: usize = 4;
-
-/// The bits of a mask of [`LANES`] lanes.
-const LANE_MASK: u32 = (1 << LANES) - 1;
 
 /// Visible-point indices bucketed by hashed grid cell.
 #[derive(Debug, Default)]
@@ -32,15 +22,9 @@ pub struct VisiblePointGrid {
     res: [i32; 3],
     /// The table has `1 << (32 - shift)` buckets (a power of two: Fibonacci hashing, no division).
     shift: u32,
-    /// `starts[h]..starts[h + 1]` indexes `entries` (and the spheres) for bucket h.
+    /// `starts[h]..starts[h + 1]` indexes `entries` for bucket h.
     starts: Vec<u32>,
-    /// Per entry, the point's index.
     entries: Vec<u32>,
-    /// Per entry, the point's sphere: its position's coordinates and its squared radius.
-    xs: Vec<f32>,
-    ys: Vec<f32>,
-    zs: Vec<f32>,
-    r2s: Vec<f32>,
     /// Scratch cursor per bucket for the counting sort (kept to reuse its allocation).
     fill: Vec<u32>,
     /// Scratch per block of points: its (bucket, point) pairs, in point order (reused).
@@ -64,21 +48,17 @@ fn usable(r: f32) -> bool {
 }
 
 impl VisiblePointGrid {
-    /// Builds the grid over points `p` with per-point squared search radius `r2`.
+    /// Builds the grid over points `p` with per-point search radius `radius`.
     /// Points whose radius is zero or not finite are left out.
-    pub fn build(points: &[Vec3], r2: &[f32]) -> VisiblePointGrid {
+    pub fn build(points: &[Vec3], radius: &[f32]) -> VisiblePointGrid {
         let mut g = VisiblePointGrid::default();
-        g.rebuild(points.len(), |i| (points[i], r2[i]));
+        g.rebuild(points.len(), |i| (points[i], radius[i]));
         g
     }
 
-    /// As [`build`](Self::build) over `n` points given by `sphere(i) = (position, squared radius)`,
-    /// reusing this grid's allocations.
-    pub fn rebuild(&mut self, n: usize, sphere: impl Fn(usize) -> (Vec3, f32) + Sync) {
-        let point = |i: usize| {
-            let (p, r2) = sphere(i);
-            (p, r2.sqrt())
-        };
+    /// As [`build`](Self::build) over `n` points given by `point(i) = (position, radius)`, reusing this
+    /// grid's allocations.
+    pub fn rebuild(&mut self, n: usize, point: impl Fn(usize) -> (Vec3, f32) + Sync) {
         let empty = (
             Vec3::splat(f32::INFINITY),
             Vec3::splat(f32::NEG_INFINITY),
@@ -105,10 +85,6 @@ impl VisiblePointGrid {
             )
             .reduce(|| empty, |a, b| (a.0.min(b.0), a.1.max(b.1), a.2.max(b.2)));
         self.entries.clear();
-        self.xs.clear();
-        self.ys.clear();
-        self.zs.clear();
-        self.r2s.clear();
         self.starts.clear();
         if !(max_r > 0.0) {
             self.starts.extend([0, 0]);
@@ -171,21 +147,6 @@ impl VisiblePointGrid {
                 *f += 1;
             }
         }
-        // Parallel: each entry's sphere (a gather; the same for any split).
-        let (xs, ys, zs, r2s) = (&mut self.xs, &mut self.ys, &mut self.zs, &mut self.r2s);
-        for a in [&mut *xs, &mut *ys, &mut *zs, &mut *r2s] {
-            a.resize(total, 0.0);
-        }
-        xs.par_iter_mut()
-            .zip(ys.par_iter_mut())
-            .zip(zs.par_iter_mut())
-            .zip(r2s.par_iter_mut())
-            .zip(entries.par_iter())
-            .with_min_len(GRID_POINTS_PER_BLOCK)
-            .for_each(|((((x, y), z), r2), &i)| {
-                let (p, s) = sphere(i as usize);
-                (*x, *y, *z, *r2) = (p.x, p.y, p.z, s);
-            });
         self.blocks = blocks;
     }
 
@@ -226,69 +187,18 @@ impl VisiblePointGrid {
         ]
     }
 
-    /// The entries of the bucket of `p`'s cell (empty outside the grid).
-    #[inline]
-    fn bucket(&self, p: Vec3) -> std::ops::Range<usize> {
-        if self.entries.is_empty() || !(p.cmpge(self.lo).all() && p.cmple(self.hi).all()) {
-            return 0..0;
-        }
-        let h = hash_cell(self.cell_of(p), self.shift);
-        self.starts[h] as usize..self.starts[h + 1] as usize
-    }
-
     /// The visible points that may lie within their radius of `p` (a superset: check the distance).
     /// Each point is listed at most once.
     #[inline]
     pub fn candidates(&self, p: Vec3) -> &[u32] {
-        &self.entries[self.bucket(p)]
-    }
-
-    /// Calls `f(i)` for every point i whose sphere holds `p`: its squared distance to `p`,
-    /// `(position - p).length_squared()`, is not greater than its squared radius. The points come in
-    /// the order of [`candidates`](Self::candidates), each at most once.
-    #[inline]
-    pub fn for_each_holding(&self, p: Vec3, mut f: impl FnMut(u32)) {
-        let range = self.bucket(p);
-        let n = range.len();
-        // Each sliced to n, so that the compiler knows their lengths are the same.
-        let ids = &self.entries[range.clone()][..n];
-        let xs = &self.xs[range.clone()][..n];
-        let ys = &self.ys[range.clone()][..n];
-        let zs = &self.zs[range.clone()][..n];
-        let r2s = &self.r2s[range][..n];
-        let (px, py, pz) = (Vec4::splat(p.x), Vec4::splat(p.y), Vec4::splat(p.z));
-        let mut b = 0;
-        while b < n {
-            // A block of four spheres; the last one of a cell padded with spheres that hold
-            // nothing (radius^2 -1 at p: distance^2 0).
-            let (x, y, z, r2) = if b + LANES <= n {
-                (
-                    Vec4::from_slice(&xs[b..]),
-                    Vec4::from_slice(&ys[b..]),
-                    Vec4::from_slice(&zs[b..]),
-                    Vec4::from_slice(&r2s[b..]),
-                )
-            } else {
-                let (mut x, mut y, mut z, mut r2) = (px, py, pz, Vec4::splat(-1.0));
-                for l in 0..n - b {
-                    (x[l], y[l], z[l], r2[l]) = (xs[b + l], ys[b + l], zs[b + l], r2s[b + l]);
-                }
-                (x, y, z, r2)
-            };
-            // The test Vec3::length_squared makes, lane by lane: ((dx dx + dy dy) + dz dz), the
-            // sphere holding p unless that is greater than r^2 (a NaN distance holds, as before).
-            let (dx, dy, dz) = (x - px, y - py, z - pz);
-            let mut mask = !(dx * dx + dy * dy + dz * dz).cmpgt(r2).bitmask() & LANE_MASK;
-            while mask != 0 {
-                f(ids[b + mask.trailing_zeros() as usize]);
-                mask &= mask - 1;
-            }
-            b += LANES;
+        if self.entries.is_empty() || !(p.cmpge(self.lo).all() && p.cmple(self.hi).all()) {
+            return &[];
         }
+        let h = hash_cell(self.cell_of(p), self.shift);
+        &self.entries[self.starts[h] as usize..self.starts[h + 1] as usize]
     }
 
-    /// Number of (cell, point) entries: memory used is 20 bytes each (index and sphere) plus one
-    /// start per bucket.
+    /// Number of (cell, point) entries: memory used is 4 bytes each plus one start per bucket.
     pub fn entry_count(&self) -> usize {
         self.entries.len()
     }
@@ -309,8 +219,7 @@ mod tests {
         let radius: Vec<f32> = (0..n)
             .map(|i| if i % 97 == 0 { 0.0 } else { 0.03 })
             .collect();
-        let r2: Vec<f32> = radius.iter().map(|r| r * r).collect();
-        let grid = VisiblePointGrid::build(&pts, &r2);
+        let grid = VisiblePointGrid::build(&pts, &radius);
         for _ in 0..2000 {
             let q = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32() * 0.2);
             let brute: Vec<u32> = (0..n as u32)
@@ -334,7 +243,7 @@ mod tests {
             let pts: Vec<Vec3> = (0..n)
                 .map(|_| Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()))
                 .collect();
-            let grid = VisiblePointGrid::build(&pts, &vec![0.05 * 0.05; n]);
+            let grid = VisiblePointGrid::build(&pts, &vec![0.05; n]);
             for p in &pts {
                 let mut c = grid.candidates(*p).to_vec();
                 let len = c.len();
@@ -342,56 +251,6 @@ mod tests {
                 c.dedup();
                 assert_eq!(c.len(), len, "a point listed twice among {n}");
             }
-        }
-    }
-
-    #[test]
-    fn scan_finds_exactly_the_spheres_holding_the_point() {
-        // Radii of several sizes (and some points left out), so cells hold from none to hundreds of
-        // spheres: the scan's four-wide blocks and its tail both matter. It must give the points
-        // whose sphere holds the query by the brute-force test, bit for bit the same distance
-        // test, in the order of the cell's candidates.
-        let mut rng = Pcg32::new(11, 3);
-        for n in [1usize, 3, 5, 17, 300, 3000] {
-            let pts: Vec<Vec3> = (0..n)
-                .map(|_| Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32() * 0.3))
-                .collect();
-            let r2: Vec<f32> = (0..n)
-                .map(|i| match i % 5 {
-                    0 => 0.0,
-                    1 => 0.01,
-                    _ => (0.02 + 0.1 * rng.next_f32()).powi(2),
-                })
-                .collect();
-            let grid = VisiblePointGrid::build(&pts, &r2);
-            let mut found = Vec::new();
-            let mut total = 0;
-            for q in 0..3000 {
-                // Some queries exactly at a point: distance 0 must count.
-                let q = if q % 10 == 0 {
-                    pts[q % n]
-                } else {
-                    Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32() * 0.3)
-                };
-                found.clear();
-                grid.for_each_holding(q, |i| found.push(i));
-                let expected: Vec<u32> = grid
-                    .candidates(q)
-                    .iter()
-                    .copied()
-                    .filter(|&i| (pts[i as usize] - q).length_squared() <= r2[i as usize])
-                    .collect();
-                assert_eq!(found, expected, "scan of {n} points at {q}");
-                let brute = (0..n)
-                    .filter(|&i| r2[i] > 0.0 && (pts[i] - q).length_squared() <= r2[i])
-                    .count();
-                assert_eq!(found.len(), brute, "a point missed or extra among {n}");
-                total += found.len();
-            }
-            assert!(
-                n < 300 || total > 3000,
-                "too few hits ({total}) to test the scan"
-            );
         }
     }
 

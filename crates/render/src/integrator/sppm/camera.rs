@@ -89,12 +89,14 @@ impl VisiblePoint {
     }
 }
 
-/// What a photon needs to know of a visible point inside its sphere before evaluating its BSDF:
-/// compact (48 bytes; the sphere itself is in the grid), so the deposit loop of the photon pass
-/// touches little memory. Most visible points are Lambertian, and for them the key holds the BSDF's
-/// value too, so the full visible point is never touched.
+/// What a photon needs to know of a visible point before evaluating its BSDF: compact (64 bytes), so
+/// the candidate loop of the photon pass touches little memory. Most visible points are Lambertian,
+/// and for them the key holds the BSDF's value too, so the full visible point is never touched.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct VisiblePointKey {
+    pub(super) p: Vec3,
+    /// Squared search radius; 0 where the pixel has no visible point.
+    pub(super) r2: f32,
     pub(super) n_face: Vec3,
     pub(super) depth: u32,
     /// Shading normal turned to the camera's side (Lambertian points only).
@@ -108,6 +110,8 @@ pub(super) struct VisiblePointKey {
 
 /// The key of a pixel without a visible point: photons never deposit there.
 pub(super) const NO_VISIBLE_POINT: VisiblePointKey = VisiblePointKey {
+    p: Vec3::ZERO,
+    r2: 0.0,
     n_face: Vec3::ZERO,
     depth: u32::MAX / 2,
     ns_face: Vec3::ZERO,
@@ -123,10 +127,10 @@ pub(super) struct VisiblePoints {
     pub(super) vps: Vec<Option<VisiblePoint>>,
     /// Per pixel, the visible point's key ([`NO_VISIBLE_POINT`] where there is none).
     pub(super) keys: Vec<VisiblePointKey>,
-    /// Per pixel, the visible point's position and squared search radius `[x, y, z, r2]` (r2 = 0
-    /// where there is none): what the grid is built from (its entries carry them).
+    /// Per pixel, the key's position and squared radius `[x, y, z, r2]`: the 16 bytes the photon
+    /// pass reads for every candidate (most fail the distance test and need nothing else).
     pub(super) spheres: Vec<[f32; 4]>,
-    /// Grid over the search spheres.
+    /// Grid over the keys' search spheres.
     pub(super) grid: VisiblePointGrid,
 }
 
@@ -151,18 +155,16 @@ impl VisiblePoints {
             .enumerate()
             .with_min_len(KEY_PIXELS_PER_TASK)
             .for_each(|(i, ((k, s), v))| {
-                (*k, *s) = match v {
-                    Some(v) => {
-                        let (p, r2) = (v.hit.p, r2_of(i));
-                        (key_of(v), [p.x, p.y, p.z, r2])
-                    }
-                    None => (NO_VISIBLE_POINT, [0.0; 4]),
+                *k = match v {
+                    Some(v) => key_of(v, r2_of(i)),
+                    None => NO_VISIBLE_POINT,
                 };
+                *s = [k.p.x, k.p.y, k.p.z, k.r2];
             });
         let spheres = &self.spheres;
         self.grid.rebuild(spheres.len(), |i| {
             let s = spheres[i];
-            (Vec3::new(s[0], s[1], s[2]), s[3])
+            (Vec3::new(s[0], s[1], s[2]), s[3].sqrt())
         });
         self.grid.entry_count()
     }
@@ -171,13 +173,15 @@ impl VisiblePoints {
 /// Pixels per parallel task when the keys are made (at least). Any value gives the same keys.
 const KEY_PIXELS_PER_TASK: usize = 1024;
 
-/// The key of visible point `v`.
-fn key_of(v: &VisiblePoint) -> VisiblePointKey {
+/// The key of visible point `v` with squared search radius `r2`.
+fn key_of(v: &VisiblePoint, r2: f32) -> VisiblePointKey {
     let (f, ns) = v.lambert.unwrap_or((SampledSpectrum::zero(), Vec3::ZERO));
     // Lambertian only if the shading normal's and the geometric normal's sides agree
     // for wo (otherwise the general path decides).
     let ns_face = if ns.dot(v.wo) >= 0.0 { ns } else { -ns };
     VisiblePointKey {
+        p: v.hit.p,
+        r2,
         n_face: v.n_face,
         depth: v.depth,
         ns_face,

@@ -171,7 +171,7 @@ pub struct SppmStats {
     pub camera_time: Duration,
     /// Time in photon passes (tracing and deposit).
     pub photon_time: Duration,
-    /// Peak number of visible-point grid entries (memory: 20 bytes each, the index and the sphere).
+    /// Peak number of visible-point grid entries (memory: 4 bytes each).
     pub grid_entries: usize,
 }
 

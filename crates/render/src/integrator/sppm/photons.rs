@@ -168,21 +168,22 @@ pub(super) fn deposit(
     flux: SampledSpectrum,
     deposits: &mut Vec<(u32, SampledSpectrum)>,
 ) {
-    let (vps, grid, keys) = (&vis.vps, &vis.grid, &vis.keys);
-    // A point made at camera vertex d takes the photon if hits + d <= max_depth + 1.
-    let Some(max_point_depth) = (ctx.settings.max_depth + 1).checked_sub(hits) else {
-        return;
-    };
+    let (vps, grid, keys, spheres) = (&vis.vps, &vis.grid, &vis.keys, &vis.spheres);
+    let max_depth = ctx.settings.max_depth;
     let n_face = if hit.ng.dot(wi) >= 0.0 {
         hit.ng
     } else {
         -hit.ng
     };
-    grid.for_each_holding(hit.p, |v| {
+    for &v in grid.candidates(hit.p) {
+        let s = spheres[v as usize];
+        if (Vec3::new(s[0], s[1], s[2]) - hit.p).length_squared() > s[3] {
+            continue;
+        }
         let k = &keys[v as usize];
         // Photons from the far side count only where the BSDF transmits.
-        if (!k.transmits && k.n_face.dot(n_face) <= 0.0) || k.depth > max_point_depth {
-            return;
+        if (!k.transmits && k.n_face.dot(n_face) <= 0.0) || hits + k.depth > max_depth + 1 {
+            continue;
         }
         let f = if k.lambertian {
             // What Bsdf::f does for a Lambertian lobe: both directions on the camera's side
@@ -190,17 +191,17 @@ pub(super) fn deposit(
             if wi.dot(k.ns_face) > 0.0 && wi.dot(k.n_face) > 0.0 {
                 k.f
             } else {
-                return;
+                SampledSpectrum::zero()
             }
         } else {
-            let Some(vp) = &vps[v as usize] else { return };
+            let Some(vp) = &vps[v as usize] else { continue };
             vp.bsdf(ctx.scene, ctx.w)
                 .f(vp.wo, wi, TransportMode::Radiance)
         };
         if !f.is_black() {
             deposits.push((v, flux * f));
         }
-    });
+    }
 }
 
 /// Per-pixel photon sums of one iteration, and the deposit lists of one wave of chunks: allocated once
