@@ -41,7 +41,7 @@ pub struct PathSettings {
 /// glass Cornell box at 64 spp (three seeds), against independent samples: pixel error 16.1 % ->
 /// 14.7 % with 16, 14.0 % with 32, 14.1 % with 64 dimensions; block error 1.47 % -> 1.47 %, 1.32 %,
 /// 1.31 %; instructions +9 %, +13 %, +15 %.
-const PATH_SOBOL_DIMS: u32 = 32;
+const PATH_SOBOL_DIMS: u32 = 16;
 
 /// Second-to-last word of the key of a pixel's Sobol set, (seed, pixel, this): "PATH" in ASCII.
 const PATH_SOBOL_KEY: u64 = 0x5041_5448;

@@ -53,7 +53,6 @@ use crate::sampler::Sampler;
 use crate::scene::RenderScene;
 use camera::{camera_pass, VisiblePoints};
 use cherenkov_core::math::Vec2;
-use cherenkov_core::spectrum::N_WAVELENGTHS;
 use cherenkov_core::spectrum::{SampledSpectrum, SampledWavelengths};
 use cherenkov_film::{Film, PixelBounds, TransientFilm};
 use estimate::{
@@ -216,28 +215,17 @@ const CAMERA_STREAM: u64 = 1;
 /// Last word of the random-number key of a photon, (seed, iteration, photon index, this).
 const PHOTON_STREAM: u64 = 2;
 
-/// Dimensions of a photon path or a camera path drawn from its Sobol point: the light's choice,
-/// the emission and the first surface for a photon; the film, the lens and the first surface for a
-/// camera sample. Later dimensions are independent numbers: on the glass Cornell box (eight seeds)
-/// 16 dimensions took the error against the converged render from 7.04 % to 7.00 % (pixels) and
-/// 1.045 % to 1.025 % (16x16 blocks), within the seeds' spread, for twice the sampling cost
-/// (with 8, drawing them costs 4 % of the example's instructions).
-const SOBOL_DIMS: u32 = 8;
+/// Dimensions of a camera path drawn from its pixel's Sobol point: dimensions 1..8 of the set, the
+/// film, the lens and the first surface's choices; later ones are independent numbers.
+const CAMERA_SOBOL_DIMS: (u32, u32) = (1, 8);
 
-/// The sampler of photon `j` of iteration `iteration`: point j / 4 of the Sobol set of the
-/// iteration and the photon's hero slot (j mod 4), its first [`SOBOL_DIMS`] dimensions (docs/sppm.md,
-/// "Low-discrepancy samples"). The photons of one slot carry the same wavelengths, so each slot's
-/// photons are stratified among themselves; one set over all photons would confine a slot's first
-/// dimension to a quarter of [0, 1).
+/// The sampler of photon `j` of iteration `iteration`: an independent stream. Photons drawn from
+/// Sobol sets (one per iteration and hero slot) were tried: on the glass Cornell box they left the
+/// error where it was (7.49 % -> 7.50 % pixels, four seeds), on the example they took it from
+/// 7.39 % to 7.16 % for 4 % more instructions per photon (docs/sppm.md, "Low-discrepancy samples").
 #[inline]
 pub(crate) fn photon_sampler(seed: u64, iteration: u32, j: u64) -> Sampler {
-    let n = N_WAVELENGTHS as u64;
-    Sampler::sobol(
-        &[seed, iteration as u64, j % n, PHOTON_STREAM],
-        j / n,
-        (0, SOBOL_DIMS),
-        &[seed, iteration as u64, j, PHOTON_STREAM],
-    )
+    Sampler::for_key(&[seed, iteration as u64, j, PHOTON_STREAM])
 }
 
 /// The sampler of pixel (x, y) in the camera pass of iteration `iteration`: point `iteration` of
@@ -251,7 +239,7 @@ pub(crate) fn camera_sampler(seed: u64, iteration: u32, x: u32, y: u32) -> Sampl
     Sampler::sobol(
         &[seed, pixel, CAMERA_STREAM],
         iteration as u64,
-        (1, 1 + SOBOL_DIMS),
+        CAMERA_SOBOL_DIMS,
         &[seed, iteration as u64, pixel, CAMERA_STREAM],
     )
 }
