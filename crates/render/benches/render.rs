@@ -52,7 +52,6 @@ fn main() {
                 seed: 0,
                 time_limit: None,
                 cherenkov_direct: true,
-                low_discrepancy: false,
             };
             let out = render_path(&scene, &s, &|_| {});
             let secs = out.elapsed.as_secs_f64();

@@ -49,7 +49,6 @@ fn main() {
         seed: 1,
         time_limit: None,
         cherenkov_direct: true,
-        low_discrepancy: false,
     };
     let pt = render_path(&scene, &path_settings, &|_| {}).film.image(0.0);
     let t_path = t.elapsed().as_secs_f64();

@@ -30,35 +30,6 @@ pub struct PathSettings {
     pub time_limit: Option<Duration>,
     /// Whether the camera sees Cherenkov tracks directly (`crate::cherenkov::direct_view`).
     pub cherenkov_direct: bool,
-    /// Whether a pixel's samples are the points of its own Owen-scrambled Sobol set (the scene asked
-    /// for a low-discrepancy `Sampler`: sobol, zsobol, halton, pmj02bn, stratified...) rather than
-    /// independent streams (`independent`, `random`); docs/sppm.md, "Low-discrepancy samples".
-    pub low_discrepancy: bool,
-}
-
-/// Dimensions of a path-traced sample drawn from its pixel's Sobol point (the wavelengths, the
-/// film, the lens and the first bounces' light and BSDF samples); later ones are independent. On the
-/// glass Cornell box at 64 spp (three seeds), against independent samples: pixel error 16.1 % ->
-/// 14.7 % with 16, 14.0 % with 32, 14.1 % with 64 dimensions; block error 1.47 % -> 1.47 %, 1.32 %,
-/// 1.31 %; instructions +9 %, +13 %, +15 %.
-const PATH_SOBOL_DIMS: u32 = 16;
-
-/// Second-to-last word of the key of a pixel's Sobol set, (seed, pixel, this): "PATH" in ASCII.
-const PATH_SOBOL_KEY: u64 = 0x5041_5448;
-
-/// The sampler of sample `s` of pixel (x, y).
-#[inline]
-fn pixel_sampler(settings: &PathSettings, x: u32, y: u32, s: u64) -> Sampler {
-    if !settings.low_discrepancy {
-        return Sampler::for_pixel(settings.seed, x, y, s);
-    }
-    let pixel = ((y as u64) << 32) | x as u64;
-    Sampler::sobol(
-        &[settings.seed, pixel, PATH_SOBOL_KEY],
-        s,
-        (0, PATH_SOBOL_DIMS),
-        &[settings.seed, pixel, s],
-    )
 }
 
 /// What the caller hears while a render runs.
@@ -320,7 +291,7 @@ fn render_samples(
             for y in b.y0..b.y1 {
                 for x in b.x0..b.x1 {
                     for s in first..first + n {
-                        let mut sampler = pixel_sampler(settings, x, y, s as u64);
+                        let mut sampler = Sampler::for_pixel(settings.seed, x, y, s as u64);
                         let mut w = SampledWavelengths::sample_visible(sampler.get_1d());
                         let fs = scene.filter.sample(sampler.get_2d());
                         let p_raster = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + fs.offset;

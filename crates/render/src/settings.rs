@@ -157,10 +157,6 @@ impl RenderSettings {
                     seed,
                     time_limit: o.time_limit,
                     cherenkov_direct,
-                    low_discrepancy: !matches!(
-                        scene.sampler.name.as_str(),
-                        "independent" | "random"
-                    ),
                 };
                 (IntegratorSettings::Path(s), None)
             }

@@ -64,7 +64,6 @@ fn path_settings(spp: u32, seed: u64, direct: bool) -> PathSettings {
         seed,
         time_limit: None,
         cherenkov_direct: direct,
-        low_discrepancy: false,
     }
 }
 

@@ -33,7 +33,6 @@ pub fn path(scene: &RenderScene, spp: u32, max_depth: u32, seed: u64) -> Image {
         seed,
         time_limit: None,
         cherenkov_direct: true,
-        low_discrepancy: false,
     };
     render_path(scene, &s, &|_| {}).film.image(0.0)
 }
