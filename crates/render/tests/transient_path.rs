@@ -11,7 +11,7 @@ use cherenkov_physics::RefractiveIndex;
 use cherenkov_render::integrator::sppm::{render_sppm_transient, TransientSetup};
 use cherenkov_render::render::{render_path_samples, render_path_transient, PathSettings};
 use cherenkov_render::scene::RenderScene;
-use common::front::{analytic_first_arrival, bins, BETA, ORTHO, STEEP_ETA, WATER};
+use common::front::{bins, check_front_frames, BETA, ORTHO, STEEP_ETA, WATER};
 use common::{lum, sppm_settings, with_threads};
 use std::path::Path;
 
@@ -104,46 +104,8 @@ fn check_front(
         0..16,
         (bins(), true),
     );
-    let b = bins();
-    let frames: Vec<_> = (0..b.count).map(|k| tf.frame(k, &film)).collect();
-    let y = 4u32;
-    let (mut worst, mut phase_off) = (0i64, 0i64);
-    for x in [2u32, 9, 16, 23, 30] {
-        let c = cherenkov_core::math::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-        let ray = scene
-            .camera
-            .generate_ray(c, cherenkov_core::math::Vec2::splat(0.5));
-        let hit = scene.intersect(&ray).expect("the screen");
-        let (py, pz) = (hit.p.y as f64, hit.p.z as f64);
-        let expect = analytic_first_arrival(medium, py, pz, true)
-            .unwrap_or_else(|| panic!("pixel {x}: {} is not lit", hit.p));
-        let values: Vec<f64> = frames.iter().map(|f| lum(f.get(x, y).unwrap())).collect();
-        let peak = values.iter().cloned().fold(0.0, f64::max);
-        assert!(peak > 0.0, "pixel {x} is dark");
-        let first = values.iter().position(|v| *v > 0.02 * peak).unwrap();
-        let k_expect = b.bin_of(expect).unwrap() as i64;
-        eprintln!(
-            "pixel {x} (z = {pz:.3}): first light in bin {first}, analytic {expect:.3} ns (bin {k_expect})"
-        );
-        assert!(
-            (first as i64 - k_expect).abs() <= 1,
-            "pixel {x} (z = {pz:.3}): first light in bin {first}, analytic {expect:.3} ns (bin {k_expect})"
-        );
-        worst = worst.max((first as i64 - k_expect).abs());
-        // Nothing arrives more than a bin before the front.
-        assert!(values[..(k_expect - 1).max(0) as usize]
-            .iter()
-            .all(|v| *v == 0.0));
-        let phase = analytic_first_arrival(medium, py, pz, false).unwrap();
-        phase_off = phase_off.max((first as i64 - b.bin_of(phase).map_or(-99, |k| k as i64)).abs());
-    }
-    // The front moves: later screen points (larger z) light up later.
-    let first_at = |x: u32| {
-        let v: Vec<f64> = frames.iter().map(|f| lum(f.get(x, y).unwrap())).collect();
-        v.iter().position(|l| *l > 0.0).unwrap()
-    };
-    assert!(first_at(2) > first_at(30) + 5);
-    (worst, phase_off)
+    let frames: Vec<_> = (0..bins().count).map(|k| tf.frame(k, &film)).collect();
+    check_front_frames(scene, medium, &frames)
 }
 
 #[test]

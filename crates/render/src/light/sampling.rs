@@ -187,26 +187,21 @@ pub fn sample_ld(
     w: &SampledWavelengths,
     shadow_rays: &mut u64,
 ) -> Option<SampledSpectrum> {
-    sample_ld_refracting(scene, sp, beta, (u_light, u_light2), w, shadow_rays, true)
+    sample_ld_timed(
+        scene,
+        sp,
+        beta,
+        (u_light, u_light2),
+        w,
+        shadow_rays,
+        true,
+        None,
+    )
 }
 
 /// [`sample_ld`], connecting to Cherenkov cones through one flat face only if `refract` (the path
 /// tracer leaves that light to its light tracer where the camera sees the point directly:
-/// `crate::cherenkov::light_trace`).
-#[inline]
-pub fn sample_ld_refracting(
-    scene: &RenderScene,
-    sp: &ShadingPoint,
-    beta: SampledSpectrum,
-    u: (f32, Vec2),
-    w: &SampledWavelengths,
-    shadow_rays: &mut u64,
-    refract: bool,
-) -> Option<SampledSpectrum> {
-    sample_ld_timed(scene, sp, beta, u, w, shadow_rays, refract, None)
-}
-
-/// [`sample_ld_refracting`] that also tells `time` (a time-resolved path tracer's sample,
+/// `crate::cherenkov::light_trace`), that also tells `time` (a time-resolved path tracer's sample,
 /// docs/transient.md) what arrives when: a light at a finite position emits at t = 0 and its leg
 /// to the point runs in the medium the camera sub-path is in; distant and infinite lights arrive at
 /// t = 0; a Cherenkov cone's light leaves its emitting point at the particle's time there.

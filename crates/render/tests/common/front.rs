@@ -95,3 +95,58 @@ pub fn analytic_first_arrival(
 pub fn bins() -> TimeBins {
     TimeBins::new(0.0, 0.2, 40).unwrap()
 }
+
+/// Checks the first arrival in a time render's `frames` (one per bin of [`bins`]) at five screen
+/// points of `scene` in `medium` against the closed form: within one bin, nothing lit more than a
+/// bin before it, and the front moving along the screen. Returns the worst offset in bins, and that
+/// of the phase-index prediction.
+pub fn check_front_frames(
+    scene: &RenderScene,
+    medium: &RefractiveIndex,
+    frames: &[cherenkov_film::Image],
+) -> (i64, i64) {
+    let b = bins();
+    let y = 4u32;
+    let lum_at = |x: u32| -> Vec<f64> {
+        frames
+            .iter()
+            .map(|f| super::lum(f.get(x, y).unwrap()))
+            .collect()
+    };
+    let (mut worst, mut phase_off) = (0i64, 0i64);
+    for x in [2u32, 9, 16, 23, 30] {
+        // Where the pixel's centre lands on the screen.
+        let c = cherenkov_core::math::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+        let ray = scene
+            .camera
+            .generate_ray(c, cherenkov_core::math::Vec2::splat(0.5));
+        let hit = scene.intersect(&ray).expect("the screen");
+        let (py, pz) = (hit.p.y as f64, hit.p.z as f64);
+        let expect = analytic_first_arrival(medium, py, pz, true)
+            .unwrap_or_else(|| panic!("pixel {x}: {} is not lit", hit.p));
+        let values = lum_at(x);
+        let peak = values.iter().cloned().fold(0.0, f64::max);
+        assert!(peak > 0.0, "pixel {x} is dark");
+        let first = values.iter().position(|v| *v > 0.02 * peak).unwrap();
+        let measured = b.bin_start(first as u32);
+        let k_expect = b.bin_of(expect).unwrap() as i64;
+        eprintln!(
+            "pixel {x} (z = {pz:.3}): first light in bin {first} ({measured:.2} ns), analytic {expect:.3} ns (bin {k_expect})"
+        );
+        assert!(
+            (first as i64 - k_expect).abs() <= 1,
+            "pixel {x} (z = {pz:.3}): first light in bin {first} ({measured:.2} ns), analytic {expect:.3} ns (bin {k_expect})"
+        );
+        worst = worst.max((first as i64 - k_expect).abs());
+        // Nothing arrives more than a bin before the front.
+        assert!(values[..(k_expect - 1).max(0) as usize]
+            .iter()
+            .all(|v| *v == 0.0));
+        let phase = analytic_first_arrival(medium, py, pz, false).unwrap();
+        phase_off = phase_off.max((first as i64 - b.bin_of(phase).map_or(-99, |k| k as i64)).abs());
+    }
+    // The front moves: later screen points (larger z) light up later.
+    let first_at = |x: u32| lum_at(x).iter().position(|l| *l > 0.0).unwrap();
+    assert!(first_at(2) > first_at(30) + 5);
+    (worst, phase_off)
+}
