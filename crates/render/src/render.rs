@@ -177,7 +177,7 @@ pub fn check_transient(
 type Timed<'a> = Option<(&'a TransientSetup, &'a mut TransientFilm)>;
 
 /// Rows of a band of pixels.
-const BAND_ROWS: u32 = 4;
+const BAND_ROWS: u32 = 1;
 
 fn render_samples(
     scene: &RenderScene,
@@ -283,67 +283,72 @@ fn render_samples(
             .into_iter()
             .zip(bins.into_iter().chain(std::iter::repeat_with(|| None)))
             .collect();
-        bands.into_par_iter().for_each(|(mut band, mut band_bins)| {
-            let b = band.bounds();
-            let mut stats = PathStats::default();
-            let mut clocks = setup.map(PathTime::new);
-            let mut rejected = 0u64;
-            for y in b.y0..b.y1 {
-                for x in b.x0..b.x1 {
-                    for s in first..first + n {
-                        let mut sampler = Sampler::for_pixel(settings.seed, x, y, s as u64);
-                        let mut w = SampledWavelengths::sample_visible(sampler.get_1d());
-                        let fs = scene.filter.sample(sampler.get_2d());
-                        let p_raster = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + fs.offset;
-                        let ray = scene.camera.generate_ray(p_raster, sampler.get_2d());
-                        let l = match clocks.as_mut() {
-                            Some(c) => {
-                                c.start(&w);
-                                li_timed(
+        // One band per task: rayon's adaptive split otherwise hands each thread long runs of bands
+        // that the other cannot steal from, and the pass waits for the slower run.
+        bands
+            .into_par_iter()
+            .with_max_len(1)
+            .for_each(|(mut band, mut band_bins)| {
+                let b = band.bounds();
+                let mut stats = PathStats::default();
+                let mut clocks = setup.map(PathTime::new);
+                let mut rejected = 0u64;
+                for y in b.y0..b.y1 {
+                    for x in b.x0..b.x1 {
+                        for s in first..first + n {
+                            let mut sampler = Sampler::for_pixel(settings.seed, x, y, s as u64);
+                            let mut w = SampledWavelengths::sample_visible(sampler.get_1d());
+                            let fs = scene.filter.sample(sampler.get_2d());
+                            let p_raster = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + fs.offset;
+                            let ray = scene.camera.generate_ray(p_raster, sampler.get_2d());
+                            let l = match clocks.as_mut() {
+                                Some(c) => {
+                                    c.start(&w);
+                                    li_timed(
+                                        scene,
+                                        ray,
+                                        &mut w,
+                                        &mut sampler,
+                                        settings.max_depth,
+                                        &mut stats,
+                                        Some(c),
+                                    )
+                                }
+                                None => li(
                                     scene,
                                     ray,
                                     &mut w,
                                     &mut sampler,
                                     settings.max_depth,
                                     &mut stats,
-                                    Some(c),
-                                )
+                                ),
+                            };
+                            let mut rgb = crate::color::to_linear_srgb(l, &w);
+                            if viewed {
+                                if let Some(i) = bounds.index_of(x, y) {
+                                    let v = views[(s - first) as usize][i];
+                                    rgb = std::array::from_fn(|c| rgb[c] + v[c]);
+                                }
                             }
-                            None => li(
-                                scene,
-                                ray,
-                                &mut w,
-                                &mut sampler,
-                                settings.max_depth,
-                                &mut stats,
-                            ),
-                        };
-                        let mut rgb = crate::color::to_linear_srgb(l, &w);
-                        if viewed {
-                            if let Some(i) = bounds.index_of(x, y) {
-                                let v = views[(s - first) as usize][i];
-                                rgb = std::array::from_fn(|c| rgb[c] + v[c]);
+                            band.add_sample(x, y, rgb, fs.weight);
+                            if let (Some(c), Some(sums), Some(setup)) =
+                                (clocks.as_ref(), band_bins.as_deref_mut(), setup)
+                            {
+                                let j = ((y - b.y0) * b.width() + (x - b.x0)) as usize * nb;
+                                let pixel = &mut sums[j..j + nb];
+                                let views = bounds
+                                    .index_of(x, y)
+                                    .and_then(|i| Some(view_times.get((s - first) as usize)?.of(i)))
+                                    .unwrap_or(&[]);
+                                rejected += add_timed(setup, pixel, (c, views), &w, fs.weight);
                             }
-                        }
-                        band.add_sample(x, y, rgb, fs.weight);
-                        if let (Some(c), Some(sums), Some(setup)) =
-                            (clocks.as_ref(), band_bins.as_deref_mut(), setup)
-                        {
-                            let j = ((y - b.y0) * b.width() + (x - b.x0)) as usize * nb;
-                            let pixel = &mut sums[j..j + nb];
-                            let views = bounds
-                                .index_of(x, y)
-                                .and_then(|i| Some(view_times.get((s - first) as usize)?.of(i)))
-                                .unwrap_or(&[]);
-                            rejected += add_timed(setup, pixel, (c, views), &w, fs.weight);
                         }
                     }
                 }
-            }
-            rays.fetch_add(stats.rays, Ordering::Relaxed);
-            shadow_rays.fetch_add(stats.shadow_rays, Ordering::Relaxed);
-            rejected_bins.fetch_add(rejected, Ordering::Relaxed);
-        });
+                rays.fetch_add(stats.rays, Ordering::Relaxed);
+                shadow_rays.fetch_add(stats.shadow_rays, Ordering::Relaxed);
+                rejected_bins.fetch_add(rejected, Ordering::Relaxed);
+            });
         done += n;
         last_pass = pass_start.elapsed();
         progress(Progress {

@@ -784,9 +784,11 @@ pub fn add_view(
     }
     let inv = 1.0 / samples as f64;
     let chunks = samples.div_ceil(VIEW_CHUNK);
-    let parts: Vec<(ChunkSplats, ViewStats)> = (0..chunks)
+    let parts: Vec<(ChunkSplats, ViewStats)> = (0..chunks as usize)
         .into_par_iter()
+        .with_max_len(1)
         .map(|chunk| {
+            let chunk = chunk as u64;
             let mut splats = Vec::new();
             let mut st = ViewStats::default();
             for j in chunk * VIEW_CHUNK..((chunk + 1) * VIEW_CHUNK).min(samples) {

@@ -113,9 +113,11 @@ pub fn add_traced(
     }
     let chunks = photons.div_ceil(TRACE_CHUNK);
     let setup = time.as_ref().map(|(s, _)| *s);
-    let per_chunk: Vec<Vec<TracedSplat>> = (0..chunks)
+    let per_chunk: Vec<Vec<TracedSplat>> = (0..chunks as usize)
         .into_par_iter()
+        .with_max_len(1)
         .map(|c| {
+            let c = c as u64;
             let mut splats = Vec::new();
             let end = ((c + 1) * TRACE_CHUNK).min(photons);
             for j in c * TRACE_CHUNK..end {

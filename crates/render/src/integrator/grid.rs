@@ -2,16 +2,20 @@
 //! arrays (no per-cell allocation). A cell is as wide as the search diameter and every visible point is
 //! entered into each cell its search sphere overlaps, so a photon looks up exactly one cell.
 //!
-//! The build is parallel where it costs: blocks of points find their cells and buckets (each point
-//! once per bucket, even where two of its cells share one) into reused per-block lists, in parallel;
-//! the counting sort over those lists is serial, in block order, a few instructions per entry. The
-//! grid is a function of the points only, the same for every thread count.
+//! The build is parallel: blocks of points find their cells and buckets (each point once per
+//! bucket, even where two of its cells share one) into reused per-block lists, one per range of
+//! buckets; the counting sort gives each range (about one per thread) to one task, which makes its
+//! counts and entries from that range's lists in block order. The grid is a function of the points only, the same for
+//! every thread count.
 
 use cherenkov_core::math::Vec3;
 use rayon::prelude::*;
 
 /// Points per parallel block of the build: fixed, so the grid never depends on the thread count.
 const GRID_POINTS_PER_BLOCK: usize = 4096;
+
+/// At most this many ranges of buckets share the counting sort (about one per thread).
+const MAX_SORT_TASKS: usize = 8;
 
 /// Visible-point indices bucketed by hashed grid cell.
 #[derive(Debug, Default)]
@@ -27,8 +31,9 @@ pub struct VisiblePointGrid {
     entries: Vec<u32>,
     /// Scratch cursor per bucket for the counting sort (kept to reuse its allocation).
     fill: Vec<u32>,
-    /// Scratch per block of points: its (bucket, point) pairs, in point order (reused).
-    blocks: Vec<Vec<(u32, u32)>>,
+    /// Scratch per block of points: its (bucket, point) pairs in point order, one list per range
+    /// of buckets (reused).
+    blocks: Vec<Vec<Vec<(u32, u32)>>>,
 }
 
 /// Bucket of a cell in a table of `1 << (32 - shift)` buckets: the cell's coordinates mixed by
@@ -104,7 +109,16 @@ impl VisiblePointGrid {
         self.shift = 32 - bits;
         let buckets = 1usize << bits;
 
-        // Parallel: each block's (bucket, point) pairs.
+        // The buckets in `ranges` contiguous ranges (a power of two, at least the threads), each
+        // sorted by one task: bucket h is in range h >> range_shift.
+        let ranges = rayon::current_num_threads()
+            .clamp(1, MAX_SORT_TASKS)
+            .next_power_of_two()
+            .min(buckets);
+        let range_shift = bits - ranges.trailing_zeros();
+        let per_range = buckets >> ranges.trailing_zeros();
+
+        // Parallel: each block's (bucket, point) pairs, one list per range of buckets.
         let nblocks = n.div_ceil(GRID_POINTS_PER_BLOCK);
         let mut blocks = std::mem::take(&mut self.blocks);
         blocks.resize_with(nblocks.max(blocks.len()), Vec::new);
@@ -112,41 +126,68 @@ impl VisiblePointGrid {
         blocks[..nblocks]
             .par_iter_mut()
             .enumerate()
-            .for_each(|(b, list)| {
-                list.clear();
+            .with_max_len(1)
+            .for_each(|(b, lists)| {
+                lists.truncate(ranges);
+                lists.resize_with(ranges, Vec::new);
+                lists.iter_mut().for_each(Vec::clear);
                 let first = b * GRID_POINTS_PER_BLOCK;
                 for i in first..(first + GRID_POINTS_PER_BLOCK).min(n) {
                     let (p, r) = point(i);
                     if usable(r) {
-                        grid.visit_buckets(p, r, |h| list.push((h as u32, i as u32)));
+                        grid.visit_buckets(p, r, |h| {
+                            lists[h >> range_shift].push((h as u32, i as u32));
+                        });
                     }
                 }
             });
 
-        // Serial counting sort over the pairs, in block order.
+        // Counting sort over the pairs, a range of buckets per task: bucket h's entries are its
+        // pairs in block order (the same entries for any number of ranges).
+        let blocks_used = &blocks[..nblocks];
         self.starts.resize(buckets + 1, 0);
+        self.starts[1..]
+            .par_chunks_mut(per_range)
+            .enumerate()
+            .for_each(|(k, counts)| {
+                let lo = k * per_range;
+                for lists in blocks_used {
+                    for &(h, _) in &lists[k] {
+                        counts[h as usize - lo] += 1;
+                    }
+                }
+            });
         let starts = &mut self.starts;
-        for list in &blocks[..nblocks] {
-            for &(h, _) in list {
-                starts[h as usize + 1] += 1;
-            }
-        }
         for h in 0..buckets {
             starts[h + 1] += starts[h];
         }
         let total = starts[buckets] as usize;
+        let starts = &self.starts;
         let fill = &mut self.fill;
         fill.clear();
         fill.extend_from_slice(&starts[..buckets]);
         let entries = &mut self.entries;
         entries.resize(total, 0);
-        for list in &blocks[..nblocks] {
-            for &(h, i) in list {
-                let f = &mut fill[h as usize];
-                entries[*f as usize] = i;
-                *f += 1;
-            }
+        // Each range's entries: the slice from its first bucket's start to the next range's.
+        let mut rest: &mut [u32] = entries;
+        let mut parts = Vec::with_capacity(ranges);
+        for (k, cursors) in fill.chunks_mut(per_range).enumerate() {
+            let (lo, hi) = (k * per_range, (k + 1) * per_range);
+            let len = (starts[hi] - starts[lo]) as usize;
+            let (part, tail) = std::mem::take(&mut rest).split_at_mut(len);
+            rest = tail;
+            parts.push((k, starts[lo], cursors, part));
         }
+        parts.into_par_iter().for_each(|(k, base, cursors, part)| {
+            let lo = k * per_range;
+            for lists in blocks_used {
+                for &(h, i) in &lists[k] {
+                    let f = &mut cursors[h as usize - lo];
+                    part[(*f - base) as usize] = i;
+                    *f += 1;
+                }
+            }
+        });
         self.blocks = blocks;
     }
 

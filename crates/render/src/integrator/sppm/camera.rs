@@ -154,6 +154,7 @@ impl VisiblePoints {
             .zip(self.vps.par_iter())
             .enumerate()
             .with_min_len(KEY_PIXELS_PER_TASK)
+            .with_max_len(KEY_PIXELS_PER_TASK)
             .for_each(|(i, ((k, s), v))| {
                 *k = match v {
                     Some(v) => key_of(v, r2_of(i)),
@@ -206,6 +207,7 @@ pub(super) fn camera_pass(
         .zip(vps.par_iter_mut())
         .enumerate()
         .with_min_len(CAMERA_PIXELS_PER_TASK)
+        .with_max_len(CAMERA_PIXELS_PER_TASK)
         .for_each(|(i, ((ld, rgb), vp))| {
             let (x, y) = super::pixel_at(b, i);
             (*ld, *rgb, *vp) = camera_path(ctx, x, y);

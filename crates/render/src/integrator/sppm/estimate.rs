@@ -79,6 +79,7 @@ pub(super) fn add_global_estimate(
     let to_xyz = cherenkov_shading::SampledToXyz::new(w);
     film.rows_mut(ESTIMATE_ROWS_PER_TASK)
         .into_par_iter()
+        .with_max_len(1)
         .for_each(|mut band| {
             let bb = band.bounds();
             for y in bb.y0..bb.y1 {

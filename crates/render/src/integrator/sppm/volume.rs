@@ -273,6 +273,7 @@ pub(super) fn camera_pass(
         .zip(vol.segments.par_iter_mut())
         .enumerate()
         .with_min_len(PIXELS_PER_TASK)
+        .with_max_len(PIXELS_PER_TASK)
         .for_each(|(i, ((ld, vp), segs))| {
             let (x, y) = super::pixel_at(b, i);
             segs.clear();
@@ -499,6 +500,7 @@ pub(super) fn photon_pass(
             .par_iter_mut()
             .zip(vol.lists[..n].par_iter_mut())
             .enumerate()
+            .with_max_len(1)
             .for_each(|(k, (deposits, volume))| {
                 let first = (c0 + k as u64) * PHOTON_CHUNK;
                 let count = PHOTON_CHUNK.min(photons - first);
@@ -719,6 +721,7 @@ pub(super) fn gather(
         .zip(segments.par_iter())
         .enumerate()
         .with_min_len(PIXELS_PER_TASK)
+        .with_max_len(PIXELS_PER_TASK)
         .for_each(|(i, (ld, segs))| {
             if segs.is_empty() {
                 return;
