@@ -296,6 +296,31 @@ mod tests {
     }
 
     #[test]
+    fn grid_is_the_same_for_any_thread_count() {
+        // The counting sort splits the buckets into one range per thread: the entries must not
+        // depend on the split.
+        let mut rng = Pcg32::new(11, 3);
+        let n = 20_000;
+        let pts: Vec<Vec3> = (0..n)
+            .map(|_| Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32() * 0.3))
+            .collect();
+        let radius: Vec<f32> = (0..n).map(|i| 0.004 + 0.002 * (i % 5) as f32).collect();
+        let build = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("thread pool");
+            let g = pool.install(|| VisiblePointGrid::build(&pts, &radius));
+            (g.starts, g.entries)
+        };
+        let one = build(1);
+        assert!(one.1.len() > n, "points overlap several cells");
+        for threads in [2, 3, 5] {
+            assert!(build(threads) == one, "grid differs with {threads} threads");
+        }
+    }
+
+    #[test]
     fn empty_grid_has_no_candidates() {
         let g = VisiblePointGrid::build(&[Vec3::ZERO], &[0.0]);
         assert!(g.candidates(Vec3::ZERO).is_empty());
