@@ -15,11 +15,11 @@ use rayon::prelude::*;
 /// Photons per parallel work chunk: fixed, so results never depend on the thread count (nor on
 /// this value: photon j's random stream is keyed by j and its deposits are added in photon order).
 /// Small enough that a wave of chunks splits evenly over the threads.
-pub(super) const PHOTON_CHUNK: u64 = 256;
+pub(super) const PHOTON_CHUNK: u64 = 512;
 /// Chunks traced before their deposits are reduced (bounds the memory of deposit lists). A wave is
 /// added up while the next one is traced, so the serial reduction hides behind the tracing except
 /// for the last wave of an iteration.
-pub(super) const CHUNKS_PER_WAVE: u64 = 64;
+pub(super) const CHUNKS_PER_WAVE: u64 = 32;
 
 /// Traces photons `photons` and appends their deposits (visible point, flux) in order.
 fn trace_photons(
