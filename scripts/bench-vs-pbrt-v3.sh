@@ -16,6 +16,9 @@
 # script says so when a peer is absent and measures ours alone. Both are run one after the other, each
 # case R times, alternating, and the script prints the median wall time of each, the ratio, our
 # rays/s or photons/s as cherenkov reports them, and the peak resident memory (GNU time, when present).
+# With GNU time, ours also gets "threads busy": its CPU time over threads x wall time in the same run,
+# a measure of load balance that the machine's drift between runs does not move (--scaling's ratio
+# of two runs does).
 # Where a case has converged renders (tests/data/references/), the error of each renderer's last image
 # against its own is printed too (mean relative error of pixel luminance and of 16x16 block means).
 # Wall-clock figures swing from run to run on a shared machine: read the ratio, taken in the same run.
@@ -106,20 +109,23 @@ scene_for_run() {
     echo "$q"
 }
 
-# Runs a command, prints "seconds peak_kib"
+# Runs a command, prints "seconds peak_kib cpu_seconds" (the last two "-" without GNU time)
 timed() {
     local log="$tmp/log"
     local start end
     start=$(date +%s.%N)
     if [ -n "$gnutime" ]; then
-        "$gnutime" -f "%M" -o "$tmp/mem" "$@" >"$log" 2>&1 || { cat "$log" >&2; return 1; }
+        "$gnutime" -f "%M %U %S" -o "$tmp/mem" "$@" >"$log" 2>&1 || { cat "$log" >&2; return 1; }
     else
         "$@" >"$log" 2>&1 || { cat "$log" >&2; return 1; }
     fi
     end=$(date +%s.%N)
-    local mem="-"
-    [ -n "$gnutime" ] && mem=$(tail -1 "$tmp/mem")
-    echo "$(echo "$end - $start" | bc -l) $mem"
+    local mem="-" cpu="-"
+    if [ -n "$gnutime" ]; then
+        read -r mem user sys < <(tail -1 "$tmp/mem")
+        cpu=$(echo "$user + $sys" | bc -l)
+    fi
+    echo "$(echo "$end - $start" | bc -l) $mem $cpu"
 }
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
@@ -134,23 +140,27 @@ for c in "${cases[@]}"; do
     [ "$c" = beam ] && peer_scene="$(scene_for_run "$(scene_of sppm256)")"
     declare -A secs=() mems=()
     note=""
+    busy=""
     renderers=(ours)
     [ -n "$before" ] && renderers+=(before)
     [ "$scaling" = 1 ] && renderers+=(ours-1thread)
     for ((i = 0; i < repeat; i++)); do
-        read -r s m < <(timed "$ours" render "$scene" --threads "$threads" -o "$tmp/ours.exr")
+        read -r s m cpu < <(timed "$ours" render "$scene" --threads "$threads" -o "$tmp/ours.exr")
         secs[ours]+="$s "; mems[ours]=$m
+        # The share of the threads' time spent working, from this run alone (the machine's drift
+        # between runs cancels): one minus it is what load imbalance and serial parts cost.
+        [ "$cpu" != "-" ] && busy+="$(echo "100 * $cpu / ($threads * $s)" | bc -l) "
         note=$(grep -Eo '[0-9.]+ M?(rays|photons|samples)/s' "$tmp/log" | head -1 || true)
         if [ -n "$before" ]; then
-            read -r s m < <(timed "$before" render "$scene" --threads "$threads" -o "$tmp/before.exr")
+            read -r s m _ < <(timed "$before" render "$scene" --threads "$threads" -o "$tmp/before.exr")
             secs[before]+="$s "; mems[before]=$m
         fi
         if [ "$scaling" = 1 ]; then
-            read -r s m < <(timed "$ours" render "$scene" --threads 1 -o "$tmp/ours1.exr")
+            read -r s m _ < <(timed "$ours" render "$scene" --threads 1 -o "$tmp/ours1.exr")
             secs[ours-1thread]+="$s "; mems[ours-1thread]=$m
         fi
         for p in "${peers[@]}"; do
-            (cd "$(dirname "$peer_scene")" && read -r s m < <(timed "$p" --nthreads "$threads" --outfile "$tmp/$p.exr" "$peer_scene") && echo "$s $m" >"$tmp/$p.res")
+            (cd "$(dirname "$peer_scene")" && read -r s m _ < <(timed "$p" --nthreads "$threads" --outfile "$tmp/$p.exr" "$peer_scene") && echo "$s $m" >"$tmp/$p.res")
             read -r s m <"$tmp/$p.res"
             secs[$p]+="$s "; mems[$p]=$m
         done
@@ -172,7 +182,10 @@ for c in "${cases[@]}"; do
         label="$r"
         extra=""
         case "$r" in
-            ours) extra="$note" ;;
+            ours)
+                extra="$note"
+                [ -n "$busy" ] && extra="$extra${extra:+; }threads busy $(printf "%.1f" "$(echo "$busy" | tr ' ' '\n' | grep . | median)") %"
+                ;;
             ours-1thread) ratio=$(printf "%.2fx" "$(echo "$med / $ours_med" | bc -l)"); extra="speed-up of $threads threads over 1" ;;
             before) ratio=$(printf "%.2fx" "$(echo "$med / $ours_med" | bc -l)"); extra="$before" ;;
             *)
