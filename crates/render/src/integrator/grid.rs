@@ -89,9 +89,9 @@ impl VisiblePointGrid {
                 },
             )
             .reduce(|| empty, |a, b| (a.0.min(b.0), a.1.max(b.1), a.2.max(b.2)));
-        self.entries.clear();
-        self.starts.clear();
         if !(max_r > 0.0) {
+            self.entries.clear();
+            self.starts.clear();
             self.starts.extend([0, 0]);
             return;
         }
@@ -145,11 +145,15 @@ impl VisiblePointGrid {
         // Counting sort over the pairs, a range of buckets per task: bucket h's entries are its
         // pairs in block order (the same entries for any number of ranges).
         let blocks_used = &blocks[..nblocks];
+        // Every count is zeroed by its task and every entry written by the placing below, so the
+        // arrays keep their length from the last build (no serial clearing of megabytes).
         self.starts.resize(buckets + 1, 0);
+        self.starts[0] = 0;
         self.starts[1..]
             .par_chunks_mut(per_range)
             .enumerate()
             .for_each(|(k, counts)| {
+                counts.fill(0);
                 let lo = k * per_range;
                 for lists in blocks_used {
                     for &(h, _) in &lists[k] {
@@ -164,8 +168,7 @@ impl VisiblePointGrid {
         let total = starts[buckets] as usize;
         let starts = &self.starts;
         let fill = &mut self.fill;
-        fill.clear();
-        fill.extend_from_slice(&starts[..buckets]);
+        fill.resize(buckets, 0);
         let entries = &mut self.entries;
         entries.resize(total, 0);
         // Each range's entries: the slice from its first bucket's start to the next range's.
@@ -180,6 +183,7 @@ impl VisiblePointGrid {
         }
         parts.into_par_iter().for_each(|(k, base, cursors, part)| {
             let lo = k * per_range;
+            cursors.copy_from_slice(&starts[lo..lo + cursors.len()]);
             for lists in blocks_used {
                 for &(h, i) in &lists[k] {
                     let f = &mut cursors[h as usize - lo];
@@ -317,6 +321,26 @@ mod tests {
         assert!(one.1.len() > n, "points overlap several cells");
         for threads in [2, 3, 5] {
             assert!(build(threads) == one, "grid differs with {threads} threads");
+        }
+    }
+
+    #[test]
+    fn a_rebuilt_grid_equals_a_fresh_one() {
+        // The arrays keep their length between builds and are not cleared: a build after a larger
+        // one, or after an empty one, must leave nothing of it behind.
+        let mut rng = Pcg32::new(3, 8);
+        let mut set = |n: usize, r: f32| -> (Vec<Vec3>, Vec<f32>) {
+            let p = (0..n)
+                .map(|_| Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()))
+                .collect();
+            (p, vec![r; n])
+        };
+        let (big, small, empty) = (set(30_000, 0.01), set(5_000, 0.02), set(10, 0.0));
+        let mut g = VisiblePointGrid::default();
+        for (p, r) in [&big, &small, &empty, &small, &big] {
+            g.rebuild(p.len(), |i| (p[i], r[i]));
+            let fresh = VisiblePointGrid::build(p, r);
+            assert!(g.starts == fresh.starts && g.entries == fresh.entries);
         }
     }
 

@@ -21,6 +21,9 @@ pub(super) const PHOTON_CHUNK: u64 = 512;
 /// for the last wave of an iteration.
 pub(super) const CHUNKS_PER_WAVE: u64 = 32;
 
+/// Pixels per task when the per-pixel sums are cleared.
+const CLEAR_CHUNK: usize = 16_384;
+
 /// Traces photons `photons` and appends their deposits (visible point, flux) in order.
 fn trace_photons(
     ctx: &Iteration,
@@ -258,8 +261,10 @@ pub(super) fn photon_pass(
         lists,
         times,
     } = sums;
-    phi.fill([0.0; N_WAVELENGTHS]);
-    counts.fill(0);
+    // Cleared in parallel: at 512x512 the sums are 8 MB.
+    phi.par_chunks_mut(CLEAR_CHUNK)
+        .for_each(|c| c.fill([0.0; N_WAVELENGTHS]));
+    counts.par_chunks_mut(CLEAR_CHUNK).for_each(|c| c.fill(0));
     let chunks = photons.div_ceil(PHOTON_CHUNK);
     type Wave<'a> = (&'a mut [Vec<(u32, SampledSpectrum)>], &'a mut [Vec<f32>]);
     let trace_wave = |c0: u64, (wave, wave_times): Wave| {
