@@ -5,8 +5,8 @@
 //! The build is parallel: blocks of points find their cells and buckets (each point once per
 //! bucket, even where two of its cells share one) into reused per-block lists, one per range of
 //! buckets; the counting sort gives each range (about one per thread) to one task, which makes its
-//! counts and entries from that range's lists in block order. The grid is a function of the points only, the same for
-//! every thread count.
+//! counts and entries from that range's lists in block order. The grid is a function of the points
+//! only, the same for every thread count.
 
 use cherenkov_core::math::Vec3;
 use rayon::prelude::*;
@@ -109,8 +109,8 @@ impl VisiblePointGrid {
         self.shift = 32 - bits;
         let buckets = 1usize << bits;
 
-        // The buckets in `ranges` contiguous ranges (a power of two, at least the threads), each
-        // sorted by one task: bucket h is in range h >> range_shift.
+        // The buckets in `ranges` contiguous ranges (the threads rounded up to a power of two, at
+        // most MAX_SORT_TASKS), each sorted by one task: bucket h is in range h >> range_shift.
         let ranges = rayon::current_num_threads()
             .clamp(1, MAX_SORT_TASKS)
             .next_power_of_two()
