@@ -5,8 +5,8 @@
 //! ([`Sampler::sobol`]): point `index` of an Owen-scrambled Sobol sequence (Burley 2020, hash-based
 //! nested scrambling) whose scramble is keyed like the random streams, so the numbers stay a pure
 //! function of the key. SPPM draws its camera samples this way (one set per pixel over the
-//! iterations), as pbrt-v3's SPPM draws them from a Halton sequence, and so does the path tracer
-//! under a low-discrepancy `Sampler` (docs/sppm.md, "Low-discrepancy samples").
+//! iterations), as pbrt-v3's SPPM draws them from a Halton sequence (docs/sppm.md,
+//! "Low-discrepancy samples"). The path tracer and the photons use independent streams.
 
 use cherenkov_core::math::Vec2;
 use cherenkov_core::rng::{hash_key, Pcg32};
